@@ -1,5 +1,5 @@
 """Build: everything is in pyproject.toml, plus an optional ahead-of-time (numba.pycc) build of
-the flight kernel ``lhvts.integrate.fly`` as the extension ``lhvts._kernel``, so the first
+the flight kernel ``lhvts.core.integrate.fly`` as the extension ``lhvts._kernel``, so the first
 ``lhvts run`` after installing needs no JIT compile. If the AOT build fails, lhvts installs
 without it and compiles the same source just in time. The extension is used only when the
 engine sources it was built from are the ones installed (a token of their hash, checked at run
@@ -20,7 +20,7 @@ if os.environ.get("LHVTS_NO_AOT") != "1":
         from numba.pycc import CC
 
         from lhvts._aot import SIGNATURE, engine_token, write_token
-        from lhvts.integrate import fly
+        from lhvts.core.integrate import fly
 
         cc = CC("_kernel")
         cc.verbose = False

@@ -6,23 +6,23 @@ independent cross-check of the compiled flight.
 What it is: an idiomatic pure-Python transcription (floats, tuples and lists, ``math``, ``bisect``;
 no numpy in the loop) of
 
-- the right-hand side ``lhvts.dynamics.evaluate`` for the dynamic models the VSB-30 flights use:
+- the right-hand side ``lhvts.core.dynamics.evaluate`` for the dynamic models the VSB-30 flights use:
   ramp (rail constraint turning with the Earth, lift-off hold, no backward slide), turning
   manoeuvre (paper Eqs. 1-4 with the Eq. 10 rotation between RK4 steps; air-relative or inertial
   frame), free flight at a constant pitch rate; impulse-proportional (or Isp) burn, vacuum thrust
   with the nozzle back-pressure term, power-on / power-off CD(Mach), CL = cl_alpha * alpha and
   CL(Mach), J2 / point-mass / constant gravity;
-- the atmosphere ``lhvts.atmosphere.atmosphere_state``, REIMPLEMENTED here (not ``py_func``, whose
+- the atmosphere ``lhvts.core.atmosphere.atmosphere_state``, REIMPLEMENTED here (not ``py_func``, whose
   helpers are compiled dispatchers on numpy arrays): the same layer equations (U.S. Standard
   Atmosphere 1962 / 1976, exponential, none) on the module's own defining constants and
   derived layer bases, copied into Python lists at import;
-- the fixed-step RK4 of ``lhvts.integrate.fly``: the same breakpoints (thrust-table points,
+- the fixed-step RK4 of ``lhvts.core.integrate.fly``: the same breakpoints (thrust-table points,
   ignition, burnout, timed events, the output grid, max time), the same Illinois search on the
   one-step map for state events (rail exit, lift-off, apogee, impact, altitude / Mach / q
   crossings), the same event actions and the same summary (samples on the output grid and at
   every event instant).
 
-It reads the mission from ``lhvts.compile.compile_mission`` (the flat arrays P, I, T, converted to
+It reads the mission from ``lhvts.core.compile.compile_mission`` (the flat arrays P, I, T, converted to
 Python lists), so it flies exactly the engine's inputs. Not covered (``NotImplementedError``):
 the adaptive integrator, the pitch program, the trim turning frame, wind, 2-D / alpha tables,
 propellant tables, constant-thrust motors.
@@ -38,9 +38,9 @@ import bisect
 import math
 import time
 
-from lhvts import atmosphere as _atm
-from lhvts import layout as L
-from lhvts.integrate import EVENT_ARM, MACH_Q_MIN_PA, ROOT_TOL, TIME_TOL
+from lhvts.core import atmosphere as _atm
+from lhvts.core import layout as L
+from lhvts.core.integrate import EVENT_ARM, MACH_Q_MIN_PA, ROOT_TOL, TIME_TOL
 
 NAN = math.nan
 INF = math.inf
@@ -49,10 +49,10 @@ TWO_PI = 2.0 * math.pi
 
 
 # ---------------------------------------------------------------------------------------------
-# Tables (lhvts.tables, packed layout [n, x.., y.. (, cumulative integral..)])
+# Tables (lhvts.core.tables, packed layout [n, x.., y.. (, cumulative integral..)])
 
 class Table1:
-    """A 1-D table, linear between the points, clamped at the ends (lhvts.tables.interp1)."""
+    """A 1-D table, linear between the points, clamped at the ends (lhvts.core.tables.interp1)."""
 
     __slots__ = ("xs", "ys", "cum", "n")
 
@@ -75,7 +75,7 @@ class Table1:
         return ys[i] + w * (ys[i + 1] - ys[i])
 
     def integral(self, x: float) -> float:
-        """Trapezoid integral from the first point to x (lhvts.tables.integral1c)."""
+        """Trapezoid integral from the first point to x (lhvts.core.tables.integral1c)."""
         xs, ys, cum = self.xs, self.ys, self.cum
         if x <= xs[0]:
             return 0.0
@@ -98,7 +98,7 @@ class Table1:
 
 
 # ---------------------------------------------------------------------------------------------
-# Atmosphere (lhvts.atmosphere: same equations, the module's constants as Python floats)
+# Atmosphere (lhvts.core.atmosphere: same equations, the module's constants as Python floats)
 
 _R0 = _atm.R0_M
 _GMR = _atm.GMR_K_PER_M
@@ -233,7 +233,7 @@ def atmosphere_function(code: int, rho0: float, hs: float):
 # The vehicle, from the compiled arrays
 
 class Stage:
-    """One stage's data (lhvts.layout per-stage blocks of P and I)."""
+    """One stage's data (lhvts.core.layout per-stage blocks of P and I)."""
 
     def __init__(self, k: int, P: list, I: list, T: list):
         pb = L.P_NG + k * L.PS
@@ -303,7 +303,7 @@ def _wrap(a: float) -> float:
 
 
 class Reference:
-    """The compiled mission ``c`` (lhvts.compile.Compiled) flown in pure Python."""
+    """The compiled mission ``c`` (lhvts.core.compile.Compiled) flown in pure Python."""
 
     def __init__(self, c):
         P = [float(v) for v in c.P]
@@ -347,7 +347,7 @@ class Reference:
         if I[L.I_FRAME] == 2:
             raise NotImplementedError("pyref: trim turning frame")
         self.rhs_calls = 0
-        # the mode (lhvts.layout M_*): changed by events
+        # the mode (lhvts.core.layout M_*): changed by events
         self.dyn = I[L.I_DYN0]
         self.pitch = 0.0
         self.bottom = 0
@@ -357,7 +357,7 @@ class Reference:
         self.tend = [NAN] * ns
         self.burning = [False] * ns
 
-    # ---- the right-hand side (lhvts.dynamics.evaluate) -----------------------------------------
+    # ---- the right-hand side (lhvts.core.dynamics.evaluate) -----------------------------------------
     def rhs(self, t: float, s: tuple, split: bool):
         """(d(state)/dt, aux) at (t, s) for the current mode; state s = (x, y, vx, vy, theta)."""
         self.rhs_calls += 1
@@ -368,7 +368,7 @@ class Reference:
         uy_r = y / r
         alt = r - self.a
         temp, pres, rho, sound = self.atmosphere(alt)
-        # gravity (lhvts.earth.gravity_radial)
+        # gravity (lhvts.core.earth.gravity_radial)
         if self.gravity == 2:
             g = self.g0
         else:
@@ -485,7 +485,7 @@ class Reference:
                sdd, relx, rely)
         return (vx, vy, dvx, dvy, dth), aux
 
-    # ---- one RK4 step (lhvts.integrate._step, _eq10) -------------------------------------------
+    # ---- one RK4 step (lhvts.core.integrate._step, _eq10) -------------------------------------------
     def split(self) -> bool:
         return self.dyn == L.D_TURNING and self.scheme == 0
 
@@ -557,7 +557,7 @@ class Reference:
         phi = math.atan2(y[1], y[0])
         return y[:4] + (phi + self.P[L.P_DIR] * (0.5 * math.pi - elev_deg * RAD),)
 
-    # ---- summary samples (lhvts.integrate._row, _track) ----------------------------------------
+    # ---- summary samples (lhvts.core.integrate._row, _track) ----------------------------------------
     def row(self, t: float, y: tuple, aux: tuple) -> dict:
         x, yy, vx, vy, _ = y
         omega, a = self.omega, self.a
@@ -616,9 +616,9 @@ class Reference:
             S[L.Y_W_BOT] = min(W[2], ae)
         W[0] = 0.0
 
-    # ---- the flight (lhvts.integrate.fly, RK4 branch) ------------------------------------------
+    # ---- the flight (lhvts.core.integrate.fly, RK4 branch) ------------------------------------------
     def fly(self) -> list:
-        """Fly the mission; returns the summary vector S (lhvts.layout Y_*), as the engine does."""
+        """Fly the mission; returns the summary vector S (lhvts.core.layout Y_*), as the engine does."""
         P, I = self.P, self.I
         ns, ne = self.ns, self.ne
         kinds = self.ev_kind
@@ -885,7 +885,7 @@ class Reference:
 def simulate_reference(mission="vsb30-v07", overrides=()) -> dict:
     """Fly a mission (a built-in name, a file or a Mission) with the pure-Python reference;
     returns the summary dict (lhvts.trajectory.summary_dict), ``cost.engine_s`` its wall time."""
-    from lhvts.compile import compile_mission
+    from lhvts.core.compile import compile_mission
     from lhvts.flight import resolve
     from lhvts.trajectory import summary_dict
 

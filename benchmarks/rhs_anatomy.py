@@ -1,5 +1,5 @@
 """What a right-hand-side call costs, piece by piece: numba loops that call the engine's own
-compiled functions (``lhvts.dynamics.evaluate`` and what it calls) at representative states of
+compiled functions (``lhvts.core.dynamics.evaluate`` and what it calls) at representative states of
 the vsb30-v07 flight, in ns per call (median of repeats).
 
     python benchmarks/rhs_anatomy.py [--n 200000] [--repeats 5]
@@ -23,11 +23,11 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from lhvts import layout as L
-from lhvts.atmosphere import MODEL_CODES, atmosphere_state
-from lhvts.dynamics import coefficient, evaluate, propellant_left, thrust_of
-from lhvts.earth import gravity_radial
-from lhvts.tables import interp1
+from lhvts.core import layout as L
+from lhvts.core.atmosphere import MODEL_CODES, atmosphere_state
+from lhvts.core.dynamics import coefficient, evaluate, propellant_left, thrust_of
+from lhvts.core.earth import gravity_radial
+from lhvts.core.tables import interp1
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import pyref  # noqa: E402
@@ -198,7 +198,7 @@ def _ns(fn, args, n, repeats):
 
 
 def engine_mode(ref: "pyref.Reference") -> np.ndarray:
-    """The engine's mode vector M (lhvts.layout M_*) for the reference's current mode."""
+    """The engine's mode vector M (lhvts.core.layout M_*) for the reference's current mode."""
     M = np.zeros(L.M_NG + ref.ns * L.MS)
     M[L.M_DYN] = ref.dyn
     M[L.M_PITCH] = ref.pitch
@@ -215,7 +215,7 @@ def engine_mode(ref: "pyref.Reference") -> np.ndarray:
 
 def states(mission="vsb30-v07"):
     """(label, t, y, compiled, reference with its mode at t, M) along the reference flight."""
-    from lhvts.compile import compile_mission
+    from lhvts.core.compile import compile_mission
     from lhvts.flight import resolve
     out = []
     for label, t in STATES:
@@ -273,7 +273,7 @@ def anatomy(n: int = 200_000, repeats: int = 5, mission: str = "vsb30-v07",
         for z in (5e3, 30e3, 85e3, 150e3, 400e3):
             atm[f"{name} {z / 1e3:g} km"] = _ns(k_atmosphere, (MODEL_CODES[name], z), n, repeats) - empty
     lookup = {}
-    from lhvts.tables import pack_1d
+    from lhvts.core.tables import pack_1d
     for npts in (10, 100, 1000, 10000):
         x = np.linspace(0.0, 10.0, npts)
         tab = pack_1d(x, np.cos(x))

@@ -64,7 +64,7 @@ def wall(cmd, env=None, cwd=None, check=True) -> tuple[float, subprocess.Complet
 
 
 def compiled(overrides=()):
-    from lhvts.compile import compile_mission
+    from lhvts.core.compile import compile_mission
     from lhvts.flight import resolve
     return compile_mission(resolve(MISSION, tuple(overrides)))
 
@@ -173,15 +173,15 @@ def mark(n): T.append((n, time.perf_counter()))
 import numpy; mark("import numpy")
 import numba; mark("import numba")
 import lhvts.cli; mark("import lhvts.cli")
-from lhvts.mission import load_mission; mark("import lhvts.mission")
+from lhvts.io.mission import load_mission; mark("import lhvts.io.mission")
 m = load_mission("vsb30-v07"); mark("load_mission (TOML, validation)")
-from lhvts.compile import compile_mission; c = compile_mission(m); mark("compile_mission")
-from lhvts.flight import ensure_compiled, run_compiled; import lhvts.integrate; mark("import simulate, integrate")
+from lhvts.core.compile import compile_mission; c = compile_mission(m); mark("compile_mission")
+from lhvts.flight import ensure_compiled, run_compiled; import lhvts.core.integrate; mark("import simulate, integrate")
 ensure_compiled(); mark("load fly from the numba cache")
 tr = run_compiled(c, record=True); mark("fly (record=True) + Trajectory")
 from lhvts.commands import run as R; mark("import lhvts.commands.run")
 R._write_run(tr, m, Path(sys.argv[1]), "csv"); mark("write history.csv, summary.json, events.json")
-from lhvts import output; output.dumps(tr.summary()); mark("summary JSON")
+from lhvts.io import output; output.dumps(tr.summary()); mark("summary JSON")
 print(json.dumps([[b, t1 - t0] for (a, t0), (b, t1) in zip(T, T[1:])]))
 """
 
@@ -189,8 +189,8 @@ _COLD_PARTS = r"""
 import json, time
 t0 = time.perf_counter()
 from numba import types
-import lhvts.atmosphere as A, lhvts.dynamics as D, lhvts.integrate as G
-out = [["import lhvts.integrate", time.perf_counter() - t0]]
+import lhvts.core.atmosphere as A, lhvts.core.dynamics as D, lhvts.core.integrate as G
+out = [["import lhvts.core.integrate", time.perf_counter() - t0]]
 f8, i8, b1 = types.float64, types.int64, types.boolean
 a1, ai = types.float64[::1], types.int64[::1]
 for name, fn, sig in (("atmosphere_state", A.atmosphere_state, (i8, f8, f8, f8)),
@@ -310,8 +310,8 @@ def table_variant(kind: str, n: int):
     points (linear interpolation of the original)."""
     import copy
 
-    from lhvts.compile import compile_mission
-    from lhvts.mission import load_mission, mission_from_dict
+    from lhvts.core.compile import compile_mission
+    from lhvts.io.mission import load_mission, mission_from_dict
     m = load_mission(MISSION)
     raw = copy.deepcopy(m.raw)
     for st in raw["stage"]:

@@ -1,5 +1,5 @@
 """The ahead-of-time kernel (built by setup.py with numba.pycc from the same source as the JIT
-kernel). Oracle: the JIT-compiled ``lhvts.integrate.fly`` on the same inputs; and the guard that
+kernel). Oracle: the JIT-compiled ``lhvts.core.integrate.fly`` on the same inputs; and the guard that
 an AOT kernel built from other engine sources is never used."""
 
 import os
@@ -8,17 +8,20 @@ import numpy as np
 import pytest
 
 from lhvts import _aot
-from lhvts.compile import compile_mission
-from lhvts.mission import load_mission
+from lhvts.core.compile import compile_mission
+from lhvts.io.mission import load_mission
 
 
 def test_engine_token_changes_with_the_sources(tmp_path):
     here = os.path.dirname(_aot.__file__)
-    for name in _aot.ENGINE_FILES:
+    names = _aot.engine_files(here)
+    assert "core/integrate.py" in [n.replace(os.sep, "/") for n in names]
+    for name in names:
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / name).write_bytes(open(os.path.join(here, name), "rb").read())
     t1 = _aot.engine_token(str(tmp_path))
     assert t1 == _aot.engine_token(here)
-    with open(tmp_path / "dynamics.py", "a") as f:
+    with open(tmp_path / "core" / "dynamics.py", "a") as f:
         f.write("\n# changed\n")
     assert _aot.engine_token(str(tmp_path)) != t1
 
@@ -28,7 +31,7 @@ def test_aot_kernel_flies_exactly_like_the_jit_kernel():
     if fly_aot is None:
         pytest.skip("no ahead-of-time kernel in this install (editable install or AOT build "
                     "failed): the JIT kernel is used")
-    from lhvts.integrate import fly
+    from lhvts.core.integrate import fly
     for name in ("vsb30-v07", "vsb30-hypersonic"):
         c = compile_mission(load_mission(name, ["integrator.max_time_s=600"]))
         a = fly_aot(c.P, c.I, c.T, True)

@@ -38,8 +38,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from lhvts import atmosphere as atm
-from lhvts.atmosphere import (
+from lhvts.core import atmosphere as atm
+from lhvts.core.atmosphere import (
     EXPONENTIAL, MODEL_CODES, NONE, US1962, US1976, atmosphere_state, properties,
     speed_of_sound_defined,
 )

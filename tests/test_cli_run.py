@@ -13,7 +13,7 @@ import sys
 import pandas as pd
 import pytest
 
-from lhvts.layout import COLUMNS
+from lhvts.core.layout import COLUMNS
 
 CONTRACT = {
     "apogee": {"altitude_m", "time_s", "downrange_m"},

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from lhvts.earth import (WGS84_A_M, WGS84_GM_M3PS2, WGS84_INV_F, WGS84_OMEGA_RADPS,
+from lhvts.core.earth import (WGS84_A_M, WGS84_GM_M3PS2, WGS84_INV_F, WGS84_OMEGA_RADPS,
                          air_relative_velocity, altitude, downrange, gravity, position)
 
 GAMMA_E = 9.7803253359          # TR8350.2 Table 3.4: normal gravity at the equator (with rotation)

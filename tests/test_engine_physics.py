@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from helpers import coast_mission, table, vacuum_env
-from lhvts.earth import WGS84_GM_M3PS2 as MU, WGS84_OMEGA_RADPS
+from lhvts.core.earth import WGS84_GM_M3PS2 as MU, WGS84_OMEGA_RADPS
 from lhvts.flight import simulate
 from lhvts.spec import (Aero, Dynamics, Environment, InitialState, Integrator, Mission, Motor,
                         Stage)

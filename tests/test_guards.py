@@ -56,7 +56,7 @@ def test_step_budget_bounds_every_flight():
 
 def test_failed_flight_reports_no_numbers_in_a_batch():
     """In a study a failed flight is counted and its summary quantities are NaN, never numbers."""
-    from lhvts.compile import compile_mission
+    from lhvts.core.compile import compile_mission
     from lhvts.studies.batch import run_matrix, parameter_matrix
     c = compile_mission(coast_mission(method="adaptive", tmax=100.0))
     Pm = parameter_matrix(c, {"integrator.rtol": [1e-8, 1e-30], "integrator.atol": [1e-6, 1e-30]}, 2)

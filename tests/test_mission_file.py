@@ -1,4 +1,4 @@
-"""Mission files (lhvts.mission): the contract of mission-format.md.
+"""Mission files (lhvts.io.mission): the contract of mission-format.md.
 
 Truth source: mission-format.md (key names, sections, event grammar, parameter paths) and the
 brief's validation rules; the corpus in tests/missions/ holds one file per kind of bad input.
@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from lhvts import spec
 from lhvts.errors import InputError
-from lhvts.mission import (BUILTIN_DIR, apply_overrides, builtin_missions, get_path, input_hash,
+from lhvts.io.mission import (BUILTIN_DIR, apply_overrides, builtin_missions, get_path, input_hash,
                            load_mission, mission_from_dict, numeric_paths, parse_value, set_path)
 
 MISSIONS = Path(__file__).parent / "missions"

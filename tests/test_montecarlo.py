@@ -19,9 +19,9 @@ import tomllib
 import numpy as np
 import pytest
 
-from lhvts import layout as L
+from lhvts.core import layout as L
 from lhvts.errors import InputError
-from lhvts.mission import builtin_path, mission_from_dict
+from lhvts.io.mission import builtin_path, mission_from_dict
 from lhvts.studies.batch import FLAT, run_batch
 from lhvts.studies.dispersion import sample
 from lhvts.studies.montecarlo import prepare, run_montecarlo

@@ -1,4 +1,4 @@
-"""Output files (lhvts.output): atomic writes, the CSV / Parquet time history with its metadata,
+"""Output files (lhvts.io.output): atomic writes, the CSV / Parquet time history with its metadata,
 strict JSON, and the readable summary table.
 
 Truth source: the contract of shared/mission-format.md (JSON without NaN, values that do not
@@ -15,8 +15,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from lhvts import output
-from lhvts.output import DASH, atomic_open, summary_table, write_history, write_json
+from lhvts.io import output
+from lhvts.io.output import DASH, atomic_open, summary_table, write_history, write_json
 
 
 def _fake_traj(n=5):
@@ -146,7 +146,7 @@ def test_unknown_history_format_is_refused(tmp_path):
 
 def test_metadata_for_a_mission():
     import lhvts
-    from lhvts.mission import input_hash, load_mission
+    from lhvts.io.mission import input_hash, load_mission
 
     m = load_mission("vsb30-v07")
     md = output.metadata_for(m)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from lhvts.atmosphere import MODEL_CODES, atmosphere_state
+from lhvts.core.atmosphere import MODEL_CODES, atmosphere_state
 from lhvts.flight import simulate
 
 _PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "pyref.py"
@@ -30,7 +30,7 @@ def _rel(a, b):
 
 
 def test_atmosphere_reimplementation_matches_compiled_standard():
-    """Oracle: lhvts.atmosphere.atmosphere_state (itself checked against the published 1962 and
+    """Oracle: lhvts.core.atmosphere.atmosphere_state (itself checked against the published 1962 and
     1976 tables in test_atmosphere.py). The reference's pure-Python layers must give the same
     T, p, rho, a from below -5 km to above each model's top."""
     alts = [-6000.0 + 137.0 * i for i in range(7400)] + [0.0, 11000.0, 86000.0, 90000.0, 7e5, 1e6]

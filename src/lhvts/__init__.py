@@ -10,6 +10,6 @@ def __getattr__(name):  # lazy: `import lhvts` stays light
         from lhvts.flight import simulate
         return simulate
     if name == "load_mission":
-        from lhvts.mission import load_mission
+        from lhvts.io.mission import load_mission
         return load_mission
     raise AttributeError(name)

@@ -1,5 +1,5 @@
 """The ahead-of-time compiled flight kernel (``lhvts._kernel``, built by setup.py with
-numba.pycc from the same source as ``lhvts.integrate.fly``), used only when it was built from the
+numba.pycc from the same source as ``lhvts.core.integrate.fly``), used only when it was built from the
 engine sources installed next to it; otherwise None and the JIT compiles ``fly``."""
 
 from __future__ import annotations
@@ -9,17 +9,28 @@ import os
 
 SIGNATURE = ("Tuple((int64, float64[::1], float64[:, ::1], float64[::1], int64[::1]))"
              "(float64[::1], int64[::1], float64[::1], boolean)")
-ENGINE_FILES = ("layout.py", "tables.py", "earth.py", "atmosphere.py", "dynamics.py", "integrate.py")
 TOKEN_FILE = "_kernel_token.txt"
+
+
+def engine_files(folder: str | None = None) -> list[str]:
+    """The engine sources the kernel is compiled from: every ``.py`` file under ``core/``,
+    relative to the package folder, sorted."""
+    folder = folder or os.path.dirname(os.path.abspath(__file__))
+    core = os.path.join(folder, "core")
+    out = []
+    for root, dirs, files in os.walk(core):
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        out += [os.path.relpath(os.path.join(root, f), folder) for f in files if f.endswith(".py")]
+    return sorted(out)
 
 
 def engine_token(folder: str | None = None) -> str:
     """sha256 of the engine sources (the files the kernel is compiled from)."""
     folder = folder or os.path.dirname(os.path.abspath(__file__))
     h = hashlib.sha256()
-    for name in ENGINE_FILES:
+    for name in engine_files(folder):
         with open(os.path.join(folder, name), "rb") as f:
-            h.update(name.encode() + b"\0" + f.read())
+            h.update(name.replace(os.sep, "/").encode() + b"\0" + f.read())
     return h.hexdigest()
 
 

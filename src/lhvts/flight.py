@@ -5,8 +5,8 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from lhvts import layout as L
-from lhvts.compile import Compiled, compile_mission
+from lhvts.core import layout as L
+from lhvts.core.compile import Compiled, compile_mission
 from lhvts.errors import FlightError
 from lhvts.spec import Mission
 from lhvts.trajectory import Trajectory, make_trajectory, summary_dict
@@ -15,12 +15,12 @@ from lhvts.trajectory import Trajectory, make_trajectory, summary_dict
 def resolve(mission, overrides=()) -> Mission:
     if isinstance(mission, Mission):
         if overrides:
-            from lhvts.mission import mission_from_dict, apply_overrides
+            from lhvts.io.mission import mission_from_dict, apply_overrides
             raw = apply_overrides(mission.raw, overrides, file=mission.source)
             return mission_from_dict(raw, source=mission.source,
                                      base_dir=Path(mission.source).parent if mission.source else None)
         return mission
-    from lhvts.mission import load_mission
+    from lhvts.io.mission import load_mission
     return load_mission(mission, overrides)
 
 
@@ -47,7 +47,7 @@ def ensure_compiled():
         return fn
     from numba import types
 
-    from lhvts.integrate import fly
+    from lhvts.core.integrate import fly
     if not fly.signatures:
         fly.compile((types.float64[::1], types.int64[::1], types.float64[::1], types.boolean))
     return fly

@@ -14,7 +14,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from lhvts.output import atomic_open
+from lhvts.io.output import atomic_open
 
 FIGSIZE = (7.0, 4.5)
 DPI = 120

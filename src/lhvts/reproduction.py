@@ -46,7 +46,7 @@ def within(value: float, paper: float, tol) -> bool:
 def compute():
     from lhvts.flight import simulate
     from lhvts.studies.sizing import size_payload
-    from lhvts.mission import load_mission
+    from lhvts.io.mission import load_mission
 
     v = simulate("vsb30-v07", record=False).summary()
     h = simulate("vsb30-hypersonic", record=False).summary()

@@ -1,6 +1,6 @@
 """The validated mission: plain immutable data, no I/O and no integration.
 
-``lhvts.mission`` turns a TOML file into a :class:`Mission`; ``lhvts.compile`` turns a
+``lhvts.io.mission`` turns a TOML file into a :class:`Mission`; ``lhvts.core.compile`` turns a
 :class:`Mission` into the flat arrays the compiled engine flies. Units are SI and carried in
 the field names; angles are in degrees where the name says ``_deg``.
 """
@@ -21,7 +21,7 @@ class Table:
     """A 1-D table ``values(grid[0])`` or a 2-D table ``values[i, j] = f(grid[0][i], grid[1][j])``.
 
     ``axes`` names the independent variables, e.g. ``("mach",)`` or ``("mach", "alpha_deg")``.
-    Breakpoints are strictly increasing and finite (``lhvts.tables.check_breakpoints``).
+    Breakpoints are strictly increasing and finite (``lhvts.core.tables.check_breakpoints``).
     Interpolation is linear and clamped at the ends.
     """
 

@@ -8,7 +8,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from lhvts import layout as L
+from lhvts.core import layout as L
 
 
 def _num(x):

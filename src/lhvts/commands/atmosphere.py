@@ -47,7 +47,7 @@ def _json_value(value):
 
 def rows(model_name: str, altitude_texts: list[str]) -> list[dict]:
     """One dict per altitude, JSON-ready (None where not defined)."""
-    from lhvts import atmosphere
+    from lhvts.core import atmosphere
 
     atmosphere.model_code(model_name, key=f"MODEL {model_name!r}")
     altitudes = [_parse_altitude(text) for text in altitude_texts]

@@ -18,7 +18,7 @@ import sys
 
 
 def main(args) -> int:
-    from lhvts.mission import load_mission
+    from lhvts.io.mission import load_mission
     from lhvts.studies.calibrate import calibrate, reproduce_command
 
     mission = load_mission(args.mission, args.overrides)

@@ -57,7 +57,7 @@ def _mkdir(folder: Path) -> None:
 
 
 def _write_run(traj, mission, folder: Path, fmt: str, overrides=()) -> list[Path]:
-    from lhvts import output
+    from lhvts.io import output
 
     _mkdir(folder)
     meta = output.metadata_for(mission)
@@ -75,7 +75,7 @@ def _write_run(traj, mission, folder: Path, fmt: str, overrides=()) -> list[Path
 
 
 def _fly(source, overrides=()):
-    from lhvts.mission import load_mission
+    from lhvts.io.mission import load_mission
     from lhvts.flight import simulate
 
     mission = load_mission(source, overrides)
@@ -83,7 +83,7 @@ def _fly(source, overrides=()):
 
 
 def main(args) -> int:
-    from lhvts import output
+    from lhvts.io import output
 
     as_json = bool(getattr(args, "json", False))
     overrides = list(getattr(args, "overrides", None) or [])

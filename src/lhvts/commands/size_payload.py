@@ -13,7 +13,7 @@ import json
 
 
 def main(args) -> int:
-    from lhvts.mission import load_mission
+    from lhvts.io.mission import load_mission
     from lhvts.studies.sizing import size_payload
 
     mission = load_mission(args.mission, args.overrides)

@@ -23,7 +23,7 @@ def _safe(name: str) -> str:
 
 
 def main(args) -> int:
-    from lhvts.mission import load_mission
+    from lhvts.io.mission import load_mission
     from lhvts.studies.sweep import parse_values, plot_sweep, sweep, table_rows, write_csv
 
     values = parse_values(args.values)

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lhvts import layout as L
-from lhvts.compile import Compiled, compile_mission
+from lhvts.core import layout as L
+from lhvts.core.compile import Compiled, compile_mission
 from lhvts.errors import InputError
 from lhvts.trajectory import summary_dict
 
@@ -98,7 +98,7 @@ def parameter_matrix(c: Compiled, values: dict[str, np.ndarray], n: int | None =
 def ensure_batch_compiled() -> None:
     from numba import types
 
-    from lhvts.integrate import fly_batch
+    from lhvts.core.integrate import fly_batch
     if not fly_batch.signatures:
         fly_batch.compile((types.float64[:, ::1], types.int64[::1], types.float64[::1]))
 
@@ -107,7 +107,7 @@ def run_matrix(c: Compiled, Pm: np.ndarray, threads: int | None = None) -> Batch
     """Fly every row of Pm with the parallel kernel (numba threads; default: all cores)."""
     import numba
 
-    from lhvts.integrate import fly_batch
+    from lhvts.core.integrate import fly_batch
     ensure_batch_compiled()
     if threads is not None:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
@@ -124,8 +124,8 @@ def run_batch(mission, values: dict[str, np.ndarray], threads: int | None = None
     n = len(next(iter(values.values()))) if values else 1
     if not slow:
         return run_matrix(c, parameter_matrix(c, fast, n), threads)
-    from lhvts.integrate import fly
-    from lhvts.mission import mission_from_dict, set_path
+    from lhvts.core.integrate import fly
+    from lhvts.io.mission import mission_from_dict, set_path
     from pathlib import Path
     m = c.mission
     status = np.empty(n, dtype=np.int64)
@@ -149,7 +149,7 @@ def nominal_value(c: Compiled, path: str) -> float:
     """The mission's value of a parameter path."""
     if path in c.paths:
         return float(c.P[c.paths[path]])
-    from lhvts.mission import get_path
+    from lhvts.io.mission import get_path
     v = get_path(c.mission.raw, path, file=c.mission.source)
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         raise InputError("not a numeric parameter", file=c.mission.source, key=path)

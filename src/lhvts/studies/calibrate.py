@@ -118,7 +118,7 @@ def _bounds(path: str, x0: float) -> tuple[float, float, bool]:
 
 
 def _resolve(mission):
-    from lhvts.compile import Compiled
+    from lhvts.core.compile import Compiled
     if isinstance(mission, Compiled):
         return mission
     from lhvts.flight import resolve
@@ -266,7 +266,7 @@ def _check_valid(c, parameters: dict[str, float]) -> None:
     """The fitted values must make a valid mission (the kernel does not re-validate inputs)."""
     from pathlib import Path
 
-    from lhvts.mission import apply_overrides, mission_from_dict
+    from lhvts.io.mission import apply_overrides, mission_from_dict
     m = c.mission
     raw = apply_overrides(m.raw, parameters, file=m.source)
     mission_from_dict(raw, source=m.source, base_dir=Path(m.source).parent if m.source else None)

@@ -31,7 +31,7 @@ _HALF_ULP = 2.0 ** -54
 
 
 def _compiled(mission_or_compiled):
-    from lhvts.compile import Compiled, compile_mission
+    from lhvts.core.compile import Compiled, compile_mission
     if isinstance(mission_or_compiled, Compiled):
         return mission_or_compiled
     return compile_mission(mission_or_compiled)

@@ -40,10 +40,10 @@ _KERNEL_LOCK = threading.Lock()      # one kernel call at a time per process: th
 def _compiled(token: str, payload):
     c = _CACHE.get(token)
     if c is None:
-        from lhvts.compile import compile_mission
+        from lhvts.core.compile import compile_mission
         kind = payload[0]
         if kind == "raw":
-            from lhvts.mission import mission_from_dict
+            from lhvts.io.mission import mission_from_dict
             _, raw, source, base_dir = payload
             m = mission_from_dict(raw, source=source, base_dir=Path(base_dir) if base_dir else None)
         else:

@@ -31,7 +31,7 @@ from typing import Iterable, Iterator
 
 import numpy as np
 
-from lhvts import layout as L
+from lhvts.core import layout as L
 from lhvts.errors import InputError
 from lhvts.spec import Mission
 
@@ -66,7 +66,7 @@ CHECKPOINT_VERSION = 2
 def prepare(mission, overrides: Iterable[str] | dict = (), method: str | None = None) -> Mission:
     """A Mission (object, file path or built-in name) with ``--set`` overrides and, if given,
     the integrator method applied. InputError if it has no [dispersion]."""
-    from lhvts.mission import apply_overrides, load_mission, mission_from_dict, set_path
+    from lhvts.io.mission import apply_overrides, load_mission, mission_from_dict, set_path
     if isinstance(mission, Mission):
         m = mission
         if overrides:
@@ -91,7 +91,7 @@ def prepare(mission, overrides: Iterable[str] | dict = (), method: str | None = 
 
 def mission_token(m: Mission) -> str:
     """A hash of everything that determines the flights (inputs, method), for caches and resume."""
-    from lhvts.mission import input_hash
+    from lhvts.io.mission import input_hash
     h = hashlib.sha256()
     if m.raw is not None:
         h.update(input_hash(m).encode())
@@ -506,7 +506,7 @@ def run_montecarlo(mission, n: int, seed: int, workers: int | None = None,
     ``resume``: reuse the chunks saved by an interrupted run with the same mission and seed;
     the saved chunks are removed at the end unless ``keep_checkpoint``.
     """
-    from lhvts.compile import compile_mission
+    from lhvts.core.compile import compile_mission
     from lhvts.studies.dispersion import check_seed, nominal_values
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise InputError(f"the number of flights must be an integer >= 1 (got {n!r})", key="-n")

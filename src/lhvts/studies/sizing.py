@@ -53,7 +53,7 @@ def _threads(threads: int | None) -> int:
 
 
 def _resolve(mission):
-    from lhvts.compile import Compiled
+    from lhvts.core.compile import Compiled
     if isinstance(mission, Compiled):
         return mission
     from lhvts.flight import resolve

@@ -69,7 +69,7 @@ def parse_values(text: str) -> np.ndarray:
 
 
 def _resolve(mission):
-    from lhvts.compile import Compiled
+    from lhvts.core.compile import Compiled
     if isinstance(mission, Compiled):
         return mission
     from lhvts.flight import resolve
@@ -81,7 +81,7 @@ def _check_values(c, path: str, values: np.ndarray) -> None:
     the values in between are valid too): a negative mass is bad input, not a failed flight."""
     from pathlib import Path
 
-    from lhvts.mission import mission_from_dict, set_path
+    from lhvts.io.mission import mission_from_dict, set_path
     m = c.mission
     base = Path(m.source).parent if m.source else None
     for v in {float(values.min()), float(values.max())}:

@@ -1,4 +1,4 @@
-"""Mission (validated data) -> the flat arrays the compiled engine flies (see lhvts.layout).
+"""Mission (validated data) -> the flat arrays the compiled engine flies (see lhvts.core.layout).
 
 Also adds the implied events of the contract (mission-format.md, Defaults): the first stage's
 motor ignites at t = 0 unless an event ignites it; rail exit switches ramp to turning unless a
@@ -12,12 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lhvts import layout as L
-from lhvts.atmosphere import MODEL_CODES
-from lhvts.earth import (GRAVITY_CODES, WGS84_A_M, WGS84_GM_M3PS2, WGS84_J2, WGS84_OMEGA_RADPS)
+from lhvts.core import layout as L
+from lhvts.core.atmosphere import MODEL_CODES
+from lhvts.core.earth import (GRAVITY_CODES, WGS84_A_M, WGS84_GM_M3PS2, WGS84_J2, WGS84_OMEGA_RADPS)
 from lhvts.errors import InputError
 from lhvts.spec import Action, Condition, Event, Mission, Table
-from lhvts.tables import pack_1d, pack_1d_cum, pack_2d
+from lhvts.core.tables import pack_1d, pack_1d_cum, pack_2d
 
 
 @dataclass(frozen=True)

@@ -38,9 +38,9 @@ import numpy as np
 
 from lhvts import spec
 from lhvts.errors import InputError
-from lhvts.tables import check_breakpoints, check_values
+from lhvts.core.tables import check_breakpoints, check_values
 
-BUILTIN_DIR = Path(__file__).parent / "builtin"
+BUILTIN_DIR = Path(__file__).resolve().parent.parent / "builtin"
 DEFAULT_MISSION = "vsb30-v07"
 
 __all__ = [

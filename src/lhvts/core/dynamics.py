@@ -24,9 +24,9 @@ import math
 
 from numba import njit
 
-from lhvts.atmosphere import atmosphere_state
-from lhvts.earth import gravity_radial
-from lhvts.layout import (
+from lhvts.core.atmosphere import atmosphere_state
+from lhvts.core.earth import gravity_radial
+from lhvts.core.layout import (
     A_VALUE, D_FREE, D_PROGRAM, D_RAMP, D_TURNING, I_ATM, I_GRAV, I_NG, I_NS, I_PROG,
     I_SCHEME, I_WIND, IS, M_BOTTOM, M_FRAME, M_HELD, M_TMID, M_BURN, M_DYN, M_IGN, M_NG, M_PITCH, MS, P_A, P_ALT0, P_DIR,
     P_G0, P_GM, P_HS, P_J2, P_NG, P_OMEGA, P_RHO0, PS, S_AEXIT, S_CDSCALE, S_CLALPHA, S_CLSCALE,
@@ -35,7 +35,7 @@ from lhvts.layout import (
     SI_THRUST, SI_VAC, X_ALPHA, X_ALT, X_DRAG, X_FAX, X_FNO, X_LIFT, X_MACH, X_MASS, X_PRES,
     X_Q, X_RAILS, X_RELX, X_RELY, X_RHO, X_SDD, X_SOUND, X_TEMP, X_THRUST, X_VR, X_VREL,
 )
-from lhvts.tables import integral1c, interp1, interp2, slope1
+from lhvts.core.tables import integral1c, interp1, interp2, slope1
 
 RAD = math.pi / 180.0
 

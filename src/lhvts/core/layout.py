@@ -1,8 +1,8 @@
 """Layout of the flat arrays the compiled engine flies (``P`` floats, ``I`` ints, ``T`` tables).
 
-A mission compiles (``lhvts.compile``) to three arrays so the engine needs no Python objects:
+A mission compiles (``lhvts.core.compile``) to three arrays so the engine needs no Python objects:
 ``P`` holds every numeric scalar a study may vary (Monte Carlo gives each flight its own ``P``),
-``I`` the structure (codes, offsets), ``T`` the packed tables (``lhvts.tables``).
+``I`` the structure (codes, offsets), ``T`` the packed tables (``lhvts.core.tables``).
 Module-level ints are compile-time constants for numba.
 """
 

@@ -114,7 +114,7 @@ def metadata_for(mission) -> dict:
     """Provenance written with every history: mission name, lhvts version, input hash (sha256
     of the mission after overrides, with its table files) and the UTC creation time."""
     from lhvts import __version__
-    from lhvts.mission import input_hash
+    from lhvts.io.mission import input_hash
 
     return {
         "mission": mission.name,

@@ -1,6 +1,6 @@
 """The compiled flight: fixed-step RK4 (the paper's method) or an adaptive Dormand-Prince 5(4),
 both with exact breakpoints and located state events, through the one right-hand side
-``lhvts.dynamics.evaluate``.
+``lhvts.core.dynamics.evaluate``.
 
 - Breakpoints (thrust / propellant table points, ignition, burnout, timed events, pitch-program
   points, max time and, for RK4, the output grid): a step never crosses one; it lands on it.
@@ -22,8 +22,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from lhvts.dynamics import evaluate, sample_air
-from lhvts.layout import (
+from lhvts.core.dynamics import evaluate, sample_air
+from lhvts.core.layout import (
     A_DYNAMICS, A_ELEV, A_FRAME, A_IGNITE, A_JETTISON, A_PITCH, A_STOP, A_VALUE, AI_DYN, AI_KIND,
     AI_STAGE, B_ALT, B_DR, B_MACH, B_MASS, B_T, B_V, BS, C_ALT_ABOVE, C_ALT_BELOW, C_APOGEE,
     C_BURNOUT, C_IGNITION, C_IMPACT, C_LIFTOFF, C_MACH_ABOVE, C_MACH_BELOW, C_Q_ABOVE, C_Q_BELOW, C_RAIL,
@@ -43,7 +43,7 @@ from lhvts.layout import (
     Y_MD_ALT, Y_MD_T, Y_MD_V, Y_QA_ALT, Y_QA_T, Y_QA_V, Y_QD_ALT, Y_QD_T, Y_QD_V, Y_RAIL_T,
     Y_RAIL_V, Y_RHS, Y_STEPS, Y_W_BOT, Y_W_MACH_AT, Y_W_T0, Y_W_T1, Y_W_TOP, Y_WARN,
 )
-from lhvts.tables import interp1, next_breakpoint1
+from lhvts.core.tables import interp1, next_breakpoint1
 
 RAD = math.pi / 180.0
 NAN = math.nan
