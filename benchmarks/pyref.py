@@ -40,7 +40,8 @@ import time
 
 from lhvts.core import atmosphere as _atm
 from lhvts.core import layout as L
-from lhvts.core.integrate import EVENT_ARM, MACH_Q_MIN_PA, ROOT_TOL, TIME_TOL
+from lhvts.core.integrate.events import EVENT_ARM, ROOT_TOL
+from lhvts.core.integrate.observer import MACH_Q_MIN_PA, TIME_TOL
 
 NAN = math.nan
 INF = math.inf
@@ -236,35 +237,35 @@ class Stage:
     """One stage's data (lhvts.core.layout per-stage blocks of P and I)."""
 
     def __init__(self, k: int, P: list, I: list, T: list):
-        pb = L.P_NG + k * L.PS
-        ib = L.I_NG + k * L.IS
-        self.inert = P[pb + L.S_INERT]
-        self.prop = P[pb + L.S_PROP]
-        self.tscale = P[pb + L.S_TSCALE]
-        self.aexit = P[pb + L.S_AEXIT]
-        self.isp = P[pb + L.S_ISP]
-        self.isp_g0 = P[pb + L.S_ISPG0]
-        self.itable = P[pb + L.S_ITABLE]
-        self.sref = P[pb + L.S_SREF]
-        self.cdscale = P[pb + L.S_CDSCALE]
-        self.clscale = P[pb + L.S_CLSCALE]
-        self.clalpha = P[pb + L.S_CLALPHA]
-        self.motor = I[ib + L.SI_MOTOR] != 0
-        self.vac = I[ib + L.SI_VAC] != 0
-        self.massmode = I[ib + L.SI_MASSMODE]
-        self.aero = I[ib + L.SI_AERO] != 0
+        pb = L.P_NG + k * L.PS_N
+        ib = L.I_NG + k * L.IS_N
+        self.inert = P[pb + L.PS_INERT_KG]
+        self.prop = P[pb + L.PS_PROP_KG]
+        self.tscale = P[pb + L.PS_THRUST_SCALE]
+        self.aexit = P[pb + L.PS_EXIT_AREA_M2]
+        self.isp = P[pb + L.PS_ISP_S]
+        self.isp_g0 = P[pb + L.PS_ISP_G0_MPS2]
+        self.itable = P[pb + L.PS_TABLE_IMPULSE_NS]
+        self.sref = P[pb + L.PS_SREF_M2]
+        self.cdscale = P[pb + L.PS_CD_SCALE]
+        self.clscale = P[pb + L.PS_CL_SCALE]
+        self.clalpha = P[pb + L.PS_CL_ALPHA]
+        self.motor = I[ib + L.IS_HAS_MOTOR] != 0
+        self.vac = I[ib + L.IS_VACUUM] != 0
+        self.massmode = I[ib + L.IS_MASS_MODE]
+        self.aero = I[ib + L.IS_HAS_AERO] != 0
         self.thrust = None
         self.burn_time = 0.0
         if self.motor:
-            if I[ib + L.SI_THRUST] < 0:
+            if I[ib + L.IS_THRUST_TAB] < 0:
                 raise NotImplementedError("pyref: constant-thrust motors")
             if self.massmode == 2:
                 raise NotImplementedError("pyref: propellant tables")
-            self.thrust = Table1(T, I[ib + L.SI_THRUST], cumulative=True)
+            self.thrust = Table1(T, I[ib + L.IS_THRUST_TAB], cumulative=True)
             self.burn_time = self.thrust.xs[-1]
-        self.cd = self._mach_table(T, I[ib + L.SI_CD], I[ib + L.SI_CDKIND])
-        self.cdp = self._mach_table(T, I[ib + L.SI_CDP], I[ib + L.SI_CDPKIND])
-        self.cl = self._mach_table(T, I[ib + L.SI_CL], I[ib + L.SI_CLKIND])
+        self.cd = self._mach_table(T, I[ib + L.IS_CD_TAB], I[ib + L.IS_CD_KIND])
+        self.cdp = self._mach_table(T, I[ib + L.IS_CDP_TAB], I[ib + L.IS_CDP_KIND])
+        self.cl = self._mach_table(T, I[ib + L.IS_CL_TAB], I[ib + L.IS_CL_KIND])
 
     @staticmethod
     def _mach_table(T, off, kind):
@@ -312,37 +313,37 @@ class Reference:
         self.c = c
         if I[L.I_METHOD] != 0:
             raise NotImplementedError("pyref: the adaptive integrator (fly RK4)")
-        if I[L.I_WIND] >= 0:
+        if I[L.I_WIND_TAB] >= 0:
             raise NotImplementedError("pyref: wind")
-        if I[L.I_PROG] >= 0:
+        if I[L.I_PROGRAM_TAB] >= 0:
             raise NotImplementedError("pyref: pitch program")
         self.P, self.I = P, I
-        self.a = P[L.P_A]
-        self.gm = P[L.P_GM]
-        self.j2 = P[L.P_J2]
-        self.g0 = P[L.P_G0]
-        self.omega = P[L.P_OMEGA]
-        self.gravity = I[L.I_GRAV]
-        self.atmosphere = atmosphere_function(I[L.I_ATM], P[L.P_RHO0], P[L.P_HS])
-        self.r0_rail = P[L.P_A] + P[L.P_ALT0]
+        self.a = P[L.P_EARTH_A_M]
+        self.gm = P[L.P_EARTH_GM]
+        self.j2 = P[L.P_EARTH_J2]
+        self.g0 = P[L.P_G0_MPS2]
+        self.omega = P[L.P_EARTH_OMEGA]
+        self.gravity = I[L.I_GRAVITY]
+        self.atmosphere = atmosphere_function(I[L.I_ATMOSPHERE], P[L.P_RHO0], P[L.P_SCALE_HEIGHT_M])
+        self.r0_rail = P[L.P_EARTH_A_M] + P[L.P_START_ALT_M]
         self.scheme = I[L.I_SCHEME]
-        self.ns = I[L.I_NS]
+        self.ns = I[L.I_N_STAGES]
         self.stages = [Stage(k, P, I, T) for k in range(self.ns)]
-        ne, ns = I[L.I_NE], self.ns
+        ne, ns = I[L.I_N_EVENTS], self.ns
         self.ne = ne
-        ep, ap = L.P_NG + ns * L.PS, L.P_NG + ns * L.PS + ne * L.PE
-        ei, ai = L.I_NG + ns * L.IS, L.I_NG + ns * L.IS + ne * L.IE
-        self.ev_kind = [I[ei + e * L.IE + L.EI_KIND] for e in range(ne)]
-        self.ev_stage = [I[ei + e * L.IE + L.EI_STAGE] for e in range(ne)]
-        self.ev_value = [P[ep + e * L.PE + L.E_VALUE] for e in range(ne)]
-        self.ev_delay = [P[ep + e * L.PE + L.E_DELAY] for e in range(ne)]
+        ep, ap = L.P_NG + ns * L.PS_N, L.P_NG + ns * L.PS_N + ne * L.PE_N
+        ei, ai = L.I_NG + ns * L.IS_N, L.I_NG + ns * L.IS_N + ne * L.IE_N
+        self.ev_kind = [I[ei + e * L.IE_N + L.IE_COND] for e in range(ne)]
+        self.ev_stage = [I[ei + e * L.IE_N + L.IE_STAGE] for e in range(ne)]
+        self.ev_value = [P[ep + e * L.PE_N + L.PE_VALUE] for e in range(ne)]
+        self.ev_delay = [P[ep + e * L.PE_N + L.PE_DELAY_S] for e in range(ne)]
         self.ev_actions = []
         for e in range(ne):
-            a0, na = I[ei + e * L.IE + L.EI_A0], I[ei + e * L.IE + L.EI_NA]
-            self.ev_actions.append([(I[ai + a * L.IA + L.AI_KIND], I[ai + a * L.IA + L.AI_STAGE],
-                                     I[ai + a * L.IA + L.AI_DYN], P[ap + a * L.PA + L.A_VALUE])
+            a0, na = I[ei + e * L.IE_N + L.IE_FIRST_ACTION], I[ei + e * L.IE_N + L.IE_N_ACTIONS]
+            self.ev_actions.append([(I[ai + a * L.IA_N + L.IA_KIND], I[ai + a * L.IA_N + L.IA_STAGE],
+                                     I[ai + a * L.IA_N + L.IA_ARG], P[ap + a * L.PA_N + L.PA_VALUE])
                                     for a in range(a0, a0 + na)])
-            if any(k == L.A_FRAME and d == 2 for k, _, d, _ in self.ev_actions[-1]):
+            if any(k == L.ACT_TURNING_FRAME and d == 2 for k, _, d, _ in self.ev_actions[-1]):
                 raise NotImplementedError("pyref: trim turning frame")
         if I[L.I_FRAME] == 2:
             raise NotImplementedError("pyref: trim turning frame")
@@ -434,7 +435,7 @@ class Reference:
         dyn = self.dyn
         sdd = 0.0
         rails = 0.0
-        if dyn == L.D_RAMP:
+        if dyn == L.DYN_RAMP:
             # Earth-relative velocity stays on the rail, which turns at omega (paper Eq. 7)
             wx = -omega * vy
             wy = omega * vx
@@ -451,7 +452,7 @@ class Reference:
             dx = x - r0 * math.cos(ang)
             dy = y - r0 * math.sin(ang)
             rails = math.sqrt(dx * dx + dy * dy)
-        elif dyn == L.D_TURNING:
+        elif dyn == L.DYN_TURNING:
             if self.frame == 1:                        # inertial components frozen
                 wx = 0.0
                 wy = 0.0
@@ -474,20 +475,26 @@ class Reference:
             else:                                      # continuous limit of Eq. 10
                 dvx = ax
                 dvy = ay
-        elif dyn == L.D_FREE:
+        elif dyn == L.DYN_FREE:
             dvx = ax
             dvy = ay
             dth = self.pitch
         else:
             raise NotImplementedError("pyref: pitch program")
-        aux = (alt, mach, q, mass, thrust, drag, lift, alpha, rho, pres, temp, sound,
-               vx * ux_r + vy * uy_r, vrel, rails, fx * cth + fy * sth, -fx * sth + fy * cth,
-               sdd, relx, rely)
+        aux = [0.0] * L.NX          # by name (lhvts.core.registry AUX)
+        for slot, value in ((L.X_ALT_M, alt), (L.X_MACH, mach), (L.X_Q_PA, q), (L.X_MASS_KG, mass),
+                            (L.X_THRUST_N, thrust), (L.X_DRAG_N, drag), (L.X_LIFT_N, lift),
+                            (L.X_RHO, rho), (L.X_PRESSURE_PA, pres), (L.X_TEMP_K, temp),
+                            (L.X_SOUND_MPS, sound), (L.X_VR_MPS, vx * ux_r + vy * uy_r),
+                            (L.X_VA_MPS, vrel), (L.X_RAIL_S_M, rails),
+                            (L.X_F_AXIAL, fx * cth + fy * sth), (L.X_F_NORMAL, -fx * sth + fy * cth),
+                            (L.X_RAIL_ACC, sdd), (L.X_VA_X, relx), (L.X_VA_Y, rely)):
+            aux[slot] = value
         return (vx, vy, dvx, dvy, dth), aux
 
-    # ---- one RK4 step (lhvts.core.integrate._step, _eq10) -------------------------------------------
+    # ---- one RK4 step (lhvts.core.integrate.steppers) -------------------------------------------
     def split(self) -> bool:
-        return self.dyn == L.D_TURNING and self.scheme == 0
+        return self.dyn == L.DYN_TURNING and self.scheme == 0
 
     def rk4(self, t: float, y: tuple, h: float, k1: tuple) -> tuple:
         split = self.split()
@@ -529,35 +536,35 @@ class Reference:
 
     # ---- events -------------------------------------------------------------------------------
     def event_g(self, kind: int, value: float, aux: tuple) -> float:
-        if kind == L.C_RAIL:
-            return aux[L.X_RAILS] - self.P[L.P_RAIL]
-        if kind == L.C_LIFTOFF:
-            return aux[L.X_SDD]
-        if kind == L.C_APOGEE:
-            return aux[L.X_VR]
-        if kind == L.C_IMPACT:
-            return aux[L.X_ALT]
-        if kind in (L.C_ALT_BELOW, L.C_ALT_ABOVE):
-            return aux[L.X_ALT] - value
-        if kind in (L.C_MACH_BELOW, L.C_MACH_ABOVE):
+        if kind == L.COND_RAIL_EXIT:
+            return aux[L.X_RAIL_S_M] - self.P[L.P_RAIL_LENGTH_M]
+        if kind == L.COND_LIFTOFF:
+            return aux[L.X_RAIL_ACC]
+        if kind == L.COND_APOGEE:
+            return aux[L.X_VR_MPS]
+        if kind == L.COND_IMPACT:
+            return aux[L.X_ALT_M]
+        if kind in (L.COND_ALTITUDE_BELOW, L.COND_ALTITUDE_ABOVE):
+            return aux[L.X_ALT_M] - value
+        if kind in (L.COND_MACH_BELOW, L.COND_MACH_ABOVE):
             return aux[L.X_MACH] - value
-        if kind in (L.C_Q_BELOW, L.C_Q_ABOVE):
-            return aux[L.X_Q] - value
+        if kind in (L.COND_DYNAMIC_PRESSURE_BELOW, L.COND_DYNAMIC_PRESSURE_ABOVE):
+            return aux[L.X_Q_PA] - value
         return 0.0
 
     @staticmethod
     def is_state_event(kind: int) -> bool:
-        return kind == L.C_RAIL or kind >= L.C_APOGEE
+        return kind == L.COND_RAIL_EXIT or kind >= L.COND_APOGEE
 
     @staticmethod
     def downward(kind: int) -> bool:
-        return kind in (L.C_APOGEE, L.C_IMPACT, L.C_ALT_BELOW, L.C_MACH_BELOW, L.C_Q_BELOW)
+        return kind in (L.COND_APOGEE, L.COND_IMPACT, L.COND_ALTITUDE_BELOW, L.COND_MACH_BELOW, L.COND_DYNAMIC_PRESSURE_BELOW)
 
     def set_elevation(self, y: tuple, elev_deg: float) -> tuple:
         phi = math.atan2(y[1], y[0])
-        return y[:4] + (phi + self.P[L.P_DIR] * (0.5 * math.pi - elev_deg * RAD),)
+        return y[:4] + (phi + self.P[L.P_DIRECTION] * (0.5 * math.pi - elev_deg * RAD),)
 
-    # ---- summary samples (lhvts.core.integrate._row, _track) ----------------------------------------
+    # ---- summary samples (lhvts.core.integrate.observer) ----------------------------------------
     def row(self, t: float, y: tuple, aux: tuple) -> dict:
         x, yy, vx, vy, _ = y
         omega, a = self.omega, self.a
@@ -566,12 +573,12 @@ class Reference:
         sphi = math.sin(phi)
         ux = vx + omega * yy
         uy = vy - omega * x
-        sound = aux[L.X_SOUND]
+        sound = aux[L.X_SOUND_MPS]
         return {"t": t, "alt": math.hypot(x, yy) - a,
-                "dr": self.P[L.P_DIR] * a * _wrap(phi - omega * t),
-                "va": aux[L.X_VREL], "ve": -ux * sphi + uy * cphi, "vu": ux * cphi + uy * sphi,
-                "mach": aux[L.X_MACH] if sound > 0 else NAN, "q": aux[L.X_Q],
-                "mass": aux[L.X_MASS]}
+                "dr": self.P[L.P_DIRECTION] * a * _wrap(phi - omega * t),
+                "va": aux[L.X_VA_MPS], "ve": -ux * sphi + uy * cphi, "vu": ux * cphi + uy * sphi,
+                "mach": aux[L.X_MACH] if sound > 0 else NAN, "q": aux[L.X_Q_PA],
+                "mass": aux[L.X_MASS_KG]}
 
     def track(self, row: dict, S: list, W: list, descent: bool) -> None:
         P = self.P
@@ -581,12 +588,12 @@ class Reference:
             S[iq:iq + 3] = [q, t, alt]
         if mach == mach and q >= MACH_Q_MIN_PA and not (mach <= S[im]):
             S[im:im + 3] = [mach, t, alt]
-        top = P[L.P_WALTMAX]
+        top = P[L.P_WINDOW_ALT_MAX_M]
         if descent and W[6] != 0.0 and W[4] > top >= alt and not (S[L.Y_W_MACH_AT] == S[L.Y_W_MACH_AT]):
             f = (W[4] - top) / (W[4] - alt)
             S[L.Y_W_MACH_AT] = W[7] + f * (mach - W[7])
         if descent and mach == mach:
-            m = min(mach - P[L.P_WMACH], top - alt, alt - P[L.P_WALTMIN])
+            m = min(mach - P[L.P_WINDOW_MACH], top - alt, alt - P[L.P_WINDOW_ALT_MIN_M])
         else:
             m = -1.0
         if W[6] != 0.0:
@@ -616,13 +623,13 @@ class Reference:
             S[L.Y_W_BOT] = min(W[2], ae)
         W[0] = 0.0
 
-    # ---- the flight (lhvts.core.integrate.fly, RK4 branch) ------------------------------------------
+    # ---- the flight (lhvts.core.integrate.loop.fly, RK4 branch) ------------------------------------------
     def fly(self) -> list:
         """Fly the mission; returns the summary vector S (lhvts.core.layout Y_*), as the engine does."""
         P, I = self.P, self.I
         ns, ne = self.ns, self.ne
         kinds = self.ev_kind
-        S = [NAN] * (L.NY_G + ns * L.BS)
+        S = [NAN] * (L.NY_G + ns * L.B_N)
         S[L.Y_WARN] = 0.0
         W = [0.0] * 8
         log_t: list[float] = []
@@ -630,11 +637,11 @@ class Reference:
         ev_t = [NAN] * ne
         gprev = [0.0] * ne
         hloc = [NAN] * ne
-        direction = P[L.P_DIR]
+        direction = P[L.P_DIRECTION]
         omega = self.omega
-        outstep = P[L.P_OUTSTEP]
-        tmax = P[L.P_TMAX]
-        h = P[L.P_STEP]
+        outstep = P[L.P_OUTPUT_STEP_S]
+        tmax = P[L.P_MAX_TIME_S]
+        h = P[L.P_STEP_S]
         nsteps = 0
         self.rhs_calls = 0
         self.shortened_steps = 0      # steps cut short to land on a located state event
@@ -644,32 +651,32 @@ class Reference:
         self.bottom = 0
         self.dyn = I[L.I_DYN0]
         self.frame = I[L.I_FRAME]
-        self.pitch = -direction * P[L.P_PITCH0] * RAD
+        self.pitch = -direction * P[L.P_START_PITCH_DPS] * RAD
         self.ign = [NAN] * ns
         self.tend = [NAN] * ns
         self.burning = [False] * ns
-        r0 = P[L.P_A] + P[L.P_ALT0]
+        r0 = P[L.P_EARTH_A_M] + P[L.P_START_ALT_M]
         on_rail = I[L.I_START] == 0
         if on_rail:
-            y = self.set_elevation((r0, 0.0, 0.0, omega * r0, 0.0), P[L.P_ELEV0])
+            y = self.set_elevation((r0, 0.0, 0.0, omega * r0, 0.0), P[L.P_START_ELEV_DEG])
             self.held = True
         else:
             self.held = False
-            y = (r0, 0.0, P[L.P_VU0], P[L.P_VE0] + omega * r0, 0.0)
-            if P[L.P_ELEV0] == P[L.P_ELEV0]:
-                y = self.set_elevation(y, P[L.P_ELEV0])
-            elif math.hypot(P[L.P_VU0], P[L.P_VE0]) > 0.0:
-                y = y[:4] + (math.atan2(P[L.P_VE0], P[L.P_VU0]),)
+            y = (r0, 0.0, P[L.P_START_VU_MPS], P[L.P_START_VE_MPS] + omega * r0, 0.0)
+            if P[L.P_START_ELEV_DEG] == P[L.P_START_ELEV_DEG]:
+                y = self.set_elevation(y, P[L.P_START_ELEV_DEG])
+            elif math.hypot(P[L.P_START_VU_MPS], P[L.P_START_VE_MPS]) > 0.0:
+                y = y[:4] + (math.atan2(P[L.P_START_VE_MPS], P[L.P_START_VU_MPS]),)
         t = 0.0
-        descent = not on_rail and P[L.P_VU0] < 0.0
+        descent = not on_rail and P[L.P_START_VU_MPS] < 0.0
         for e in range(ne):
-            if kinds[e] == L.C_TIME:
+            if kinds[e] == L.COND_TIME:
                 ev_state[e] = 1
                 ev_t[e] = self.ev_value[e] + self.ev_delay[e]
-            if kinds[e] == L.C_RAIL:
+            if kinds[e] == L.COND_RAIL_EXIT:
                 if not on_rail:
                     ev_state[e] = 2
-                elif P[L.P_RAIL] <= 0.0:
+                elif P[L.P_RAIL_LENGTH_M] <= 0.0:
                     ev_state[e] = 1
                     ev_t[e] = self.ev_delay[e]
         jout = 0
@@ -682,10 +689,10 @@ class Reference:
             if not first:
                 due = any(ev_state[e] == 1 and ev_t[e] <= t + TIME_TOL for e in range(ne))
                 for k in range(ns):
-                    bb = L.NY_G + k * L.BS
+                    bb = L.NY_G + k * L.B_N
                     if self.tend[k] <= t + TIME_TOL and not (S[bb + L.B_T] == S[bb + L.B_T]):
                         r = self.row(t, y, aux)
-                        S[bb:bb + L.BS] = [t, r["alt"], r["va"], r["mach"], r["dr"], r["mass"]]
+                        S[bb:bb + L.B_N] = [t, r["alt"], r["va"], r["mach"], r["dr"], r["mass"]]
                 if due:
                     self.track(self.row(t, y, aux), S, W, descent)
             # the instant t: pending events fire their actions
@@ -697,35 +704,35 @@ class Reference:
                         log_t.append(t)
                         fired_any = True
                         for kind, st, dyn, val in self.ev_actions[e]:
-                            if kind == L.A_IGNITE:
+                            if kind == L.ACT_IGNITE:
                                 if (st >= self.bottom and self.stages[st].motor
                                         and not (self.ign[st] == self.ign[st])):
                                     self.ign[st] = t
                                     self.tend[st] = t + self.stages[st].burn_time
                                     for e2 in range(ne):
                                         if ev_state[e2] == 0 and self.ev_stage[e2] == st:
-                                            if kinds[e2] == L.C_IGNITION:
+                                            if kinds[e2] == L.COND_IGNITION:
                                                 ev_state[e2] = 1
                                                 ev_t[e2] = t + self.ev_delay[e2]
-                                            elif kinds[e2] == L.C_BURNOUT:
+                                            elif kinds[e2] == L.COND_BURNOUT:
                                                 ev_state[e2] = 1
                                                 ev_t[e2] = self.tend[st] + self.ev_delay[e2]
-                            elif kind == L.A_JETTISON:
+                            elif kind == L.ACT_JETTISON:
                                 if st >= self.bottom:
                                     self.bottom = st + 1
                                     if st + 1 >= ns:
                                         status = L.ST_EMPTY
-                            elif kind == L.A_DYNAMICS:
-                                if dyn == L.D_PROGRAM:
+                            elif kind == L.ACT_DYNAMICS:
+                                if dyn == L.DYN_PROGRAM:
                                     raise NotImplementedError("pyref: pitch program")
                                 self.dyn = dyn
-                            elif kind == L.A_PITCH:
+                            elif kind == L.ACT_PITCH_RATE_DPS:
                                 self.pitch = -direction * val * RAD
-                            elif kind == L.A_ELEV:
+                            elif kind == L.ACT_ELEVATION_DEG:
                                 y = self.set_elevation(y, val)
-                            elif kind == L.A_STOP:
+                            elif kind == L.ACT_STOP:
                                 stop = True
-                            elif kind == L.A_FRAME:
+                            elif kind == L.ACT_TURNING_FRAME:
                                 self.frame = dyn
                         k1_valid = False
             fired_any = False
@@ -750,10 +757,10 @@ class Reference:
                 self.burning = [self.ign[k] <= tm < self.tend[k] for k in range(ns)]
                 k1, aux = self.rhs(t, y, self.split())
                 k1_valid = True
-                if self.held and aux[L.X_SDD] > 0.0:   # thrust exceeds the axial weight now
+                if self.held and aux[L.X_RAIL_ACC] > 0.0:   # thrust exceeds the axial weight now
                     self.held = False
                     for e in range(ne):
-                        if kinds[e] == L.C_LIFTOFF:
+                        if kinds[e] == L.COND_LIFTOFF:
                             ev_state[e] = 2
                 if first:
                     gprev = [self.event_g(kinds[e], self.ev_value[e], aux) for e in range(ne)]
@@ -764,17 +771,17 @@ class Reference:
             first = False
             if status != L.ST_OK or stop or t >= tmax - TIME_TOL:
                 break
-            if aux[L.X_MASS] <= 0.0:
+            if aux[L.X_MASS_KG] <= 0.0:
                 status = L.ST_MASS
                 break
-            if self.dyn == L.D_RAMP:
-                idle = (aux[L.X_VREL] <= 1e-9
+            if self.dyn == L.DYN_RAMP:
+                idle = (aux[L.X_VA_MPS] <= 1e-9
                         and not any(self.tend[k] > t + TIME_TOL or self.burning[k] for k in range(ns))
                         and not any(s == 1 for s in ev_state))
                 if idle:
                     status = L.ST_RAIL
                     break
-            if nsteps >= I[L.I_MAXSTEPS]:
+            if nsteps >= I[L.I_MAX_STEPS]:
                 status = L.ST_MAXSTEPS
                 break
             # one step, not past the next breakpoint
@@ -796,7 +803,7 @@ class Reference:
                 hloc[e] = NAN
                 if ev_state[e] != 0 or not self.is_state_event(kind):
                     continue
-                if kind in (L.C_RAIL, L.C_LIFTOFF) and self.dyn != L.D_RAMP:
+                if kind in (L.COND_RAIL_EXIT, L.COND_LIFTOFF) and self.dyn != L.DYN_RAMP:
                     continue
                 val = self.ev_value[e]
                 g1 = self.event_g(kind, val, aux_end)
@@ -848,15 +855,15 @@ class Reference:
                 if ev_state[e] == 0 and self.is_state_event(kind):
                     if hloc[e] == hloc[e] and hloc[e] <= hs + ROOT_TOL:
                         dr = direction * self.a * _wrap(math.atan2(y[1], y[0]) - omega * t)
-                        if kind == L.C_APOGEE and not (S[L.Y_APO_T] == S[L.Y_APO_T]):
-                            S[L.Y_APO_T], S[L.Y_APO_ALT], S[L.Y_APO_DR] = t, aux[L.X_ALT], dr
+                        if kind == L.COND_APOGEE and not (S[L.Y_APO_T] == S[L.Y_APO_T]):
+                            S[L.Y_APO_T], S[L.Y_APO_ALT], S[L.Y_APO_DR] = t, aux[L.X_ALT_M], dr
                             descent = True
-                        if kind == L.C_IMPACT and not (S[L.Y_IMP_T] == S[L.Y_IMP_T]):
+                        if kind == L.COND_IMPACT and not (S[L.Y_IMP_T] == S[L.Y_IMP_T]):
                             S[L.Y_IMP_T], S[L.Y_IMP_DR] = t, dr
-                        if kind == L.C_LIFTOFF:
+                        if kind == L.COND_LIFTOFF:
                             self.held = False
-                        if kind == L.C_RAIL and not (S[L.Y_RAIL_T] == S[L.Y_RAIL_T]):
-                            S[L.Y_RAIL_T], S[L.Y_RAIL_V] = t, aux[L.X_VREL]
+                        if kind == L.COND_RAIL_EXIT and not (S[L.Y_RAIL_T] == S[L.Y_RAIL_T]):
+                            S[L.Y_RAIL_T], S[L.Y_RAIL_V] = t, aux[L.X_VA_MPS]
                         ev_state[e] = 1
                         ev_t[e] = t + self.ev_delay[e]
                         fired_any = True
@@ -873,7 +880,7 @@ class Reference:
         S[L.Y_F_VE], S[L.Y_F_VU], S[L.Y_F_MASS] = r["ve"], r["vu"], r["mass"]
         S[L.Y_STEPS] = nsteps
         S[L.Y_RHS] = self.rhs_calls
-        if status == L.ST_OK and self.dyn == L.D_RAMP and on_rail:
+        if status == L.ST_OK and self.dyn == L.DYN_RAMP and on_rail:
             status = L.ST_RAIL
         if status != L.ST_OK:
             S[L.Y_FAIL_T], S[L.Y_FAIL_CODE], S[L.Y_FAIL_PHASE] = t, status, self.dyn

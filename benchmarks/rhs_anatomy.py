@@ -25,7 +25,9 @@ from numba import njit
 
 from lhvts.core import layout as L
 from lhvts.core.atmosphere import MODEL_CODES, atmosphere_state
-from lhvts.core.dynamics import coefficient, evaluate, propellant_left, thrust_of
+from lhvts.core.aerodynamics import coefficient
+from lhvts.core.dynamics import evaluate
+from lhvts.core.propulsion import propellant_left, thrust_of
 from lhvts.core.earth import gravity_radial
 from lhvts.core.tables import interp1
 
@@ -87,13 +89,13 @@ def k_trig_sqrt(n, th, x, y):
 
 @njit(cache=False)
 def k_mass_thrust(n, t, P, I, T, M):
-    ns = I[L.I_NS]
+    ns = I[L.I_N_STAGES]
     acc = 0.0
     for i in range(n):
         ti = t + (i & 1023) * 1e-7
         for k in range(int(M[L.M_BOTTOM]), ns):
-            acc += P[L.P_NG + k * L.PS + L.S_INERT] + propellant_left(k, ti, P, I, T, M)
-            if M[L.M_NG + k * L.MS + L.M_BURN] != 0.0:
+            acc += P[L.P_NG + k * L.PS_N + L.PS_INERT_KG] + propellant_left(k, ti, P, I, T, M)
+            if M[L.M_NG + k * L.MS_N + L.MS_BURNING] != 0.0:
                 acc += thrust_of(k, ti, 1000.0, P, I, T, M)
     return acc
 
@@ -199,17 +201,17 @@ def _ns(fn, args, n, repeats):
 
 def engine_mode(ref: "pyref.Reference") -> np.ndarray:
     """The engine's mode vector M (lhvts.core.layout M_*) for the reference's current mode."""
-    M = np.zeros(L.M_NG + ref.ns * L.MS)
+    M = np.zeros(L.M_NG + ref.ns * L.MS_N)
     M[L.M_DYN] = ref.dyn
-    M[L.M_PITCH] = ref.pitch
+    M[L.M_PITCH_RATE] = ref.pitch
     M[L.M_BOTTOM] = ref.bottom
     M[L.M_HELD] = 1.0 if ref.held else 0.0
     M[L.M_FRAME] = ref.frame
     for k in range(ref.ns):
-        b = L.M_NG + k * L.MS
-        M[b + L.M_IGN] = ref.ign[k]
-        M[b + L.M_TEND] = ref.tend[k]
-        M[b + L.M_BURN] = 1.0 if ref.burning[k] else 0.0
+        b = L.M_NG + k * L.MS_N
+        M[b + L.MS_IGNITION_T] = ref.ign[k]
+        M[b + L.MS_BURN_END_T] = ref.tend[k]
+        M[b + L.MS_BURNING] = 1.0 if ref.burning[k] else 0.0
     return M
 
 
@@ -242,17 +244,17 @@ def anatomy(n: int = 200_000, repeats: int = 5, mission: str = "vsb30-v07",
         evaluate(t, s, P, I, T, M, split, dy, aux)
         dref, _ = ref.rhs(t, tuple(y), split)
         agree = max(abs(a - b) / max(abs(b), 1e-300) if b else abs(a) for a, b in zip(dref, dy))
-        atm_code = int(I[L.I_ATM])
+        atm_code = int(I[L.I_ATMOSPHERE])
         r = math.hypot(y[0], y[1])
-        alt = r - P[L.P_A]
-        pb_st = L.I_NG + int(M[L.M_BOTTOM]) * L.IS
-        cd_off, cd_kind = int(I[pb_st + L.SI_CD]), int(I[pb_st + L.SI_CDKIND])
+        alt = r - P[L.P_EARTH_A_M]
+        pb_st = L.I_NG + int(M[L.M_BOTTOM]) * L.IS_N
+        cd_off, cd_kind = int(I[pb_st + L.IS_CD_TAB]), int(I[pb_st + L.IS_CD_KIND])
         mach = float(aux[L.X_MACH])
         # best-effort sampling of the piece costs (each includes the loop, `empty` ns)
         pieces = {
             "evaluate": _ns(k_evaluate, (t, s, P, I, T, M, split), n, repeats),
             "atmosphere": _ns(k_atmosphere, (atm_code, alt), n, repeats),
-            "gravity": _ns(k_gravity, (r, int(I[L.I_GRAV]), P[L.P_GM], P[L.P_A], P[L.P_J2], P[L.P_G0]),
+            "gravity": _ns(k_gravity, (r, int(I[L.I_GRAVITY]), P[L.P_EARTH_GM], P[L.P_EARTH_A_M], P[L.P_EARTH_J2], P[L.P_G0_MPS2]),
                            n, repeats),
             "mass+thrust": _ns(k_mass_thrust, (t, P, I, T, M), n, repeats),
             "cd lookup": _ns(k_coefficient, (T, cd_off, cd_kind, mach), n, repeats) if cd_kind else 0.0,

@@ -15,7 +15,7 @@ from lhvts.io.mission import load_mission
 def test_engine_token_changes_with_the_sources(tmp_path):
     here = os.path.dirname(_aot.__file__)
     names = _aot.engine_files(here)
-    assert "core/integrate.py" in [n.replace(os.sep, "/") for n in names]
+    assert "core/integrate/loop.py" in [n.replace(os.sep, "/") for n in names]
     for name in names:
         (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / name).write_bytes(open(os.path.join(here, name), "rb").read())

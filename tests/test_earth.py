@@ -7,8 +7,27 @@ import math
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
+from lhvts.core import layout as L
 from lhvts.core.earth import (WGS84_A_M, WGS84_GM_M3PS2, WGS84_INV_F, WGS84_OMEGA_RADPS,
-                         air_relative_velocity, altitude, downrange, gravity, position)
+                              downrange_m, gravity)
+from lhvts.core.environment import air_state
+
+
+def _arrays(direction=1.0, wind_east_mps=None):
+    """P, I, T of the engine with only what the geometry needs (no atmosphere)."""
+    P = np.zeros(L.P_NG)
+    P[L.P_EARTH_A_M] = WGS84_A_M
+    P[L.P_EARTH_OMEGA] = WGS84_OMEGA_RADPS
+    P[L.P_DIRECTION] = direction
+    I = np.zeros(L.I_NG, dtype=np.int64)
+    I[L.I_ATMOSPHERE] = 0
+    I[L.I_WIND_TAB] = -1
+    T = np.zeros(1)
+    if wind_east_mps is not None:      # a constant wind: a 2-point table vs altitude
+        from lhvts.core.tables import pack_1d
+        T = pack_1d(np.array([0.0, 1e6]), np.array([wind_east_mps, wind_east_mps]))
+        I[L.I_WIND_TAB] = 0
+    return P, I, T
 
 GAMMA_E = 9.7803253359          # TR8350.2 Table 3.4: normal gravity at the equator (with rotation)
 B_M = 6356752.3142              # TR8350.2 Table 3.3: semi-minor axis
@@ -48,12 +67,16 @@ def test_point_mass_and_j2_differ_by_the_j2_term():
 @settings(max_examples=200, derandomize=True, deadline=None)
 @given(st.floats(-1e3, 2e6), st.floats(-2e7, 2e7), st.floats(0, 1e4), st.sampled_from([1.0, -1.0]))
 def test_altitude_downrange_position_round_trip(h, dr, t, direction):
-    """Round trip (altitude, downrange) -> inertial position -> (altitude, downrange), on the
-    rotating Earth, for arcs within half a circumference."""
+    """Round trip (altitude, downrange) -> inertial position (by the definition: the sub-point
+    at polar angle dir dr / a + omega t) -> the engine's altitude and downrange, on the rotating
+    Earth, for arcs within half a circumference."""
     dr = dr % (math.pi * WGS84_A_M * 0.999)
-    x, y = position(h, dr, t, WGS84_OMEGA_RADPS, direction=direction)
-    assert abs(float(altitude(x, y)) - h) < 1e-6 * max(1.0, abs(h))
-    assert abs(float(downrange(x, y, t, WGS84_OMEGA_RADPS, direction=direction)) - dr) < 1e-6 * max(1.0, abs(dr))
+    P, I, T = _arrays(direction)
+    ang = direction * dr / WGS84_A_M + WGS84_OMEGA_RADPS * t
+    x, y = (WGS84_A_M + h) * math.cos(ang), (WGS84_A_M + h) * math.sin(ang)
+    alt = air_state(np.array([x, y, 0.0, 0.0, 0.0]), P, I, T)[3]
+    assert abs(alt - h) < 1e-6 * max(1.0, abs(h))
+    assert abs(downrange_m(x, y, t, P) - dr) < 1e-6 * max(1.0, abs(dr))
 
 
 def test_still_air_moves_with_the_earth():
@@ -61,10 +84,11 @@ def test_still_air_moves_with_the_earth():
     the equator is omega a = 465.1 m/s."""
     x, y = WGS84_A_M * math.cos(0.3), WGS84_A_M * math.sin(0.3)
     vx, vy = -WGS84_OMEGA_RADPS * y, WGS84_OMEGA_RADPS * x
-    rx, ry = air_relative_velocity(x, y, vx, vy, WGS84_OMEGA_RADPS)
+    state = np.array([x, y, vx, vy, 0.0])
+    rx, ry = air_state(state, *_arrays())[10:12]
     assert abs(rx) < 1e-9 and abs(ry) < 1e-9
     assert math.isclose(math.hypot(vx, vy), 465.1, abs_tol=0.05)
     # a wind of 10 m/s from the west (east component +10) is seen as -10 m/s of air-relative east
-    rx, ry = air_relative_velocity(x, y, vx, vy, WGS84_OMEGA_RADPS, wind_east_mps=10.0)
+    rx, ry = air_state(state, *_arrays(wind_east_mps=10.0))[10:12]
     east = np.array([-math.sin(0.3), math.cos(0.3)])
     assert math.isclose(float(np.dot([rx, ry], east)), -10.0, abs_tol=1e-9)

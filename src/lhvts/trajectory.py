@@ -53,7 +53,7 @@ def summary_dict(name: str, S: np.ndarray, stage_names, has_window: bool, engine
         "burnouts": {},
     }
     for k, nm in enumerate(stage_names):
-        b = L.NY_G + k * L.BS
+        b = L.NY_G + k * L.B_N
         if math.isfinite(S[b + L.B_T]):
             out["burnouts"][nm] = {"time_s": _num(S[b + L.B_T]), "altitude_m": _num(S[b + L.B_ALT]),
                                    "speed_air_mps": _num(S[b + L.B_V]), "mach": _num(S[b + L.B_MACH]),

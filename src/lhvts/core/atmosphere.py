@@ -497,9 +497,14 @@ def model_code(name: str, *, key: str = "atmosphere") -> int:
                      + ", ".join(MODEL_CODES), key=key)
 
 
-def top_altitude_m(model: int) -> float:
+@numba.njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def top_altitude_m(model):
     """Top of the model's table (inf where there is none)."""
-    return {US1962: Z_TOP_US1962_M, US1976: Z_TOP_US1976_M}.get(model, math.inf)
+    if model == US1962:
+        return Z_TOP_US1962_M
+    if model == US1976:
+        return Z_TOP_US1976_M
+    return math.inf
 
 
 def temperature_kind(model: int, z_m: float) -> str:

@@ -13,6 +13,8 @@ import math
 import numpy as np
 from numba import njit
 
+from lhvts.core.layout import P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA
+
 # WGS84 (NIMA TR8350.2, 3rd ed., Table 3.1 and 3.2; J2 = -sqrt(5) * C20bar, C20bar = -4.84166774985e-4)
 WGS84_A_M = 6378137.0
 WGS84_INV_F = 298.257223563
@@ -52,43 +54,18 @@ def gravity(r_m, model: str = "j2", gm: float = WGS84_GM_M3PS2, a_m: float = WGS
     return out
 
 
-def polar_angle(x, y):
-    return np.arctan2(y, x)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def wrap_angle(a):
+    """An angle in [-pi, pi)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def altitude(x, y, radius_m: float = WGS84_A_M):
-    """Altitude above the equatorial circle of the ellipsoid (or the sphere)."""
-    return np.hypot(x, y) - radius_m
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def downrange_m(r_x, r_y, t, P):
+    """Arc length on the surface from the launch site to the sub-vehicle point, measured in the
+    rotating Earth, positive in the launch direction (the launch site is on +x at t = 0)."""
+    return P[P_DIRECTION] * P[P_EARTH_A_M] * wrap_angle(math.atan2(r_y, r_x) - P[P_EARTH_OMEGA] * t)
 
 
-def downrange(x, y, t, omega: float, radius_m: float = WGS84_A_M, direction: float = 1.0):
-    """Arc length on the surface from the launch site, measured in the rotating Earth, positive
-    in the launch direction (direction +1 east, -1 west)."""
-    ang = np.arctan2(y, x) - omega * np.asarray(t)
-    ang = (ang + np.pi) % (2 * np.pi) - np.pi
-    return direction * radius_m * ang
-
-
-def position(altitude_m, downrange_m, t, omega: float, radius_m: float = WGS84_A_M,
-             direction: float = 1.0):
-    """Inverse of (altitude, downrange): inertial (x, y) at time t."""
-    ang = direction * np.asarray(downrange_m) / radius_m + omega * np.asarray(t)
-    r = radius_m + np.asarray(altitude_m)
-    return r * np.cos(ang), r * np.sin(ang)
-
-
-def surface_velocity(x, y, omega: float):
-    """Velocity of the rotating Earth (and still air) at (x, y): omega x r."""
-    return -omega * np.asarray(y), omega * np.asarray(x)
-
-
-def air_relative_velocity(x, y, vx, vy, omega: float, wind_east_mps=0.0):
-    """v_rel = v - omega x r - wind (wind: east component, east = (-sin phi, cos phi))."""
-    phi = np.arctan2(y, x)
-    wx = -np.sin(phi) * wind_east_mps
-    wy = np.cos(phi) * wind_east_mps
-    sx, sy = surface_velocity(x, y, omega)
-    return np.asarray(vx) - sx - wx, np.asarray(vy) - sy - wy
-
-
-__all__ = [name for name in dir() if not name.startswith("_") and name not in ("math", "np", "njit")]
+__all__ = ["WGS84_A_M", "WGS84_INV_F", "WGS84_GM_M3PS2", "WGS84_OMEGA_RADPS", "WGS84_J2", "G0_MPS2",
+           "GRAVITY_CODES", "gravity_radial", "gravity", "wrap_angle", "downrange_m"]

@@ -129,7 +129,7 @@ def run_batch(mission, values: dict[str, np.ndarray], threads: int | None = None
     from pathlib import Path
     m = c.mission
     status = np.empty(n, dtype=np.int64)
-    S = np.empty((n, L.NY_G + len(c.stage_names) * L.BS))
+    S = np.empty((n, L.NY_G + len(c.stage_names) * L.B_N))
     for i in range(n):
         raw = m.raw
         for k, v in slow.items():

@@ -427,7 +427,7 @@ class MonteCarloResult:
             cols[key] = self.column(key)
         cols["window.descent.occurs"] = np.isfinite(cols["window.descent.time_start_s"])
         for k, nm in enumerate(self.stage_names):
-            b = L.NY_G + k * L.BS
+            b = L.NY_G + k * L.B_N
             t = np.array(self.S[:, b + L.B_T], dtype=float)
             t[~self.ok] = np.nan
             if np.isfinite(t).any():

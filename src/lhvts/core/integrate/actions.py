@@ -1,0 +1,76 @@
+"""Action dispatch: what an event does when it fires (ignite, jettison, switch the dynamic
+model, set the pitch rate or the axis elevation, set the turning frame, stop). A new action is
+an ACT_ code in the registry and a branch in ``do_actions``."""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from lhvts.core.integrate.events import arm_after
+from lhvts.core.layout import (
+    ACT_DYNAMICS, ACT_ELEVATION_DEG, ACT_IGNITE, ACT_JETTISON, ACT_PITCH_RATE_DPS, ACT_STOP,
+    ACT_TURNING_FRAME, DYN_PROGRAM, I_N_STAGES, I_PROGRAM_TAB, IA_ARG, IA_KIND, IA_STAGE,
+    IE_FIRST_ACTION, IE_N_ACTIONS, IS_HAS_MOTOR, M_BOTTOM, M_DYN, M_FRAME, M_PITCH_RATE, M_STOP,
+    MS_BURN_END_T, MS_IGNITION_T, P_DIRECTION, PA_VALUE, R_X, R_Y, ST_EMPTY, ST_OK, THETA,
+    action_i, action_p, event_i, stage_i, stage_m,
+)
+from lhvts.core.propulsion import burn_time
+from lhvts.core.tables import interp1
+
+RAD = math.pi / 180.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def set_axis_elevation(y, elev_deg, P):
+    """Point the axis at elevation elev_deg above the local horizon, in the launch direction:
+    theta = phi + dir (pi/2 - elevation)."""
+    phi = math.atan2(y[R_Y], y[R_X])
+    y[THETA] = phi + P[P_DIRECTION] * (0.5 * math.pi - elev_deg * RAD)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def ignite(st, t, P, I, T, M, ev_state, ev_t):
+    """Ignite stage st's motor (if attached, with a motor, not yet ignited); its ignition and
+    burnout events become pending."""
+    mb = stage_m(st)
+    if (st >= int(M[M_BOTTOM]) and I[stage_i(st) + IS_HAS_MOTOR] != 0
+            and not (M[mb + MS_IGNITION_T] == M[mb + MS_IGNITION_T])):
+        M[mb + MS_IGNITION_T] = t
+        M[mb + MS_BURN_END_T] = t + burn_time(st, P, I, T)
+        arm_after(st, t, M[mb + MS_BURN_END_T], P, I, ev_state, ev_t)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
+    """The actions of event e, in file order, at time t. Returns a status (ST_EMPTY when the
+    last stage is jettisoned)."""
+    status = ST_OK
+    ib = event_i(I, e)
+    first = I[ib + IE_FIRST_ACTION]
+    for a in range(first, first + I[ib + IE_N_ACTIONS]):
+        ai = action_i(I, a)
+        kind = I[ai + IA_KIND]
+        st = I[ai + IA_STAGE]
+        val = P[action_p(I, a) + PA_VALUE]
+        if kind == ACT_IGNITE:
+            ignite(st, t, P, I, T, M, ev_state, ev_t)
+        elif kind == ACT_JETTISON:
+            if st >= int(M[M_BOTTOM]):
+                M[M_BOTTOM] = st + 1.0
+                if st + 1 >= I[I_N_STAGES]:
+                    status = ST_EMPTY
+        elif kind == ACT_DYNAMICS:
+            M[M_DYN] = I[ai + IA_ARG]
+            if I[ai + IA_ARG] == DYN_PROGRAM:
+                set_axis_elevation(y, interp1(T, I[I_PROGRAM_TAB], t), P)
+        elif kind == ACT_PITCH_RATE_DPS:
+            M[M_PITCH_RATE] = -P[P_DIRECTION] * val * RAD
+        elif kind == ACT_ELEVATION_DEG:
+            set_axis_elevation(y, val, P)
+        elif kind == ACT_STOP:
+            M[M_STOP] = 1.0
+        elif kind == ACT_TURNING_FRAME:
+            M[M_FRAME] = I[ai + IA_ARG]
+    return status

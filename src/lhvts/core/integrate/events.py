@@ -1,0 +1,168 @@
+"""Events: the event functions g (a sign change marks the condition), their arming at the
+start, and the location of a crossing on the integrator's own one-step map.
+
+A state event (rail exit, lift-off, apogee, impact, altitude / Mach / q crossings) fires where
+its g changes sign over a step; the crossing is located by an Illinois root search, re-taking
+the step with the shorter length, to ROOT_TOL. Timed conditions (time:, ignition, burnout) are
+breakpoints: they become pending with a time and the integrator lands on it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from lhvts.core.dynamics import evaluate
+from lhvts.core.integrate.steppers import K_STAGE, step
+from lhvts.core.layout import (
+    COND_ALTITUDE_ABOVE, COND_ALTITUDE_BELOW, COND_APOGEE, COND_BURNOUT, COND_DYNAMIC_PRESSURE_ABOVE,
+    COND_IGNITION, IE_STAGE,
+    COND_DYNAMIC_PRESSURE_BELOW, COND_IMPACT, COND_LIFTOFF, COND_MACH_ABOVE, COND_MACH_BELOW,
+    COND_RAIL_EXIT, COND_TIME, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, I_METHOD, I_N_EVENTS,
+    I_START, IE_COND, M_DYN, METHOD_RK4, P_RAIL_LENGTH_M,
+    PE_DELAY_S, PE_VALUE, START_RAIL, X_ALT_M, X_MACH, X_Q_PA, X_RAIL_ACC, X_RAIL_S_M, X_VR_MPS,
+    event_i, event_p,
+)
+
+ROOT_TOL = 1e-10         # state-event location tolerance (s)
+EVENT_ARM = 1e-9         # an event function must be this far from 0 before a crossing counts
+MAX_ROOT_ITER = 200
+NAN = math.nan
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def event_g(kind, value, t, y, aux, P):
+    """Event function of condition ``kind``; its sign change marks the condition."""
+    if kind == COND_RAIL_EXIT:
+        return aux[X_RAIL_S_M] - P[P_RAIL_LENGTH_M]
+    if kind == COND_LIFTOFF:
+        return aux[X_RAIL_ACC]
+    if kind == COND_APOGEE:
+        return aux[X_VR_MPS]
+    if kind == COND_IMPACT:
+        return aux[X_ALT_M]
+    if kind == COND_ALTITUDE_BELOW or kind == COND_ALTITUDE_ABOVE:
+        return aux[X_ALT_M] - value
+    if kind == COND_MACH_BELOW or kind == COND_MACH_ABOVE:
+        return aux[X_MACH] - value
+    if kind == COND_DYNAMIC_PRESSURE_BELOW or kind == COND_DYNAMIC_PRESSURE_ABOVE:
+        return aux[X_Q_PA] - value
+    return 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def is_state_event(kind):
+    """Conditions located on the state (the rest are timed)."""
+    return kind == COND_RAIL_EXIT or kind >= COND_APOGEE
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def downward(kind):
+    """Conditions that fire when g crosses zero downwards."""
+    return (kind == COND_APOGEE or kind == COND_IMPACT or kind == COND_ALTITUDE_BELOW
+            or kind == COND_MACH_BELOW or kind == COND_DYNAMIC_PRESSURE_BELOW)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def arm_events(P, I, ev_state, ev_t):
+    """At the start: timed events become pending; a rail exit never happens from an initial
+    state and happens at once on a zero-length rail."""
+    for e in range(I[I_N_EVENTS]):
+        kind = I[event_i(I, e) + IE_COND]
+        pe = event_p(I, e)
+        if kind == COND_TIME:
+            ev_state[e] = EV_PENDING
+            ev_t[e] = P[pe + PE_VALUE] + P[pe + PE_DELAY_S]
+        if kind == COND_RAIL_EXIT:
+            if I[I_START] != START_RAIL:
+                ev_state[e] = EV_DONE             # no rail: never happens
+            elif P[P_RAIL_LENGTH_M] <= 0.0:       # a zero-length rail is left at once
+                ev_state[e] = EV_PENDING
+                ev_t[e] = P[pe + PE_DELAY_S]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def locate(kind, value, g0, g1, t, y, hs, k1, P, I, T, M, K, yev, aux):
+    """The step length in (0, hs] at which g of ``kind`` reaches 0 (g oriented so that
+    g0 < 0 <= g1), by an Illinois search on the one-step map. Returns (length, RHS calls)."""
+    rhs_per_try = 4 if I[I_METHOD] == METHOD_RK4 else 7
+    a_ = 0.0
+    b_ = hs
+    ga = g0
+    gb = g1
+    side = 0
+    nrhs = 0
+    for it in range(MAX_ROOT_ITER):
+        if b_ - a_ <= ROOT_TOL:
+            break
+        c_ = (a_ * gb - b_ * ga) / (gb - ga)
+        if not (a_ < c_ < b_):
+            c_ = 0.5 * (a_ + b_)
+        step(t, y, c_, k1, P, I, T, M, K, yev, aux)
+        evaluate(t + c_, yev, P, I, T, M, False, K[K_STAGE], aux)
+        nrhs += rhs_per_try
+        gc = event_g(kind, value, t + c_, yev, aux, P)
+        if downward(kind):
+            gc = -gc
+        if gc >= 0.0:
+            b_ = c_
+            gb = gc
+            if side == 1:
+                ga *= 0.5
+            side = 1
+        else:
+            a_ = c_
+            ga = gc
+            if side == -1:
+                gb *= 0.5
+            side = -1
+    return b_, nrhs
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev, gnew, hloc):
+    """State events over the step (t, t + hs]: for each armed state event whose g changes sign
+    (from a definite sign, EVENT_ARM), its located crossing in hloc (else NaN); g at the step's
+    end in gnew. Returns (the earliest crossing or inf, RHS calls)."""
+    hmin = math.inf
+    nrhs = 0
+    on_ramp = int(M[M_DYN]) == DYN_RAMP
+    for e in range(I[I_N_EVENTS]):
+        kind = I[event_i(I, e) + IE_COND]
+        hloc[e] = NAN
+        gnew[e] = NAN
+        if ev_state[e] != EV_ARMED or not is_state_event(kind):
+            continue
+        if (kind == COND_RAIL_EXIT or kind == COND_LIFTOFF) and not on_ramp:
+            continue
+        val = P[event_p(I, e) + PE_VALUE]
+        g1 = event_g(kind, val, t + hs, ynew, aux_end, P)
+        gnew[e] = g1
+        g0 = gprev[e]
+        if downward(kind):
+            g0 = -g0
+            g1 = -g1
+        if not (g0 < -EVENT_ARM and g1 >= 0.0):   # armed only by a definite sign
+            continue
+        hloc[e], n = locate(kind, val, g0, g1, t, y, hs, k1, P, I, T, M, K, yev, aux)
+        nrhs += n
+        if hloc[e] < hmin:
+            hmin = hloc[e]
+    return hmin, nrhs
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def arm_after(st, t_ignition, t_burnout, P, I, ev_state, ev_t):
+    """Stage st ignited: its armed ignition and burnout events become pending, each at its
+    instant plus its delay."""
+    for e in range(I[I_N_EVENTS]):
+        ie = event_i(I, e)
+        if ev_state[e] == EV_ARMED and I[ie + IE_STAGE] == st:
+            delay = P[event_p(I, e) + PE_DELAY_S]
+            if I[ie + IE_COND] == COND_IGNITION:
+                ev_state[e] = EV_PENDING
+                ev_t[e] = t_ignition + delay
+            elif I[ie + IE_COND] == COND_BURNOUT:
+                ev_state[e] = EV_PENDING
+                ev_t[e] = t_burnout + delay

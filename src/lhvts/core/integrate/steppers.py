@@ -1,0 +1,119 @@
+"""The steppers: one step of fixed-step RK4 (the paper's method) or of the adaptive
+Dormand-Prince 5(4), both through the one right-hand side ``dynamics.evaluate``, plus the
+paper's Eq. 10 that the RK4 turning manoeuvre applies between steps."""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from lhvts.core.dynamics import evaluate
+from lhvts.core.layout import (
+    DYN_TURNING, FRAME_AIR, FRAME_TRIM, I_METHOD, I_SCHEME, M_DYN, M_FRAME, METHOD_RK4,
+    NSTATE, P_ATOL, P_EARTH_OMEGA, P_RTOL, R_X, R_Y, SCHEME_PAPER, THETA, V_X, V_Y,
+)
+
+# Dormand & Prince (1980) RK5(4)7M coefficients (Hairer, Norsett, Wanner, Solving ODE I, Table 5.2)
+A21 = 1 / 5
+A31, A32 = 3 / 40, 9 / 40
+A41, A42, A43 = 44 / 45, -56 / 15, 32 / 9
+A51, A52, A53, A54 = 19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729
+A61, A62, A63, A64, A65 = 9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656
+B1, B3, B4, B5, B6 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
+E1, E3, E4, E5, E6, E7 = (71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40)
+THETA_ATOL_FACTOR = 1e-6   # the axis angle's absolute tolerance is atol * this (rad)
+K_STAGE = 7                # row of the stage work array K that holds the stage state
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def turning_split(I, M):
+    """True when the paper's turning scheme applies: RK4 steps with only the axial
+    acceleration, Eq. 10 after each step (not in the trim frame)."""
+    return (int(M[M_DYN]) == DYN_TURNING and I[I_SCHEME] == SCHEME_PAPER
+            and I[I_METHOD] == METHOD_RK4 and int(M[M_FRAME]) != FRAME_TRIM)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def eq10(y_old, y_new, P, M):
+    """Paper Eq. 10: rotate the tangential (axial) velocity by the step's delta-theta, in the
+    frame whose normal component the turning model freezes (Earth-relative or inertial)."""
+    omega = P[P_EARTH_OMEGA] if int(M[M_FRAME]) == FRAME_AIR else 0.0
+    th0 = y_old[THETA]
+    dth = y_new[THETA] - th0
+    c = math.cos(th0)
+    s = math.sin(th0)
+    w_x = -omega * y_new[R_Y]           # omega x r
+    w_y = omega * y_new[R_X]
+    u_x = y_new[V_X] - w_x
+    u_y = y_new[V_Y] - w_y
+    u_axial = u_x * c + u_y * s
+    u_normal = -u_x * s + u_y * c
+    b_x = u_axial * math.cos(dth)
+    b_y = u_normal + u_axial * math.sin(dth)
+    y_new[V_X] = b_x * c - b_y * s + w_x
+    y_new[V_Y] = b_x * s + b_y * c + w_y
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, split):
+    """Classical RK4 from (t, y) with k1 = f(t, y) given; fills ynew."""
+    for i in range(NSTATE):
+        K[K_STAGE, i] = y[i] + 0.5 * h * k1[i]
+    evaluate(t + 0.5 * h, K[K_STAGE], P, I, T, M, split, K[1], aux)
+    for i in range(NSTATE):
+        K[K_STAGE, i] = y[i] + 0.5 * h * K[1, i]
+    evaluate(t + 0.5 * h, K[K_STAGE], P, I, T, M, split, K[2], aux)
+    for i in range(NSTATE):
+        K[K_STAGE, i] = y[i] + h * K[2, i]
+    evaluate(t + h, K[K_STAGE], P, I, T, M, split, K[3], aux)
+    for i in range(NSTATE):
+        ynew[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
+    if split:
+        eq10(y, ynew, P, M)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def dopri_step(t, y, h, k1, P, I, T, M, K, ynew, aux):
+    """Dormand-Prince 5(4) from (t, y) with k1 given; fills ynew and K[6] = f(t + h, ynew)
+    (FSAL); returns the scaled RMS error norm (accept when <= 1)."""
+    S = K_STAGE
+    for i in range(NSTATE):
+        K[S, i] = y[i] + h * A21 * k1[i]
+    evaluate(t + h / 5, K[S], P, I, T, M, False, K[1], aux)
+    for i in range(NSTATE):
+        K[S, i] = y[i] + h * (A31 * k1[i] + A32 * K[1, i])
+    evaluate(t + 3 * h / 10, K[S], P, I, T, M, False, K[2], aux)
+    for i in range(NSTATE):
+        K[S, i] = y[i] + h * (A41 * k1[i] + A42 * K[1, i] + A43 * K[2, i])
+    evaluate(t + 4 * h / 5, K[S], P, I, T, M, False, K[3], aux)
+    for i in range(NSTATE):
+        K[S, i] = y[i] + h * (A51 * k1[i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
+    evaluate(t + 8 * h / 9, K[S], P, I, T, M, False, K[4], aux)
+    for i in range(NSTATE):
+        K[S, i] = y[i] + h * (A61 * k1[i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i]
+                              + A65 * K[4, i])
+    evaluate(t + h, K[S], P, I, T, M, False, K[5], aux)
+    for i in range(NSTATE):
+        ynew[i] = y[i] + h * (B1 * k1[i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i]
+                              + B6 * K[5, i])
+    evaluate(t + h, ynew, P, I, T, M, False, K[6], aux)
+    rtol = P[P_RTOL]
+    atol = P[P_ATOL]
+    acc = 0.0
+    for i in range(NSTATE):
+        e = h * (E1 * k1[i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i]
+                 + E7 * K[6, i])
+        sc = (atol if i != THETA else atol * THETA_ATOL_FACTOR) + rtol * max(abs(y[i]), abs(ynew[i]))
+        acc += (e / sc) ** 2
+    return math.sqrt(acc / NSTATE)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def step(t, y, h, k1, P, I, T, M, K, ynew, aux):
+    """One step of the mission's method; returns the error norm (adaptive) or 0 (RK4). K is an
+    (8, NSTATE) work array."""
+    if I[I_METHOD] == METHOD_RK4:
+        rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, turning_split(I, M))
+        return 0.0
+    return dopri_step(t, y, h, k1, P, I, T, M, K, ynew, aux)

@@ -1,0 +1,463 @@
+"""The registry: every slot of the engine's flat arrays and every quantity it reports, declared
+once, with its unit, frame and meaning.
+
+The compiled engine flies flat arrays so that it needs no Python objects (they pickle for Dask,
+give one ``P`` row per Monte Carlo flight for ``prange``, cache, and fit the ahead-of-time
+signature). This table is the only place where their layout is written down; ``layout`` turns
+it into the integer constants the engine indexes with (numba freezes module-level ints at
+compile time), ``compile`` fills ``P`` from the mission's ``spec`` objects by the ``spec``
+attribute of each slot and registers its parameter path, ``trajectory`` builds the JSON summary
+from the ``key`` of each summary slot, and ``python -m lhvts.core.registry`` prints the tables
+for the docs.
+
+Naming (one prefix per block, so no two meanings share a prefix):
+
+=========  =============================================  ====================================
+prefix     block                                          stride / size constant
+=========  =============================================  ====================================
+``R_ V_``  state vector ``y`` (inertial, Earth-centred)   ``NSTATE``
+``P_``     P, global float parameters                     ``P_NG``
+``PS_``    P, per stage                                   ``PS_N``
+``PE_``    P, per event                                   ``PE_N``
+``PA_``    P, per action                                  ``PA_N``
+``I_``     I, global ints (structure, codes)              ``I_NG``
+``IS_``    I, per stage                                   ``IS_N``
+``IE_``    I, per event                                   ``IE_N``
+``IA_``    I, per action                                  ``IA_N``
+``M_``     M, the flight's mode (changed by events)       ``M_NG``
+``MS_``    M, per stage                                   ``MS_N``
+``X_``     aux values of one right-hand-side call         ``NX``
+``O_``     columns of the time history                    ``NCOL``
+``Y_``     the summary vector                             ``NY_G``
+``B_``     summary, per stage burnout                     ``B_N``
+``W_``     the observer's activation-window tracker       ``NW``
+=========  =============================================  ====================================
+
+Frames: ``I`` inertial (Earth-centred, not rotating), ``E`` Earth-relative (rotating with the
+Earth), ``A`` air-relative (Earth-relative minus the wind), ``B`` body axes (axial along the
+vehicle axis, normal counter-clockwise from it), ``L`` local (up, east at the vehicle).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Slot:
+    """One slot: its constant ``name`` (e.g. ``P_RAIL_LENGTH_M``), unit, frame, meaning.
+
+    ``spec``: where ``compile`` takes the value from, as attribute paths on the mission's spec
+    objects (the Mission for global blocks, the Stage for stage blocks); the first path that
+    exists (its section is present and its value is not None) wins, and its parameter path is
+    registered for studies. ``key``: the dotted JSON-summary key (summary slots).
+    """
+
+    name: str
+    unit: str
+    frame: str
+    meaning: str
+    spec: tuple[str, ...] = ()
+    key: str | None = None
+    path: str | None = None        # parameter path (after the block's prefix) if not the spec's
+
+
+@dataclass(frozen=True)
+class Block:
+    """A block of consecutive slots; ``size`` names the constant holding its length."""
+
+    prefix: str
+    size: str
+    title: str
+    slots: tuple[Slot, ...]
+    path_prefix: str = ""          # parameter paths of a per-item block, e.g. "stage.{stage}."
+    extra: int = 0                 # spare slots at the end (none are used)
+
+    def index(self) -> dict[str, int]:
+        return {s.name: i for i, s in enumerate(self.slots)}
+
+    def slot(self, name: str) -> tuple[int, Slot]:
+        for i, s in enumerate(self.slots):
+            if s.name == name:
+                return i, s
+        raise KeyError(name)
+
+    def path(self, name: str, attr: str | None = None, **fmt) -> str:
+        """The parameter path of slot ``name`` (taken from ``attr``, one of its spec paths)."""
+        _, s = self.slot(name)
+        suffix = s.path if s.path is not None else (attr or s.spec[0])
+        return self.path_prefix.format(**fmt) + suffix
+
+
+def _b(prefix, size, title, rows, path_prefix="", extra=0):
+    slots = []
+    for r in rows:
+        name, unit, frame, meaning, *rest = r
+        spec = rest[0] if rest else ()
+        if isinstance(spec, str):
+            spec = (spec,)
+        path = rest[1] if len(rest) > 1 else None
+        slots.append(Slot(name, unit, frame, meaning, tuple(spec), None, path))
+    return Block(prefix, size, title, tuple(slots), path_prefix, extra)
+
+
+def _y(prefix, size, title, rows):
+    return Block(prefix, size, title, tuple(Slot(n, u, f, m, (), k) for n, u, f, m, k in rows))
+
+
+# ---- the state vector y (its derivative dy has the same layout)
+STATE = _b("", "NSTATE", "state vector y", [
+    ("R_X", "m", "I", "position, x (the launch site is on +x at t = 0)"),
+    ("R_Y", "m", "I", "position, y (toward local east at the launch site at t = 0)"),
+    ("V_X", "m/s", "I", "velocity, x"),
+    ("V_Y", "m/s", "I", "velocity, y"),
+    ("THETA", "rad", "I", "vehicle axis angle from the inertial x axis, counter-clockwise"),
+])
+
+# ---- P: floats a study may vary (one row per flight)
+P_GLOBAL = _b("P_", "P_NG", "P, global", [
+    ("P_EARTH_A_M", "m", "", "Earth radius in the equatorial plane (WGS84 a, or the sphere's)",
+     (), "environment.radius_m"),
+    ("P_EARTH_GM", "m^3/s^2", "", "gravitational parameter"),
+    ("P_EARTH_J2", "-", "", "second zonal harmonic"),
+    ("P_EARTH_OMEGA", "rad/s", "I", "Earth rotation rate (0 when rotation is off)"),
+    ("P_G0_MPS2", "m/s^2", "", "constant gravity (gravity = constant)", "environment.g0_mps2"),
+    ("P_RHO0", "kg/m^3", "", "exponential atmosphere: sea-level density", "environment.rho0_kgpm3"),
+    ("P_SCALE_HEIGHT_M", "m", "", "exponential atmosphere: scale height",
+     "environment.scale_height_m"),
+    ("P_START_ALT_M", "m", "", "launch or initial altitude",
+     ("launch.altitude_m", "initial_state.altitude_m")),
+    ("P_START_ELEV_DEG", "deg", "L", "rail or initial axis elevation (NaN: along v_A)",
+     ("launch.elevation_deg", "initial_state.elevation_deg")),
+    ("P_RAIL_LENGTH_M", "m", "", "rail length (0 from an initial state)", "launch.rail_length_m"),
+    ("P_DIRECTION", "-", "", "+1 east, -1 west"),
+    ("P_START_VE_MPS", "m/s", "E", "initial Earth-relative east velocity",
+     "initial_state.velocity_east_mps"),
+    ("P_START_VU_MPS", "m/s", "E", "initial Earth-relative up velocity",
+     "initial_state.velocity_up_mps"),
+    ("P_START_PITCH_DPS", "deg/s", "", "initial pitch rate, positive nose-up",
+     "initial_state.pitch_rate_dps"),
+    ("P_STEP_S", "s", "", "RK4 step, first adaptive step", "integrator.step_s"),
+    ("P_OUTPUT_STEP_S", "s", "", "output grid of the time history", "integrator.output_step_s"),
+    ("P_MAX_TIME_S", "s", "", "end of the flight at the latest", "integrator.max_time_s"),
+    ("P_RTOL", "-", "", "adaptive: relative tolerance", "integrator.rtol"),
+    ("P_ATOL", "m, m/s", "", "adaptive: absolute tolerance", "integrator.atol"),
+    ("P_WINDOW_MACH", "-", "", "activation window: minimum Mach", "window.mach_min"),
+    ("P_WINDOW_ALT_MIN_M", "m", "", "activation window: bottom altitude", "window.altitude_min_m"),
+    ("P_WINDOW_ALT_MAX_M", "m", "", "activation window: top altitude", "window.altitude_max_m"),
+], extra=2)
+
+P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
+    ("PS_INERT_KG", "kg", "", "inert mass", "inert_mass_kg"),
+    ("PS_PROP_KG", "kg", "", "propellant mass", "motor.propellant_mass_kg"),
+    ("PS_THRUST_SCALE", "-", "", "multiplies thrust (and, with an Isp, the mass flow)",
+     "motor.thrust_scale"),
+    ("PS_EXIT_AREA_M2", "m^2", "", "nozzle exit area (vacuum thrust tables)",
+     "motor.nozzle_exit_area_m2"),
+    ("PS_ISP_S", "s", "", "specific impulse (NaN: burned in proportion to impulse)",
+     "motor.isp_s"),
+    ("PS_ISP_G0_MPS2", "m/s^2", "", "g0 of the Isp definition", "motor.isp_g0_mps2"),
+    ("PS_CONST_THRUST_N", "N", "B", "constant thrust (NaN: a table)", "motor.constant_thrust_N"),
+    ("PS_TABLE_IMPULSE_NS", "N s", "", "impulse of the unscaled thrust table (derived)"),
+    ("PS_SREF_M2", "m^2", "", "aerodynamic reference area", "aero.reference_area_m2"),
+    ("PS_CD_SCALE", "-", "", "multiplies CD", "aero.cd_scale"),
+    ("PS_CL_SCALE", "-", "", "multiplies CL", "aero.cl_scale"),
+    ("PS_CL_ALPHA", "1/rad", "", "linear lift slope added to the CL table",
+     "aero.cl_alpha_per_rad"),
+], path_prefix="stage.{stage}.")
+
+P_EVENT = _b("PE_", "PE_N", "P, per event (after the stages)", [
+    ("PE_VALUE", "(condition)", "", "the number of the condition (time:, altitude_below: ...)",
+     "when.value", "value"),
+    ("PE_DELAY_S", "s", "", "delay from the condition to the actions", "delay_s"),
+], path_prefix="event.{event}.")
+
+P_ACTION = _b("PA_", "PA_N", "P, per action (after the events)", [
+    ("PA_VALUE", "(action)", "", "the number of the action (pitch_rate_dps:, elevation_deg:)",
+     "value", ""),
+], path_prefix="event.{event}.do.{action}")
+
+# ---- I: structure and codes (the same for every flight of a study)
+I_GLOBAL = _b("I_", "I_NG", "I, global", [
+    ("I_N_STAGES", "-", "", "number of stages"),
+    ("I_N_EVENTS", "-", "", "number of events (the file's, then the implied ones)"),
+    ("I_N_ACTIONS", "-", "", "number of actions"),
+    ("I_GRAVITY", "code", "", "gravity model (earth.GRAVITY_CODES)"),
+    ("I_ATMOSPHERE", "code", "", "atmosphere model (atmosphere.MODEL_CODES)"),
+    ("I_WIND_TAB", "T offset", "", "east wind vs altitude table, -1 if none"),
+    ("I_PROGRAM_TAB", "T offset", "", "pitch program (elevation vs time), -1 if none"),
+    ("I_START", "code", "", "START_RAIL or START_STATE"),
+    ("I_DYN0", "code", "", "dynamic model at the start (DYN_*)"),
+    ("I_METHOD", "code", "", "METHOD_RK4 or METHOD_ADAPTIVE"),
+    ("I_FRAME", "code", "", "turning-manoeuvre frame at the start (FRAME_*)"),
+    ("I_SCHEME", "code", "", "turning scheme (SCHEME_PAPER, SCHEME_CONTINUOUS)"),
+    ("I_HAS_WINDOW", "0/1", "", "the mission file has a [window] (summary shows it)"),
+    ("I_MAX_STEPS", "-", "", "step budget of one flight"),
+    ("I_N_USER_EVENTS", "-", "", "events from the file (the rest are implied defaults)"),
+], extra=1)
+
+I_STAGE = _b("IS_", "IS_N", "I, per stage (base I_NG + k IS_N)", [
+    ("IS_HAS_MOTOR", "0/1", "", "the stage has a motor"),
+    ("IS_THRUST_TAB", "T offset", "", "thrust table (cumulative impulse), -1: constant thrust"),
+    ("IS_VACUUM", "0/1", "", "the thrust table is vacuum thrust (minus p A_exit)"),
+    ("IS_MASS_MODE", "code", "", "MASS_IMPULSE, MASS_ISP or MASS_TABLE"),
+    ("IS_PROP_TAB", "T offset", "", "propellant-remaining table, -1 if none"),
+    ("IS_HAS_AERO", "0/1", "", "the stack from this stage up has aerodynamics"),
+    ("IS_CD_TAB", "T offset", "", "CD table"),
+    ("IS_CD_KIND", "code", "", "CD table axes (TAB_*)"),
+    ("IS_CL_TAB", "T offset", "", "CL table"),
+    ("IS_CL_KIND", "code", "", "CL table axes (TAB_*)"),
+    ("IS_CDP_TAB", "T offset", "", "power-on CD table"),
+    ("IS_CDP_KIND", "code", "", "power-on CD table axes (TAB_*)"),
+])
+
+I_EVENT = _b("IE_", "IE_N", "I, per event", [
+    ("IE_COND", "code", "", "condition (COND_*)"),
+    ("IE_STAGE", "index", "", "the condition's stage, -1 if none"),
+    ("IE_FIRST_ACTION", "index", "", "first action of the event"),
+    ("IE_N_ACTIONS", "-", "", "number of actions"),
+])
+
+I_ACTION = _b("IA_", "IA_N", "I, per action", [
+    ("IA_KIND", "code", "", "action (ACT_*)"),
+    ("IA_STAGE", "index", "", "the action's stage, -1 if none"),
+    ("IA_ARG", "code", "", "DYN_* of dynamics:, FRAME_* of turning_frame:, else -1"),
+])
+
+# ---- M: the mode of one flight, changed by events (floats)
+M_GLOBAL = _b("M_", "M_NG", "M, global", [
+    ("M_DYN", "code", "", "dynamic model in force (DYN_*)"),
+    ("M_PITCH_RATE", "rad/s", "I", "d theta/dt of free flight (counter-clockwise)"),
+    ("M_BOTTOM", "index", "", "lowest attached stage"),
+    ("M_STOP", "0/1", "", "a stop action fired"),
+    ("M_T_MID", "s", "", "mid time of the current interval (one-sided slopes of tables)"),
+    ("M_HELD", "0/1", "", "the vehicle rests on the launcher (before lift-off)"),
+    ("M_FRAME", "code", "", "turning frame in force (FRAME_*)"),
+], extra=1)
+
+M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
+    ("MS_IGNITION_T", "s", "", "ignition time (NaN: not ignited)"),
+    ("MS_BURN_END_T", "s", "", "burn end time"),
+    ("MS_BURNING", "0/1", "", "the motor burns during the current interval"),
+])
+
+# ---- aux: what one right-hand-side call computed besides the derivative
+AUX = _b("X_", "NX", "aux values of f(t, y)", [
+    ("X_ALT_M", "m", "", "altitude"),
+    ("X_MACH", "-", "A", "Mach number (0 where there is no speed of sound)"),
+    ("X_Q_PA", "Pa", "A", "dynamic pressure"),
+    ("X_MASS_KG", "kg", "", "mass of the attached stack"),
+    ("X_THRUST_N", "N", "B", "thrust, along the axis"),
+    ("X_DRAG_N", "N", "A", "drag, along -v_A"),
+    ("X_LIFT_N", "N", "A", "lift, normal to v_A, counter-clockwise positive"),
+    ("X_RHO", "kg/m^3", "", "density"),
+    ("X_PRESSURE_PA", "Pa", "", "pressure"),
+    ("X_TEMP_K", "K", "", "temperature"),
+    ("X_SOUND_MPS", "m/s", "", "speed of sound (0 where the standard defines none)"),
+    ("X_VR_MPS", "m/s", "I", "radial velocity (inertial velocity along the local up)"),
+    ("X_VA_MPS", "m/s", "A", "air-relative speed |v_A|"),
+    ("X_RAIL_S_M", "m", "", "distance along the rail from its base (ramp only)"),
+    ("X_F_AXIAL", "m/s^2", "B", "specific non-gravitational force, axial"),
+    ("X_F_NORMAL", "m/s^2", "B", "specific non-gravitational force, normal"),
+    ("X_RAIL_ACC", "m/s^2", "B", "ramp: axial acceleration along the rail if free to move"),
+    ("X_VA_X", "m/s", "I", "air-relative velocity, x"),
+    ("X_VA_Y", "m/s", "I", "air-relative velocity, y"),
+], extra=1)
+
+# ---- the time history (one row per output sample)
+COLUMN_BLOCK = _b("O_", "NCOL", "time-history columns", [
+    ("O_TIME", "s", "", "time_s: time since launch"),
+    ("O_PHASE", "code", "", "phase: dynamic model (DYN_*; the Trajectory holds names)"),
+    ("O_STAGE", "index", "", "stage: lowest attached stage"),
+    ("O_X", "m", "I", "x_m: position x"),
+    ("O_Y", "m", "I", "y_m: position y"),
+    ("O_VX", "m/s", "I", "vx_mps: velocity x"),
+    ("O_VY", "m/s", "I", "vy_mps: velocity y"),
+    ("O_ALT", "m", "", "altitude_m: altitude"),
+    ("O_DOWNRANGE", "m", "E", "downrange_m: arc on the surface from the launch site"),
+    ("O_SPEED_I", "m/s", "I", "speed_inertial_mps: inertial speed"),
+    ("O_SPEED_A", "m/s", "A", "speed_air_mps: air-relative speed"),
+    ("O_VEL_EAST", "m/s", "E", "velocity_east_mps: Earth-relative east velocity"),
+    ("O_VEL_UP", "m/s", "E", "velocity_up_mps: Earth-relative up velocity"),
+    ("O_FPA_I", "deg", "I", "flight_path_angle_inertial_deg: inertial flight-path angle"),
+    ("O_FPA_A", "deg", "E", "flight_path_angle_air_deg: flight-path angle of the Earth-relative "
+     "velocity"),
+    ("O_ELEV", "deg", "L", "elevation_deg: axis elevation above the local horizon"),
+    ("O_ALPHA", "deg", "A", "alpha_deg: angle of attack, nose above v_A positive"),
+    ("O_MACH", "-", "A", "mach: Mach number (NaN where no speed of sound is defined)"),
+    ("O_Q", "Pa", "A", "dynamic_pressure_Pa: dynamic pressure"),
+    ("O_MASS", "kg", "", "mass_kg: mass"),
+    ("O_THRUST", "N", "B", "thrust_N: thrust"),
+    ("O_DRAG", "N", "A", "drag_N: drag"),
+    ("O_LIFT", "N", "A", "lift_N: lift, signed like alpha"),
+    ("O_LOAD_AXIAL", "g", "B", "load_factor_axial: axial specific force / g0"),
+    ("O_LOAD_NORMAL", "g", "B", "load_factor_normal: normal specific force / g0, signed like alpha"),
+    ("O_RHO", "kg/m^3", "", "density_kgpm3: density"),
+    ("O_PRESSURE", "Pa", "", "pressure_Pa: pressure"),
+    ("O_TEMP", "K", "", "temperature_K: temperature"),
+    ("O_SOUND", "m/s", "", "speed_of_sound_mps: speed of sound (NaN where undefined)"),
+    ("O_THETA", "rad", "I", "theta_rad: axis angle from the inertial x axis"),
+])
+
+# ---- the summary vector S (NaN: does not occur); ``key`` is its place in the JSON summary
+SUMMARY = _y("Y_", "NY_G", "summary vector", [
+    ("Y_APO_ALT", "m", "", "apogee altitude", "apogee.altitude_m"),
+    ("Y_APO_T", "s", "", "apogee time", "apogee.time_s"),
+    ("Y_APO_DR", "m", "E", "apogee downrange", "apogee.downrange_m"),
+    ("Y_IMP_T", "s", "", "impact time", "impact.time_s"),
+    ("Y_IMP_DR", "m", "E", "impact downrange", "impact.downrange_m"),
+    ("Y_QA_V", "Pa", "A", "max dynamic pressure, ascent", "max_dynamic_pressure_ascent.value_Pa"),
+    ("Y_QA_T", "s", "", "its time", "max_dynamic_pressure_ascent.time_s"),
+    ("Y_QA_ALT", "m", "", "its altitude", "max_dynamic_pressure_ascent.altitude_m"),
+    ("Y_QD_V", "Pa", "A", "max dynamic pressure, descent", "max_dynamic_pressure_descent.value_Pa"),
+    ("Y_QD_T", "s", "", "its time", "max_dynamic_pressure_descent.time_s"),
+    ("Y_QD_ALT", "m", "", "its altitude", "max_dynamic_pressure_descent.altitude_m"),
+    ("Y_MA_V", "-", "A", "max Mach, ascent (where q >= 100 Pa)", "max_mach_ascent.value"),
+    ("Y_MA_T", "s", "", "its time", "max_mach_ascent.time_s"),
+    ("Y_MA_ALT", "m", "", "its altitude", "max_mach_ascent.altitude_m"),
+    ("Y_MD_V", "-", "A", "max Mach, descent (where q >= 100 Pa)", "max_mach_descent.value"),
+    ("Y_MD_T", "s", "", "its time", "max_mach_descent.time_s"),
+    ("Y_MD_ALT", "m", "", "its altitude", "max_mach_descent.altitude_m"),
+    ("Y_F_T", "s", "", "final time", "final.time_s"),
+    ("Y_F_ALT", "m", "", "final altitude", "final.altitude_m"),
+    ("Y_F_DR", "m", "E", "final downrange", "final.downrange_m"),
+    ("Y_F_VE", "m/s", "E", "final east velocity", "final.velocity_east_mps"),
+    ("Y_F_VU", "m/s", "E", "final up velocity", "final.velocity_up_mps"),
+    ("Y_F_MASS", "kg", "", "final mass", "final.mass_kg"),
+    ("Y_RAIL_T", "s", "", "rail exit time", "rail_exit.time_s"),
+    ("Y_RAIL_V", "m/s", "A", "rail exit speed", "rail_exit.speed_mps"),
+    ("Y_W_TOP", "m", "", "activation window: top altitude", "window.descent.altitude_top_m"),
+    ("Y_W_BOT", "m", "", "activation window: bottom altitude", "window.descent.altitude_bottom_m"),
+    ("Y_W_T0", "s", "", "activation window: start", "window.descent.time_start_s"),
+    ("Y_W_T1", "s", "", "activation window: end", "window.descent.time_end_s"),
+    ("Y_W_MACH_AT", "-", "A", "Mach descending through the window's top altitude",
+     "window.mach_at_altitude_max"),
+    ("Y_STEPS", "-", "", "accepted integrator steps", "cost.steps"),
+    ("Y_RHS", "-", "", "right-hand-side calls", "cost.rhs_calls"),
+    ("Y_FAIL_T", "s", "", "time of a failure", None),
+    ("Y_FAIL_CODE", "code", "", "failure status (ST_*)", None),
+    ("Y_FAIL_PHASE", "code", "", "dynamic model at the failure", None),
+    ("Y_WARN", "bits", "", "plausibility warnings (WARN_*)", None),
+])
+
+BURNOUT = _y("B_", "B_N", "summary, per stage burnout (base NY_G + k B_N)", [
+    ("B_T", "s", "", "burnout time", "time_s"),
+    ("B_ALT", "m", "", "altitude", "altitude_m"),
+    ("B_V", "m/s", "A", "air-relative speed", "speed_air_mps"),
+    ("B_MACH", "-", "A", "Mach", "mach"),
+    ("B_DR", "m", "E", "downrange", "downrange_m"),
+    ("B_MASS", "kg", "", "mass", "mass_kg"),
+])
+
+# ---- the activation-window tracker of the observer (the previous sample and the open run)
+WINDOW_TRACKER = _b("W_", "NW", "window tracker", [
+    ("W_IN_RUN", "0/1", "", "inside a contiguous part of the window"),
+    ("W_T0", "s", "", "start of the open part"),
+    ("W_ALT0", "m", "", "altitude at its start"),
+    ("W_PREV_T", "s", "", "previous sample: time"),
+    ("W_PREV_ALT", "m", "", "previous sample: altitude"),
+    ("W_PREV_MARGIN", "-", "", "previous sample: window margin (>= 0 inside)"),
+    ("W_HAS_PREV", "0/1", "", "a previous sample exists"),
+    ("W_PREV_MACH", "-", "A", "previous sample: Mach"),
+])
+
+BLOCKS = (STATE, P_GLOBAL, P_STAGE, P_EVENT, P_ACTION, I_GLOBAL, I_STAGE, I_EVENT, I_ACTION,
+          M_GLOBAL, M_STAGE, AUX, COLUMN_BLOCK, SUMMARY, BURNOUT, WINDOW_TRACKER)
+
+
+def column_name(slot: Slot) -> str:
+    """The history column of an ``O_`` slot: the word before the colon of its meaning."""
+    return slot.meaning.split(":", 1)[0]
+
+
+# ---- codes: named integers (each group one prefix)
+CODES: dict[str, dict[str, int]] = {
+    # event conditions (the mission file's words)
+    "COND_": {"time": 0, "rail_exit": 1, "burnout": 2, "ignition": 3, "apogee": 4, "impact": 5,
+              "altitude_below": 6, "altitude_above": 7, "mach_below": 8, "mach_above": 9,
+              "dynamic_pressure_below": 10, "dynamic_pressure_above": 11,
+              "liftoff": 12},   # internal: the axial force on the rail first exceeds the weight
+    "ACT_": {"ignite": 0, "jettison": 1, "dynamics": 2, "pitch_rate_dps": 3, "elevation_deg": 4,
+             "stop": 5, "turning_frame": 6},
+    "DYN_": {"ramp": 0, "turning": 1, "free": 2, "program": 3},
+    "FRAME_": {"air": 0, "inertial": 1, "trim": 2},
+    "SCHEME_": {"paper": 0, "continuous": 1},
+    "METHOD_": {"rk4": 0, "adaptive": 1},
+    "START_": {"rail": 0, "state": 1},
+    "MASS_": {"impulse": 0, "isp": 1, "table": 2},
+    "TAB_": {"none": 0, "mach": 1, "alpha": 2, "mach_alpha": 3},
+    "EV_": {"armed": 0, "pending": 1, "done": 2},        # event states in the flight loop
+}
+
+STATUS = (   # engine status codes: (name, text); ST_OK first
+    ("ST_OK", "ok"),
+    ("ST_RAIL", "the vehicle never leaves the rail (thrust never exceeds the axial weight, or "
+                "burns out on the rail)"),
+    ("ST_NONFINITE", "the state became non-finite"),
+    ("ST_MASS", "the mass became zero or negative"),
+    ("ST_STEP", "the adaptive step cannot advance (step size underflow)"),
+    ("ST_MAXSTEPS", "the flight exceeded integrator.max_steps"),
+    ("ST_EMPTY", "every stage has been jettisoned: nothing is left to fly"),
+)
+
+WARNINGS = (   # plausibility warning bits of Y_WARN: (name, text)
+    ("WARN_RAIL", "rail exit speed below 15 m/s: the vehicle may not be stable off the rail"),
+    ("WARN_ALPHA", "angle of attack beyond the alpha range of the aerodynamic tables (values "
+                   "clamped)"),
+    ("WARN_MACH", "Mach number beyond the CD/CL table (values clamped at the last Mach)"),
+    ("WARN_ATM_TOP", "the flight leaves the atmosphere model's top (density 0 above it)"),
+)
+
+
+def constants() -> dict[str, Any]:
+    """Every integer constant the engine indexes or switches with, generated from the tables
+    above (``layout`` exports them)."""
+    out: dict[str, Any] = {}
+
+    def put(name, value):
+        if name in out:
+            raise ValueError(f"registry: {name} declared twice")
+        out[name] = value
+
+    for b in BLOCKS:
+        for i, s in enumerate(b.slots):
+            put(s.name, i)
+        put(b.size, len(b.slots) + b.extra)
+    for prefix, table in CODES.items():
+        for word, code in table.items():
+            put(prefix + word.upper(), code)
+    for i, (name, _) in enumerate(STATUS):
+        put(name, i)
+    for i, (name, _) in enumerate(WARNINGS):
+        put(name, 1 << i)
+    return out
+
+
+def markdown() -> str:
+    """The registry as Markdown tables (for the docs)."""
+    lines = ["# Engine layout", "",
+             "Generated by `python -m lhvts.core.registry` from `lhvts/core/registry.py`; do not "
+             "edit by hand.", "",
+             "Frames: I inertial, E Earth-relative, A air-relative, B body, L local.", ""]
+    for b in BLOCKS:
+        lines += [f"## {b.title}", "", f"Size constant `{b.size}` = {len(b.slots) + b.extra}.", "",
+                  "| index | name | unit | frame | meaning | from |", "|---:|---|---|---|---|---|"]
+        for i, s in enumerate(b.slots):
+            src = ", ".join(f"`{b.path_prefix}{p}`" for p in ((s.path,) if s.path is not None else s.spec))
+            src = src or (f"`{s.key}`" if s.key else "")
+            lines.append(f"| {i} | `{s.name}` | {s.unit} | {s.frame} | {s.meaning} | {src} |")
+        lines.append("")
+    lines += ["## Codes", "", "| constant | value | word |", "|---|---:|---|"]
+    for prefix, table in CODES.items():
+        for word, code in table.items():
+            lines.append(f"| `{prefix}{word.upper()}` | {code} | `{word}` |")
+    lines += ["", "## Status codes", "", "| constant | value | meaning |", "|---|---:|---|"]
+    lines += [f"| `{n}` | {i} | {t} |" for i, (n, t) in enumerate(STATUS)]
+    lines += ["", "## Warning bits", "", "| constant | bit | meaning |", "|---|---:|---|"]
+    lines += [f"| `{n}` | {1 << i} | {t} |" for i, (n, t) in enumerate(WARNINGS)]
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    print(markdown(), end="")
