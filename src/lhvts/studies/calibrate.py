@@ -34,6 +34,7 @@ FAILED_RESIDUAL = 1e3      # residual of a target whose flight failed or whose q
 # non-negative, the launch elevation in (0, 90] deg; the fitted values are validated as a mission.
 _POSITIVE = ("_kg", "_scale", "_m2", "isp_s", "isp_g0_mps2", "step_s", "thrust_N",
              "rail_length_m", "max_time_s", "rtol", "atol")
+_WHOLE = ("max_steps",)     # integer keys: the finite differences would leave the integers
 
 
 @dataclass(frozen=True)
@@ -96,6 +97,9 @@ def parse_params(items, c) -> list[tuple[str, ...]]:
             raise InputError(f"empty parameter path {item!r}", key="--param")
         for p in paths:
             nominal_value(c, p)     # InputError with did-you-mean for an unknown path
+            if p.rsplit(".", 1)[-1] in _WHOLE:
+                raise InputError(f"'{p}' takes a whole number: least squares cannot fit it "
+                                 "(use sweep for it)", key="--param")
             if p in seen:
                 raise InputError(f"parameter '{p}' is named twice", key="--param")
             seen.add(p)
