@@ -11,7 +11,9 @@ Public functions
 - :func:`mission_from_dict` -- the validation proper, on a raw TOML dict
 - :func:`builtin_missions` -- name -> (path, one-line description)
 - :func:`get_path`, :func:`set_path`, :func:`numeric_paths` -- parameter paths
-  (``launch.elevation_deg``, ``stage.S31.motor.thrust_scale``, ``event.2.delay_s`` ...)
+  (``launch.elevation_deg``, ``stage.S31.motor.thrust_scale``, ``event.2.delay_s``,
+  ``event.1.value``: the number in ``when = "time:15"``, ``event.2.do.2``: the value of the
+  event's third action ``"pitch_rate_dps:-0.3"`` ...)
 - :func:`apply_overrides`, :func:`parse_override`, :func:`parse_value` -- ``--set PATH=VALUE``
 - :func:`input_hash` -- sha256 of the raw dict and every table file it references
 
@@ -27,6 +29,7 @@ import difflib
 import hashlib
 import json
 import math
+import numbers
 import operator
 import re
 import tomllib
@@ -1065,6 +1068,60 @@ def _sub(parent: dict, name: str, missing: str | None = None) -> Callable[[bool]
     return get
 
 
+_TEXT_NUMBER = _Key("number")
+_ACTION_NUMBER = ("pitch_rate_dps", "elevation_deg")
+
+
+class _InText:
+    """The number written inside an event string (``"time:15"``, ``"pitch_rate_dps:-0.3"``),
+    seen as a one-key mapping {"value": number} so that get_path, set_path and numeric_paths
+    treat it like any other key: reading parses the number after the colon, writing rewrites
+    the string (``"time:15"`` with 14.5 -> ``"time:14.5"``)."""
+
+    def __init__(self, holder, index):
+        self.holder, self.index = holder, index     # holder[index] is the string
+
+    def _parts(self) -> tuple[str, str]:
+        kind, _, arg = str(self.holder[self.index]).partition(":")
+        return kind.strip(), arg.strip()
+
+    def __contains__(self, key) -> bool:
+        try:
+            float(self._parts()[1])
+        except ValueError:
+            return False
+        return key == "value"
+
+    def __getitem__(self, key) -> float:
+        return float(self._parts()[1])
+
+    def __setitem__(self, key, value) -> None:
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+            raise InputError(f"expected a number, got {_what(value)}")
+        text = str(int(value)) if isinstance(value, numbers.Integral) else repr(float(value))
+        self.holder[self.index] = f"{self._parts()[0]}:{text}"
+
+
+def _event_number_slots(i: int, ev: dict) -> Iterator[_Slot]:
+    """``event.<i>.value`` (the number of a time:/altitude_below:/... condition) and
+    ``event.<i>.do.<j>`` (the value of a pitch_rate_dps:/elevation_deg: action), where the
+    event's strings take one."""
+    when = ev.get("when")
+    if isinstance(when, str) and _split(when)[0] in _COND_NUMBER:
+        c = _InText(ev, "when")
+        yield _Slot(f"event.{i}.value", "value", _TEXT_NUMBER, lambda create, c=c: c, False)
+    do = ev.get("do")
+    if isinstance(do, str):             # a single action may be written without the list
+        places = [(ev, "do")]
+    else:
+        places = [(do, j) for j in range(len(do))] if isinstance(do, list) else []
+    for j, (holder, index) in enumerate(places):
+        action = holder[index]
+        if isinstance(action, str) and _split(action)[0] in _ACTION_NUMBER:
+            c = _InText(holder, index)
+            yield _Slot(f"event.{i}.do.{j}", "value", _TEXT_NUMBER, lambda create, c=c: c, False)
+
+
 def _slots(raw: Mapping) -> Iterator[_Slot]:
     """Every addressable key of the mission (scalars and tables), in file order."""
     for sec in _PLAIN_SECTIONS:
@@ -1100,6 +1157,7 @@ def _slots(raw: Mapping) -> Iterator[_Slot]:
                 for key in ("when", "delay_s"):
                     yield _Slot(f"event.{i}.{key}", key, _SCHEMA["event"][key],
                                 lambda create, ev=ev: ev, True)
+                yield from _event_number_slots(i, ev)
 
 
 def _find(raw: Mapping, path: str, file: str | None = None) -> _Slot:
@@ -1109,6 +1167,22 @@ def _find(raw: Mapping, path: str, file: str | None = None) -> _Slot:
         slots.setdefault(s.path, s)
     if path in slots:
         return slots[path]
+    m = re.fullmatch(r"event\.(\d+)\.(value|do\.(\d+))", path)
+    events = raw.get("event")
+    if m and isinstance(events, list) and int(m.group(1)) < len(events) \
+            and isinstance(events[int(m.group(1))], dict):
+        ev = events[int(m.group(1))]
+        if m.group(3) is None:
+            raise InputError(f"event {m.group(1)}'s condition {ev.get('when')!r} has no number "
+                             "(event.<i>.value is the number of a time:, altitude_below:/above:, "
+                             "mach_below:/above: or dynamic_pressure_below:/above: condition)", file=file, key=path)
+        do = ev.get("do")
+        do = [do] if isinstance(do, str) else do if isinstance(do, list) else []
+        j = int(m.group(3))
+        what = f"its action {do[j]!r} has no number" if j < len(do) else \
+            f"it has {len(do)} action{'s' if len(do) != 1 else ''} (do.<j> counts from 0)"
+        raise InputError(f"event {m.group(1)}: {what} (event.<i>.do.<j> is the value of a "
+                         "pitch_rate_dps: or elevation_deg: action)", file=file, key=path)
     s = difflib.get_close_matches(path, list(slots), n=1, cutoff=0.5)
     hint = f"; did you mean '{s[0]}'?" if s else ""
     raise InputError(f"unknown parameter path '{path}'{hint}", file=file, key=path)
