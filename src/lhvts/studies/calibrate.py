@@ -132,8 +132,9 @@ def _resolve(mission):
 class _Problem:
     """Residuals and their Jacobian from one batch call per point (cached for the solver)."""
 
-    def __init__(self, c, groups, targets, x0, x_scale, lb, ub, threads, rel_step):
+    def __init__(self, c, groups, targets, x0, x_scale, lb, ub, threads, rel_step, record=None):
         self.c, self.groups, self.targets = c, groups, targets
+        self.record = record
         self.x0, self.s, self.lb, self.ub = x0, x_scale, lb, ub
         self.threads, self.rel_step = threads, rel_step
         self.scale = np.array([t.scale / t.weight for t in targets])
@@ -151,6 +152,8 @@ class _Problem:
         self.engine_s += time.perf_counter() - t0
         self.flights += X.shape[0]
         self.batches += 1
+        if self.record is not None:
+            self.record.append((X.copy(), r))
         return np.column_stack([r.column(t.key) for t in self.targets])
 
     def residuals_of(self, Y: np.ndarray) -> np.ndarray:
@@ -213,13 +216,15 @@ def reproduce_command(mission_arg: str, overrides, parameters: dict[str, float])
 
 
 def calibrate(mission, params, targets, threads: int | None = None, rel_step: float = REL_STEP,
-              max_evaluations: int = 100, tol: float = 1e-12) -> dict:
+              max_evaluations: int = 100, tol: float = 1e-12, record: list | None = None) -> dict:
     """Fit ``params`` (paths, or comma-joined groups of paths sharing one value) so that the
     summary matches ``targets`` (``"KEY=VALUE[@WEIGHT]"`` strings or a dict key -> value).
 
     Returns ``parameters`` {path: value}, ``targets`` {key: {target, value, residual, weight}},
     ``start`` {path: value}, ``evaluations`` (flights), ``batches``, ``engine_s``, ``success``,
-    ``message``, ``cost`` (half the sum of squared residuals)."""
+    ``message``, ``cost`` (half the sum of squared residuals). ``record``: a list that gets
+    one ``(X, BatchResult)`` per batch flown (X: the parameter rows, one column per group;
+    row 0 the evaluation point, then the +/- finite-difference neighbours of each group)."""
     from scipy.optimize import least_squares
 
     c = _resolve(mission)
@@ -233,7 +238,7 @@ def calibrate(mission, params, targets, threads: int | None = None, rel_step: fl
     x0 = np.clip(x0, lb, ub)
     s = np.where(x0 != 0.0, np.abs(x0), 1.0)
     ensure_batch_compiled()
-    prob = _Problem(c, groups, tg, x0, s, lb, ub, threads, rel_step)
+    prob = _Problem(c, groups, tg, x0, s, lb, ub, threads, rel_step, record)
 
     z0 = np.ones_like(x0)
     r0, _, y0 = prob.evaluate(z0)

@@ -63,8 +63,10 @@ def _resolve(mission):
 class _Evaluator:
     """Flies payload masses in batches and remembers every (mass, Mach at altitude)."""
 
-    def __init__(self, c, path: str, altitude_m: float, threads: int | None):
+    def __init__(self, c, path: str, altitude_m: float, threads: int | None, record=None,
+                 label: str = ""):
         self.c, self.path, self.altitude_m, self.threads = c, path, altitude_m, threads
+        self.record, self.label = record, label
         self.masses: list[float] = []
         self.mach: list[float] = []
         self.engine_s = 0.0
@@ -77,6 +79,8 @@ class _Evaluator:
                       threads=self.threads)
         self.engine_s += time.perf_counter() - t0
         self.batches += 1
+        if self.record is not None:
+            self.record.append((self.label, m.copy(), r))
         mach = r.column(MACH_AT)
         self.masses.extend(m.tolist())
         self.mach.extend(mach.tolist())
@@ -255,7 +259,7 @@ def _scout_mission(c):
 
 
 def size_payload(mission, mach: float, altitude_m: float, threads: int | None = None,
-                 tol_kg: float = 0.01, scout: bool = True) -> dict:
+                 tol_kg: float = 0.01, scout: bool = True, record: list | None = None) -> dict:
     """The heaviest payload reaching ``mach`` when descending through ``altitude_m``.
 
     ``mission``: a Mission, a compiled mission, a mission file or a built-in name. Returns
@@ -270,6 +274,9 @@ def size_payload(mission, mach: float, altitude_m: float, threads: int | None = 
     flights: the answer is still a bracket of RK4 flights (the mission's integrator) narrower
     than ``tol_kg`` around the root. Whenever the scout gives no bracket, the whole search is
     flown with RK4.
+
+    ``record``: a list that gets one ``(integrator, masses, BatchResult)`` per batch flown, in
+    order (integrator: "adaptive scout" or the mission's method).
     """
     mach = float(mach)
     altitude_m = float(altitude_m)
@@ -289,13 +296,13 @@ def size_payload(mission, mach: float, altitude_m: float, threads: int | None = 
     hi = max(3.0 * nominal, 10.0 * lo)
     ensure_batch_compiled()     # compilation (or loading numba's cache) is not engine time
 
-    ev = _Evaluator(c, path, altitude_m, threads)
+    ev = _Evaluator(c, path, altitude_m, threads, record, c.mission.integrator.method)
     scout_ev = None
     bracket = None
     curvature = None
     cs = _scout_mission(c) if scout else None
     if cs is not None:
-        scout_ev = _Evaluator(cs, path, altitude_m, threads)
+        scout_ev = _Evaluator(cs, path, altitude_m, threads, record, "adaptive scout")
         try:
             a, b = _refine(scout_ev, mach, *_bracket(scout_ev, mach, lo, hi, n0), k, tol_kg)
         except InputError:
