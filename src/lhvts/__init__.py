@@ -2,7 +2,10 @@
 
 __version__ = "0.1.0"
 
-__all__ = ["__version__", "simulate", "load_mission"]
+__all__ = ["__version__", "simulate", "load_mission", "sweep", "montecarlo", "calibrate",
+           "size_payload"]
+
+_STUDIES = ("sweep", "montecarlo", "calibrate", "size_payload")
 
 
 def __getattr__(name):  # lazy: `import lhvts` stays light
@@ -12,4 +15,7 @@ def __getattr__(name):  # lazy: `import lhvts` stays light
     if name == "load_mission":
         from lhvts.io.mission import load_mission
         return load_mission
+    if name in _STUDIES:
+        from lhvts.studies import api
+        return getattr(api, name)
     raise AttributeError(name)
