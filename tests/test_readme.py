@@ -5,6 +5,8 @@ install/test commands, and every command of its command table exists in the CLI.
 import re
 from pathlib import Path
 
+import pytest
+
 README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
 
 
@@ -21,6 +23,19 @@ def test_python_api_block_runs():
     traj = ns["traj"]
     assert traj.summary()["apogee"]["altitude_m"] > 200e3
     assert len(traj.to_pandas()) == len(traj["mach"])
+
+
+def test_python_api_of_the_studies_block_runs():
+    """The studies' block executes; its results are checked against the paper's calibrated
+    V07 flight (ignition at 15 s: 153.6 km range; the 400 kg sizing result)."""
+    block = re.search(r"### Python API of the studies\n.*?```python\n(.*?)```", README, re.S).group(1)
+    ns: dict = {}
+    exec(compile(block, "README.md", "exec"), ns)
+    assert list(ns["sw"].values) == [14.0, 15.0, 16.0]
+    assert ns["sw"]["impact.downrange_m"][1] == pytest.approx(153.6e3, rel=2e-3)
+    assert len(ns["mc"].to_pandas()) == 50
+    assert ns["cal"].success
+    assert ns["size"].max_payload_kg == pytest.approx(400.0, abs=1.0)
 
 
 def test_every_documented_command_exists():
