@@ -112,13 +112,13 @@ def test_size_payload_rows_are_single_flights(tmp_path):
     assert s == cli
     df = r.to_pandas()
     assert len(df) == r.data["evaluations"]
+    payload = "stage.payload.inert_mass_kg"
     row = df.iloc[len(df) // 2]
     one = lhvts.simulate("vsb30-v07", {**FAST, "window.altitude_max_m": 30000.0,
-                                       "stage.payload.inert_mass_kg": row["stage.payload.inert_mass_kg"]},
-                         record=False).summary()
-    assert row["window.mach_at_altitude_max"] == pytest.approx(one["window"]["mach_at_altitude_max"],
-                                                               rel=1e-12)
-    reaching = df[df["reaches"]]["stage.payload.inert_mass_kg"]
+                                       payload: row[payload]}, record=False).summary()
+    mach = one["window"]["mach_at_altitude_max"]
+    assert row["window.mach_at_altitude_max"] == pytest.approx(mach, rel=1e-12)
+    reaching = df[df["reaches"]][payload]
     assert reaching.max() == r.max_payload_kg
 
 

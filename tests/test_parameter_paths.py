@@ -174,7 +174,8 @@ def test_set_on_the_command_line(tmp_path):
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     cli = json.loads(p.stdout)
-    api = lhvts.simulate("vsb30-hypersonic", overrides={"event.2.do.2": -0.3}, record=False).summary()
+    api = lhvts.simulate("vsb30-hypersonic", overrides={"event.2.do.2": -0.3},
+                         record=False).summary()
     base = lhvts.simulate("vsb30-hypersonic", record=False).summary()
     assert cli["impact"]["downrange_m"] == pytest.approx(api["impact"]["downrange_m"], rel=1e-12)
     assert abs(api["impact"]["downrange_m"] - base["impact"]["downrange_m"]) > 100.0

@@ -1175,7 +1175,8 @@ def _find(raw: Mapping, path: str, file: str | None = None) -> _Slot:
         if m.group(3) is None:
             raise InputError(f"event {m.group(1)}'s condition {ev.get('when')!r} has no number "
                              "(event.<i>.value is the number of a time:, altitude_below:/above:, "
-                             "mach_below:/above: or dynamic_pressure_below:/above: condition)", file=file, key=path)
+                             "mach_below:/above: or dynamic_pressure_below:/above: condition)",
+                             file=file, key=path)
         do = ev.get("do")
         do = [do] if isinstance(do, str) else do if isinstance(do, list) else []
         j = int(m.group(3))

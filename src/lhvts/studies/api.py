@@ -17,10 +17,9 @@ Bad input raises :class:`lhvts.errors.InputError` (the command line's exit code 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
