@@ -153,7 +153,7 @@ def test_every_path_set_reaches_the_flight(name):
         c_dict = compile_mission(load_mission(name, {path: new}))
         c_text = compile_mission(load_mission(name, [f"{path}={new!r}"]))
         if path == "integrator.max_steps":
-            got = (c_dict.I[L.I_MAXSTEPS], c_text.I[L.I_MAXSTEPS])
+            got = (c_dict.I[L.I_MAX_STEPS], c_text.I[L.I_MAX_STEPS])
         else:
             got = (c_dict.P[c_dict.paths[path]], c_text.P[c_text.paths[path]])
         if not (got[0] == new and got[1] == new):
@@ -272,7 +272,7 @@ def test_sweep_of_s30_ignition_moves_the_ignition(tmp_path):
     c = compile_mission(load_mission("vsb30-v07"))
     b = run_batch(c, {"event.1.value": values})
     k = c.stage_names.index("S30")
-    burnout = b.S[:, L.NY_G + k * L.BS + L.B_T]
+    burnout = b.S[:, L.NY_G + k * L.B_N + L.B_T]
     np.testing.assert_allclose(burnout, values + 29.0, rtol=0, atol=1e-9)
 
     r = sweep(c, "event.1.value", values)
