@@ -16,12 +16,7 @@ def _num(x):
     return None if not math.isfinite(x) else x
 
 
-WARNINGS = (
-    (1, "rail exit speed below 15 m/s: the vehicle may not be stable off the rail"),
-    (2, "angle of attack beyond the alpha range of the aerodynamic tables (values clamped)"),
-    (4, "Mach number beyond the CD/CL table (values clamped at the last Mach)"),
-    (8, "the flight leaves the atmosphere model's top (density 0 above it)"),
-)
+WARNINGS = L.WARNING_TEXT
 
 
 def warnings_of(S) -> list[str]:
@@ -29,44 +24,33 @@ def warnings_of(S) -> list[str]:
     return [text for bit, text in WARNINGS if w & bit]
 
 
+def _nested(S, keys: dict[str, int], base: int = 0) -> dict:
+    """A nested dict of summary values from dotted keys (``apogee.altitude_m`` -> S index)."""
+    out: dict = {}
+    for key, i in keys.items():
+        *parents, leaf = key.split(".")
+        d = out
+        for p in parents:
+            d = d.setdefault(p, {})
+        d[leaf] = _num(S[base + i])
+    return out
+
+
 def summary_dict(name: str, S: np.ndarray, stage_names, has_window: bool, engine_s: float | None,
                  method: str) -> dict:
-    """The JSON summary (mission-format.md) from the engine's summary vector. Absent: None."""
-
-    def extreme(i):
-        return {"value_Pa" if i in (L.Y_QA_V, L.Y_QD_V) else "value": _num(S[i]),
-                "time_s": _num(S[i + 1]), "altitude_m": _num(S[i + 2])}
-
-    out = {
-        "mission": name,
-        "apogee": {"altitude_m": _num(S[L.Y_APO_ALT]), "time_s": _num(S[L.Y_APO_T]),
-                   "downrange_m": _num(S[L.Y_APO_DR])},
-        "impact": {"time_s": _num(S[L.Y_IMP_T]), "downrange_m": _num(S[L.Y_IMP_DR])},
-        "max_dynamic_pressure_ascent": extreme(L.Y_QA_V),
-        "max_dynamic_pressure_descent": extreme(L.Y_QD_V),
-        "max_mach_ascent": extreme(L.Y_MA_V),
-        "max_mach_descent": extreme(L.Y_MD_V),
-        "final": {"time_s": _num(S[L.Y_F_T]), "altitude_m": _num(S[L.Y_F_ALT]),
-                  "downrange_m": _num(S[L.Y_F_DR]), "velocity_east_mps": _num(S[L.Y_F_VE]),
-                  "velocity_up_mps": _num(S[L.Y_F_VU]), "mass_kg": _num(S[L.Y_F_MASS])},
-        "rail_exit": {"time_s": _num(S[L.Y_RAIL_T]), "speed_mps": _num(S[L.Y_RAIL_V])},
-        "burnouts": {},
-    }
+    """The JSON summary from the engine's summary vector, laid out by the registry's summary
+    keys (``lhvts.core.registry.SUMMARY``). Absent: None."""
+    body = _nested(S, L.SUMMARY_KEYS)
+    window = body.pop("window")
+    body.pop("cost")                  # rebuilt below with the run's own fields
+    out = {"mission": name, **body, "burnouts": {}}
     for k, nm in enumerate(stage_names):
         b = L.NY_G + k * L.B_N
         if math.isfinite(S[b + L.B_T]):
-            out["burnouts"][nm] = {"time_s": _num(S[b + L.B_T]), "altitude_m": _num(S[b + L.B_ALT]),
-                                   "speed_air_mps": _num(S[b + L.B_V]), "mach": _num(S[b + L.B_MACH]),
-                                   "downrange_m": _num(S[b + L.B_DR]), "mass_kg": _num(S[b + L.B_MASS])}
+            out["burnouts"][nm] = _nested(S, L.BURNOUT_KEYS, b)
     if has_window:
-        if math.isfinite(S[L.Y_W_T0]):
-            out["window"] = {"descent": {"altitude_top_m": _num(S[L.Y_W_TOP]),
-                                         "altitude_bottom_m": _num(S[L.Y_W_BOT]),
-                                         "time_start_s": _num(S[L.Y_W_T0]),
-                                         "time_end_s": _num(S[L.Y_W_T1])}}
-        else:
-            out["window"] = {"descent": None}
-        out["window"]["mach_at_altitude_max"] = _num(S[L.Y_W_MACH_AT])
+        out["window"] = {"descent": window["descent"] if math.isfinite(S[L.Y_W_T0]) else None,
+                         "mach_at_altitude_max": window["mach_at_altitude_max"]}
     out["warnings"] = warnings_of(S)
     out["cost"] = {"steps": int(S[L.Y_STEPS]), "rhs_calls": int(S[L.Y_RHS]),
                    "engine_s": engine_s, "method": method}

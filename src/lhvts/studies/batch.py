@@ -21,28 +21,7 @@ from lhvts.trajectory import summary_dict
 
 # Flat summary quantities (dotted paths into the JSON summary) and their index in the engine's
 # summary vector.
-FLAT = {
-    "apogee.altitude_m": L.Y_APO_ALT, "apogee.time_s": L.Y_APO_T, "apogee.downrange_m": L.Y_APO_DR,
-    "impact.time_s": L.Y_IMP_T, "impact.downrange_m": L.Y_IMP_DR,
-    "max_dynamic_pressure_ascent.value_Pa": L.Y_QA_V,
-    "max_dynamic_pressure_ascent.time_s": L.Y_QA_T,
-    "max_dynamic_pressure_ascent.altitude_m": L.Y_QA_ALT,
-    "max_dynamic_pressure_descent.value_Pa": L.Y_QD_V,
-    "max_dynamic_pressure_descent.time_s": L.Y_QD_T,
-    "max_dynamic_pressure_descent.altitude_m": L.Y_QD_ALT,
-    "max_mach_ascent.value": L.Y_MA_V, "max_mach_ascent.time_s": L.Y_MA_T,
-    "max_mach_ascent.altitude_m": L.Y_MA_ALT,
-    "max_mach_descent.value": L.Y_MD_V, "max_mach_descent.time_s": L.Y_MD_T,
-    "max_mach_descent.altitude_m": L.Y_MD_ALT,
-    "final.time_s": L.Y_F_T, "final.altitude_m": L.Y_F_ALT, "final.downrange_m": L.Y_F_DR,
-    "final.velocity_east_mps": L.Y_F_VE, "final.velocity_up_mps": L.Y_F_VU,
-    "final.mass_kg": L.Y_F_MASS,
-    "window.descent.altitude_top_m": L.Y_W_TOP, "window.descent.altitude_bottom_m": L.Y_W_BOT,
-    "window.descent.time_start_s": L.Y_W_T0, "window.descent.time_end_s": L.Y_W_T1,
-    "window.mach_at_altitude_max": L.Y_W_MACH_AT,
-    "rail_exit.time_s": L.Y_RAIL_T, "rail_exit.speed_mps": L.Y_RAIL_V,
-    "cost.steps": L.Y_STEPS, "cost.rhs_calls": L.Y_RHS,
-}
+FLAT = dict(L.SUMMARY_KEYS)
 
 
 @dataclass(frozen=True)
