@@ -40,7 +40,7 @@ vehicle axis, normal counter-clockwise from it), ``L`` local (up, east at the ve
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 

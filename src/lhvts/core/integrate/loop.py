@@ -34,7 +34,7 @@ from lhvts.core.layout import (
     I_PROGRAM_TAB, I_START, I_WIND_TAB, IE_COND, M_BOTTOM, M_DYN, M_FRAME, M_HELD, M_NG,
     M_PITCH_RATE, M_STOP, M_T_MID, METHOD_RK4, MS_BURN_END_T, MS_BURNING, MS_IGNITION_T,
     MS_N, NCOL, NSTATE, NW, NX, NY_G, O_DOWNRANGE, O_MASS, O_ALT, O_TIME, O_VEL_EAST, O_VEL_UP,
-    P_EARTH_A_M, P_EARTH_OMEGA, P_MAX_TIME_S, P_OUTPUT_STEP_S, P_RAIL_LENGTH_M, P_START_ALT_M,
+    P_EARTH_A_M, P_EARTH_OMEGA, P_MAX_TIME_S, P_OUTPUT_STEP_S, P_START_ALT_M,
     P_START_ELEV_DEG, P_START_PITCH_DPS, P_START_VE_MPS, P_START_VU_MPS, P_STEP_S,
     P_WINDOW_ALT_MAX_M, P_DIRECTION, PE_DELAY_S, PE_VALUE, R_X, R_Y, ST_MASS, ST_MAXSTEPS,
     ST_NONFINITE, ST_OK, ST_RAIL, ST_STEP, START_RAIL, THETA, V_X, V_Y, W_IN_RUN, W_PREV_ALT, W_PREV_T, WARN_RAIL, X_ALT_M,
@@ -342,33 +342,36 @@ def history_capacity(P, I, record):
 
 
 @njit(cache=True, error_model="numpy")
-def fly(P, I, T, record):
-    """Fly one mission. Returns (status, summary S, rows[:n] if record, event log (t, index))."""
+def work_arrays(P, I, record):
+    """The flight's arrays: mode, summary, window tracker, states, stages, aux values, one row,
+    the history, the event log and the event work arrays."""
     ns = I[I_N_STAGES]
     ne = I[I_N_EVENTS]
-    M = np.zeros(M_NG + ns * MS_N)
-    S = np.full(NY_G + ns * B_N, NAN)
+    M = np.zeros(M_NG + ns * MS_N)                # the mode (layout M_*)
+    S = np.full(NY_G + ns * B_N, NAN)             # the summary (layout Y_*, B_*)
     S[Y_WARN] = 0.0
-    W = np.zeros(NW)
-    y = np.zeros(NSTATE)
-    ynew = np.zeros(NSTATE)
-    yev = np.zeros(NSTATE)
-    k1 = np.zeros(NSTATE)
-    f_end = np.zeros(NSTATE)
-    K = np.zeros((K_STAGE + 1, NSTATE))
-    aux = np.zeros(NX)
-    aux_end = np.zeros(NX)
+    W = np.zeros(NW)                              # the window tracker (layout W_*)
+    states = np.zeros((5, NSTATE))                # state, step end, event trial, f(t), f(t + h)
+    K = np.zeros((K_STAGE + 1, NSTATE))           # stages of a step
+    auxes = np.zeros((2, NX))                     # aux values at t and at the step's end
     row = np.zeros(NCOL)
     rows = np.empty((history_capacity(P, I, record), NCOL))
-    nrows = 0
-    log_t = np.full(ne + 1, NAN)
+    log_t = np.full(ne + 1, NAN)                  # the event log: instant and event index
     log_e = np.full(ne + 1, -1)
-    nlog = 0
     ev_state = np.zeros(ne, dtype=np.int64)      # EV_ARMED, EV_PENDING, EV_DONE
-    ev_t = np.full(ne, NAN)
-    gprev = np.zeros(ne)
-    hloc = np.full(ne, NAN)
-    gnew = np.full(ne, NAN)
+    ev = np.full((4, ne), NAN)                    # pending time, g before, g after, crossing
+    return M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_state, ev
+
+
+@njit(cache=True, error_model="numpy")
+def fly(P, I, T, record):
+    """Fly one mission. Returns (status, summary S, rows[:n] if record, event log (t, index))."""
+    M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_state, ev = work_arrays(P, I, record)
+    y, ynew, yev, k1, f_end = states[0], states[1], states[2], states[3], states[4]
+    aux, aux_end = auxes[0], auxes[1]
+    ev_t, gprev, gnew, hloc = ev[0], ev[1], ev[2], ev[3]
+    nrows = 0
+    nlog = 0
     rk4 = I[I_METHOD] == METHOD_RK4
     nsteps = 0
     nrhs = 0
@@ -384,17 +387,13 @@ def fly(P, I, T, record):
     first = True
     while True:
         # 1. the instant t: burnout states and a pre-event sample, then the due timed events
-        if not first:
-            due = any_due(t, I, ev_state, ev_t)
-            record_burnouts(t, y, aux, P, I, M, S, row)
-            if due:
-                rows, nrows = observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
-        if fired_any:
-            nlog, st, fired = fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog)
-            if st != ST_OK:
-                status = st
-            if fired:
-                k1_valid = False
+        rows, nrows, nlog, st, fired = instant(t, first, fired_any, y, aux, P, I, T, M, S, W,
+                                               descent, record, rows, nrows, row, ev_state, ev_t,
+                                               log_t, log_e, nlog)
+        if st != ST_OK:
+            status = st
+        if fired:
+            k1_valid = False
         fired_any = False
         # 2. a new interval: its end, the flags of the coming interval, f(t, y)
         if not k1_valid:
@@ -414,35 +413,15 @@ def fly(P, I, T, record):
         if stop:
             break
         # 5. one step, not past the next breakpoint, truncated at the first state event
-        hs, err, landing, n, status = attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end)
+        hs, h, landing, truncated, n, status = take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux,
+                                                         aux_end, P, I, T, M, ev_state, gprev,
+                                                         gnew, hloc)
         nrhs += n
         if status != ST_OK:
+            if status == ST_MASS:
+                t = t + hs
             break
-        if rk4:
-            evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
-            nrhs += 1
-        else:
-            f_end[:] = K[6]
-            h = next_step_size(hs, err)
-        if aux_end[X_MASS_KG] <= 0.0:
-            t = t + hs
-            status = ST_MASS
-            break
-        if not finite_state(ynew):
-            status = ST_NONFINITE
-            break
-        hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev,
-                         gnew, hloc)
-        nrhs += n
         told = t
-        truncated = hmin < math.inf and hmin < hs - ROOT_TOL
-        if truncated:
-            step(t, y, hmin, k1, P, I, T, M, K, yev, aux)
-            ynew[:] = yev
-            hs = hmin
-            evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
-            nrhs += 4 if rk4 else 7
-            landing = False
         if not rk4:
             rows, nrows, jout, n = dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows,
                                                  nrows, row, P, I, T, M, K, aux, S, W, descent)
@@ -462,6 +441,64 @@ def fly(P, I, T, record):
     if record and (nrows == 0 or rows[nrows - 1, O_TIME] != t):
         rows, nrows = append(rows, nrows, row)
     return status, S, rows[:nrows], log_t[:nlog], log_e[:nlog]
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def copy_into(dst, src):
+    for i in range(dst.shape[0]):
+        dst[i] = src[i]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, P, I, T, M, ev_state, gprev,
+              gnew, hloc):
+    """One step from t (``attempt``), f at its end, the mass and finiteness checks, and the
+    state events over it: the step is truncated at the earliest located crossing. Returns
+    (length, next step size, landing on tb, truncated, RHS calls, status)."""
+    rk4 = I[I_METHOD] == METHOD_RK4
+    hs, err, landing, nrhs, status = attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end)
+    if status != ST_OK:
+        return hs, h, landing, False, nrhs, status
+    if rk4:
+        evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
+        nrhs += 1
+    else:
+        copy_into(f_end, K[6])
+        h = next_step_size(hs, err)
+    if aux_end[X_MASS_KG] <= 0.0:
+        return hs, h, landing, False, nrhs, ST_MASS
+    if not finite_state(ynew):
+        return hs, h, landing, False, nrhs, ST_NONFINITE
+    hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev, gnew,
+                     hloc)
+    nrhs += n
+    truncated = hmin < math.inf and hmin < hs - ROOT_TOL
+    if truncated:
+        step(t, y, hmin, k1, P, I, T, M, K, yev, aux)
+        copy_into(ynew, yev)
+        hs = hmin
+        evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
+        nrhs += 4 if rk4 else 7
+        landing = False
+    return hs, h, landing, truncated, nrhs, ST_OK
+
+
+@njit(cache=True, error_model="numpy")
+def instant(t, first, fired_any, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row,
+            ev_state, ev_t, log_t, log_e, nlog):
+    """The instant t before its step: burnout states, a sample before the events if some are
+    due, then (after a breakpoint or an event) the due timed events fire. Returns (rows, nrows,
+    nlog, status, whether any fired)."""
+    if not first:
+        due = any_due(t, I, ev_state, ev_t)
+        record_burnouts(t, y, aux, P, I, M, S, row)
+        if due:
+            rows, nrows = observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
+    status = ST_OK
+    fired = False
+    if fired_any:
+        nlog, status, fired = fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog)
+    return rows, nrows, nlog, status, fired
 
 
 @njit(cache=True, error_model="numpy")
