@@ -399,6 +399,7 @@ STATUS = (   # engine status codes: (name, text); ST_OK first
     ("ST_STEP", "the adaptive step cannot advance (step size underflow)"),
     ("ST_MAXSTEPS", "the flight exceeded integrator.max_steps"),
     ("ST_EMPTY", "every stage has been jettisoned: nothing is left to fly"),
+    ("ST_HISTORY_FULL", "internal: the time history needs more rows (the flight is flown again)"),
 )
 
 WARNINGS = (   # plausibility warning bits of Y_WARN: (name, text)

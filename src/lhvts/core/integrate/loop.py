@@ -25,7 +25,7 @@ from lhvts.core.dynamics import evaluate, sample_air
 from lhvts.core.integrate.actions import do_actions, set_axis_elevation
 from lhvts.core.integrate.events import ROOT_TOL, arm_events, detect, event_g, is_state_event
 from lhvts.core.integrate.observer import (
-    TIME_TOL, append, close_window, fill_row, record_burnouts, track,
+    TIME_TOL, close_window, fill_row, record_burnouts, track,
 )
 from lhvts.core.integrate.steppers import K_STAGE, step, turning_split
 from lhvts.core.layout import (
@@ -37,7 +37,7 @@ from lhvts.core.layout import (
     P_EARTH_A_M, P_EARTH_OMEGA, P_MAX_TIME_S, P_OUTPUT_STEP_S, P_START_ALT_M,
     P_START_ELEV_DEG, P_START_PITCH_DPS, P_START_VE_MPS, P_START_VU_MPS, P_STEP_S,
     P_WINDOW_ALT_MAX_M, P_DIRECTION, PE_DELAY_S, PE_VALUE, R_X, R_Y, ST_MASS, ST_MAXSTEPS,
-    ST_NONFINITE, ST_OK, ST_RAIL, ST_STEP, START_RAIL, THETA, V_X, V_Y, W_IN_RUN, W_PREV_ALT, W_PREV_T, WARN_RAIL, X_ALT_M,
+    ST_HISTORY_FULL, ST_NONFINITE, ST_OK, ST_RAIL, ST_STEP, START_RAIL, THETA, V_X, V_Y, W_IN_RUN, W_PREV_ALT, W_PREV_T, WARN_RAIL, X_ALT_M,
     X_MASS_KG, X_RAIL_ACC, X_VA_MPS, Y_APO_ALT, Y_APO_DR, Y_APO_T, Y_F_ALT, Y_F_DR, Y_F_MASS,
     Y_F_T, Y_F_VE, Y_F_VU, Y_FAIL_CODE, Y_FAIL_PHASE, Y_FAIL_T, Y_IMP_DR, Y_IMP_T, Y_RAIL_T,
     Y_RAIL_V, Y_RHS, Y_STEPS, Y_WARN, event_i, event_p, stage_m,
@@ -211,13 +211,13 @@ def next_step_size(hs, err):
     return hs * min(STEP_GROWTH_MAX, max(STEP_SHRINK_MIN, STEP_SAFETY * err ** -0.2))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows, row, P, I, T, M, K,
                   aux, S, W, descent):
     """Adaptive steps: the output-grid samples inside (told, told + hs], from the cubic Hermite
     interpolant of (y, f) at the step's ends. Summary-only runs skip them where the whole step is
     above the sensible atmosphere (SAMPLE_CEILING_M, or the window top if higher): q and Mach
-    extremes are below it. Returns (rows, nrows, jout, RHS calls)."""
+    extremes are below it. Returns (nrows, -1 if the history is full; jout; RHS calls)."""
     outstep = P[P_OUTPUT_STEP_S]
     nrhs = 0
     while jout * outstep <= told + TIME_TOL:
@@ -241,12 +241,11 @@ def dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows, row, 
             nrhs += 1
         else:                    # the summary needs the air data only
             sample_air(ys, P, I, T, aux)
-        fill_row(to, ys, aux, P, I, M, row)
-        track(row, S, W, descent, I, P, T, M)
-        if record:
-            rows, nrows = append(rows, nrows, row)
+        nrows = observe(to, ys, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
+        if nrows < 0:
+            break
         jout += 1
-    return rows, nrows, jout, nrhs
+    return nrows, jout, nrhs
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -342,7 +341,7 @@ def history_capacity(P, I, record):
 
 
 @njit(cache=True, error_model="numpy")
-def work_arrays(P, I, record):
+def work_arrays(P, I, capacity):
     """The flight's arrays: mode, summary, window tracker, states, stages, aux values, one row,
     the history, the event log and the event work arrays."""
     ns = I[I_N_STAGES]
@@ -355,7 +354,7 @@ def work_arrays(P, I, record):
     K = np.zeros((K_STAGE + 1, NSTATE))           # stages of a step
     auxes = np.zeros((2, NX))                     # aux values at t and at the step's end
     row = np.zeros(NCOL)
-    rows = np.empty((history_capacity(P, I, record), NCOL))
+    rows = np.empty((capacity, NCOL))
     log_t = np.full(ne + 1, NAN)                  # the event log: instant and event index
     log_e = np.full(ne + 1, -1)
     ev_state = np.zeros(ne, dtype=np.int64)      # EV_ARMED, EV_PENDING, EV_DONE
@@ -366,7 +365,20 @@ def work_arrays(P, I, record):
 @njit(cache=True, error_model="numpy")
 def fly(P, I, T, record):
     """Fly one mission. Returns (status, summary S, rows[:n] if record, event log (t, index))."""
-    M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_state, ev = work_arrays(P, I, record)
+    capacity = history_capacity(P, I, record)
+    while True:
+        M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_state, ev = work_arrays(P, I, capacity)
+        status, nrows, nlog = run(P, I, T, record, M, S, W, states, K, auxes, row, rows, log_t,
+                                  log_e, ev_state, ev)
+        if status != ST_HISTORY_FULL:
+            return status, S, rows[:nrows], log_t[:nlog], log_e[:nlog]
+        capacity *= 2
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def run(P, I, T, record, M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_state, ev):
+    """The flight loop on the given work arrays (no allocation). Returns (status, rows, events
+    logged); ST_HISTORY_FULL when the history needs more rows."""
     y, ynew, yev, k1, f_end = states[0], states[1], states[2], states[3], states[4]
     aux, aux_end = auxes[0], auxes[1]
     ev_t, gprev, gnew, hloc = ev[0], ev[1], ev[2], ev[3]
@@ -387,9 +399,11 @@ def fly(P, I, T, record):
     first = True
     while True:
         # 1. the instant t: burnout states and a pre-event sample, then the due timed events
-        rows, nrows, nlog, st, fired = instant(t, first, fired_any, y, aux, P, I, T, M, S, W,
-                                               descent, record, rows, nrows, row, ev_state, ev_t,
-                                               log_t, log_e, nlog)
+        nrows, nlog, st, fired = instant(t, first, fired_any, y, aux, P, I, T, M, S, W, descent,
+                                         record, rows, nrows, row, ev_state, ev_t, log_t, log_e,
+                                         nlog)
+        if nrows < 0:
+            return ST_HISTORY_FULL, 0, 0
         if st != ST_OK:
             status = st
         if fired:
@@ -406,7 +420,9 @@ def fly(P, I, T, record):
         # 3. samples: on the output grid (RK4 lands on it) and at every event instant
         on_grid = rk4 and abs(t - (jout - 1) * P[P_OUTPUT_STEP_S]) <= TIME_TOL
         if first or on_grid or nlog > 0 and log_t[nlog - 1] == t:
-            rows, nrows = observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
+            nrows = observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
+            if nrows < 0:
+                return ST_HISTORY_FULL, 0, 0
         first = False
         # 4. the end
         stop, status = end_status(t, status, aux, P, I, M, ev_state, nsteps)
@@ -423,14 +439,16 @@ def fly(P, I, T, record):
             break
         told = t
         if not rk4:
-            rows, nrows, jout, n = dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows,
-                                                 nrows, row, P, I, T, M, K, aux, S, W, descent)
+            nrows, jout, n = dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows,
+                                           row, P, I, T, M, K, aux, S, W, descent)
+            if nrows < 0:
+                return ST_HISTORY_FULL, 0, 0
             nrhs += n
         # accept, then fire the located state events
         t = tb if landing else told + hs
-        y[:] = ynew
-        k1[:] = f_end
-        aux[:] = aux_end
+        copy_into(y, ynew)
+        copy_into(k1, f_end)
+        copy_into(aux, aux_end)
         nsteps += 1
         fired, descent = fire_located(t, hs, truncated, y, aux, P, I, M, S, ev_state, ev_t, gprev,
                                       gnew, hloc, descent)
@@ -439,11 +457,14 @@ def fly(P, I, T, record):
             k1_valid = False             # flags or tables change at a breakpoint or an event
     status = finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs)
     if record and (nrows == 0 or rows[nrows - 1, O_TIME] != t):
-        rows, nrows = append(rows, nrows, row)
-    return status, S, rows[:nrows], log_t[:nlog], log_e[:nlog]
+        if nrows >= rows.shape[0]:
+            return ST_HISTORY_FULL, 0, 0
+        copy_into(rows[nrows], row)
+        nrows += 1
+    return status, nrows, nlog
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def copy_into(dst, src):
     for i in range(dst.shape[0]):
         dst[i] = src[i]
@@ -483,32 +504,36 @@ def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, P, I, T, M, ev
     return hs, h, landing, truncated, nrhs, ST_OK
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def instant(t, first, fired_any, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row,
             ev_state, ev_t, log_t, log_e, nlog):
     """The instant t before its step: burnout states, a sample before the events if some are
-    due, then (after a breakpoint or an event) the due timed events fire. Returns (rows, nrows,
-    nlog, status, whether any fired)."""
+    due, then (after a breakpoint or an event) the due timed events fire. Returns (nrows, -1 if
+    the history is full; nlog; status; whether any fired)."""
     if not first:
         due = any_due(t, I, ev_state, ev_t)
         record_burnouts(t, y, aux, P, I, M, S, row)
         if due:
-            rows, nrows = observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
+            nrows = observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
     status = ST_OK
     fired = False
     if fired_any:
         nlog, status, fired = fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog)
-    return rows, nrows, nlog, status, fired
+    return nrows, nlog, status, fired
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row):
-    """One sample at t: the row, the summary, the history."""
+    """One sample at t: the row, the summary and (recording) the history. Returns the number of
+    rows, -1 if the history is full (the flight is then flown again with more room)."""
     fill_row(t, y, aux, P, I, M, row)
     track(row, S, W, descent, I, P, T, M)
     if record:
-        rows, nrows = append(rows, nrows, row)
-    return rows, nrows
+        if nrows >= rows.shape[0]:
+            return -1
+        copy_into(rows[nrows], row)
+        nrows += 1
+    return nrows
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from lhvts.core.atmosphere import top_altitude_m
 from lhvts.core.earth import G0_MPS2, downrange_m, wrap_angle
 from lhvts.core.layout import (
     AERO_TABLES, B_ALT, B_DR, B_MACH, B_MASS, B_T, B_V, I_ATMOSPHERE, I_N_STAGES, M_BOTTOM,
-    M_DYN, MS_BURN_END_T, NCOL, O_ALPHA, O_ALT, O_DOWNRANGE, O_DRAG, O_ELEV, O_FPA_A, O_FPA_I,
+    M_DYN, MS_BURN_END_T, O_ALPHA, O_ALT, O_DOWNRANGE, O_DRAG, O_ELEV, O_FPA_A, O_FPA_I,
     O_LIFT, O_LOAD_AXIAL, O_LOAD_NORMAL, O_MACH, O_MASS, O_PHASE, O_PRESSURE, O_Q, O_RHO,
     O_SOUND, O_SPEED_A, O_SPEED_I, O_STAGE, O_TEMP, O_THETA, O_THRUST, O_TIME, O_VEL_EAST,
     O_VEL_UP, O_VX, O_VY, O_X, O_Y, P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA, P_WINDOW_ALT_MAX_M,
@@ -208,17 +207,6 @@ def close_window(S, W, te, ae):
         S[Y_W_TOP] = max(W[W_ALT0], ae)
         S[Y_W_BOT] = min(W[W_ALT0], ae)
     W[W_IN_RUN] = 0.0
-
-
-@njit(cache=True, error_model="numpy")
-def append(rows, nrows, row):
-    """Append a sample to the time history, doubling its capacity when full."""
-    if nrows >= rows.shape[0]:
-        grown = np.empty((2 * rows.shape[0], NCOL))
-        grown[:nrows] = rows[:nrows]
-        rows = grown
-    rows[nrows] = row
-    return rows, nrows + 1
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
