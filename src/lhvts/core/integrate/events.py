@@ -120,7 +120,7 @@ def locate(kind, value, g0, g1, t, y, hs, k1, P, I, T, M, K, yev, aux):
     return b_, nrhs
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev, gnew, hloc):
     """State events over the step (t, t + hs]: for each armed state event whose g changes sign
     (from a definite sign, EVENT_ARM), its located crossing in hloc (else NaN); g at the step's

@@ -99,7 +99,7 @@ def start(P, I, T, M, y):
     return P[P_START_VU_MPS] < 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog):
     """Fire every pending timed event due at t (and those their actions make due), in file
     order. Returns (events logged, status, whether any fired)."""
@@ -122,7 +122,7 @@ def fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog):
     return nlog, status, any_fired
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def next_breakpoint(t, jout, P, I, T, M, ev_state, ev_t):
     """The end of the interval starting at t: the earliest pending timed event, propulsion
     breakpoint, pitch-program point, RK4 output-grid instant, or max time. Returns (tb, the
@@ -142,7 +142,7 @@ def next_breakpoint(t, jout, P, I, T, M, ev_state, ev_t):
     return tb, jout
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, ev_state):
     """Mode flags for the interval (t, tb) (mid time, burning motors), f(t, y) into k1, and
     lift-off when the thrust now exceeds the axial weight."""
@@ -157,7 +157,7 @@ def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, ev_state):
                 ev_state[e] = EV_DONE
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def end_status(t, status, aux, P, I, M, ev_state, nsteps):
     """(whether the flight ends at t, its status): an error, a stop action, max time, zero
     mass, a vehicle at rest on the rail with nothing left to happen, the step budget."""
@@ -181,7 +181,7 @@ def end_status(t, status, aux, P, I, M, ev_state, nsteps):
     return False, status
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end):
     """One accepted step from t, not past tb (landing on it if it would be crossed); adaptive
     steps shrink until the error is accepted. Returns (length, error, landing, RHS calls,
@@ -211,7 +211,7 @@ def next_step_size(hs, err):
     return hs * min(STEP_GROWTH_MAX, max(STEP_SHRINK_MIN, STEP_SAFETY * err ** -0.2))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows, row, P, I, T, M, K,
                   aux, S, W, descent):
     """Adaptive steps: the output-grid samples inside (told, told + hs], from the cubic Hermite
@@ -248,7 +248,7 @@ def dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows, row, 
     return nrows, jout, nrhs
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def fire_located(t, hs, truncated, y, aux, P, I, M, S, ev_state, ev_t, gprev, gnew, hloc,
                  descent):
     """After a step of length hs ending at t: the state events located in it become pending
@@ -308,7 +308,7 @@ def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
     return status
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def finite_state(y):
     for i in range(NSTATE):
         if not math.isfinite(y[i]):
@@ -323,7 +323,7 @@ def initial_g(t, y, aux, P, I, gprev):
         gprev[e] = event_g(I[event_i(I, e) + IE_COND], P[event_p(I, e) + PE_VALUE], t, y, aux, P)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def any_due(t, I, ev_state, ev_t):
     for e in range(I[I_N_EVENTS]):
         if ev_state[e] == EV_PENDING and ev_t[e] <= t + TIME_TOL:
@@ -464,13 +464,13 @@ def run(P, I, T, record, M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_
     return status, nrows, nlog
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def copy_into(dst, src):
     for i in range(dst.shape[0]):
         dst[i] = src[i]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, P, I, T, M, ev_state, gprev,
               gnew, hloc):
     """One step from t (``attempt``), f at its end, the mass and finiteness checks, and the
@@ -504,7 +504,7 @@ def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, P, I, T, M, ev
     return hs, h, landing, truncated, nrhs, ST_OK
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def instant(t, first, fired_any, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row,
             ev_state, ev_t, log_t, log_e, nlog):
     """The instant t before its step: burnout states, a sample before the events if some are
@@ -522,7 +522,7 @@ def instant(t, first, fired_any, y, aux, P, I, T, M, S, W, descent, record, rows
     return nrows, nlog, status, fired
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row):
     """One sample at t: the row, the summary and (recording) the history. Returns the number of
     rows, -1 if the history is full (the flight is then flown again with more room)."""
