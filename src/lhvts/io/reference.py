@@ -1,0 +1,558 @@
+"""The mission-file reference page, generated from the validator's own schema.
+
+``python -m lhvts.io.reference > docs/mission-reference.md`` regenerates the page;
+``tests/test_docs.py`` fails when the checked-in page differs from :func:`render`, so a change
+to the schema (a key, a type, a default, a range, a ``needs`` selector, a table kind, an event
+form, a summary key) shows up as a stale page until it is regenerated.
+
+What comes from the code, and what is written here:
+
+- from ``lhvts.io.mission`` (read only): the sections and keys (``_SCHEMA``, ``_TOP_KEYS``,
+  ``_PLAIN_SECTIONS``), each key's kind, default, ranges, choices and ``needs`` selector, the
+  table kinds (``_TABLES``), the event grammar (``_COND_*``, ``_ACTION_FORMS``,
+  ``_DYNAMICS_MODELS``, ``_TURNING_FRAMES``) and the parameter paths (``_slots`` on a probe
+  mission);
+- from ``lhvts.trajectory.summary_dict`` and ``lhvts.studies.batch.FLAT``: the keys of the JSON
+  summary and which of them are flat summary quantities;
+- written here: one short description per section, key, condition, action and summary group
+  (``SECTIONS``, ``KEYS``, ``CONDITIONS``, ``ACTIONS``, ``SUMMARY``), the units of the key-name
+  suffixes (``UNITS``), and the rules that span several keys (``RULES``). ``tests/test_docs.py``
+  checks that every schema entry has a description and that no description names an entry the
+  schema no longer has.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+
+from lhvts.io import mission as M
+
+# ---------------------------------------------------------------------------------------------
+# Human descriptions (the schema has none)
+
+SECTIONS: dict[str, str] = {
+    "mission": "Name and free-text description of the mission.",
+    "environment": "The Earth, its gravity, rotation, atmosphere and an optional wind profile.",
+    "launch": "Start on a launch rail (the default start). Give either `[launch]` or "
+              "`[initial_state]`, not both; without either, `[launch]` with its defaults applies.",
+    "initial_state": "Start in flight from a given state instead of on a rail.",
+    "integrator": "How the flight is integrated and sampled.",
+    "dynamics": "Options of the dynamic models (see the model page, turning manoeuvre).",
+    "stage": "One entry per stage, bottom first; the last entry is the payload. At least one.",
+    "motor": "Optional: the stage's solid motor. A stage without a motor is a payload or an "
+             "inert section.",
+    "aero": "Aerodynamics of the stack from this stage up (this stage and everything above it). "
+            "Required unless the atmosphere is `\"none\"`.",
+    "event": "Events: a condition and the actions it fires, in file order.",
+    "window": "Optional: the activation criteria of a scramjet test. The summary's window is the "
+              "longest contiguous part of the descent with Mach >= `mach_min` and `altitude_min_m` "
+              "<= altitude <= `altitude_max_m`, its ends interpolated between samples.",
+    "pitch_program": "Optional: the axis elevation above the local horizon vs time, flown by the "
+                     "`program` dynamic model.",
+    "dispersion": "Optional: Monte Carlo dispersions, one entry per parameter path.",
+}
+
+KEYS: dict[tuple[str, str], str] = {
+    ("mission", "name"): "Mission name (output folder, summary). Default: the file name without "
+                         "`.toml`.",
+    ("mission", "description"): "Free text: the sources of the data; its first line is what "
+                                "`lhvts missions` lists.",
+    ("environment", "earth"): "Earth shape: WGS84 (in the equatorial plane a circle of radius "
+                              "a = 6378137 m) or a sphere of `radius_m`.",
+    ("environment", "radius_m"): "Radius of the spherical Earth.",
+    ("environment", "gravity"): "J2 (radial in the equatorial plane), point mass GM/r^2, or a "
+                                "constant `g0_mps2`.",
+    ("environment", "g0_mps2"): "The constant gravity.",
+    ("environment", "rotation"): "Earth rotation (the atmosphere turns with the Earth).",
+    ("environment", "atmosphere"): "Atmosphere model.",
+    ("environment", "rho0_kgpm3"): "Sea-level density of the exponential atmosphere.",
+    ("environment", "scale_height_m"): "Scale height of the exponential atmosphere.",
+    ("environment", "wind"): "East component of the wind (air velocity) vs altitude.",
+    ("launch", "altitude_m"): "Altitude of the launch site.",
+    ("launch", "elevation_deg"): "Rail elevation above the local horizon.",
+    ("launch", "rail_length_m"): "Rail length; 0 leaves the rail at once.",
+    ("launch", "direction"): "Launch azimuth in the equatorial plane.",
+    ("initial_state", "altitude_m"): "Initial altitude.",
+    ("initial_state", "velocity_east_mps"): "Initial Earth-relative east velocity.",
+    ("initial_state", "velocity_up_mps"): "Initial Earth-relative up velocity.",
+    ("initial_state", "elevation_deg"): "Initial axis elevation above the local horizon. "
+                                        "Default: along the air-relative velocity (90 when it is "
+                                        "zero).",
+    ("initial_state", "dynamics"): "The dynamic model the flight starts in.",
+    ("initial_state", "pitch_rate_dps"): "Initial pitch rate of free flight (positive nose-up).",
+    ("initial_state", "direction"): "The sense in which downrange and elevation are measured.",
+    ("integrator", "method"): "Fixed-step RK4 (the paper's method) or adaptive Dormand-Prince "
+                              "5(4).",
+    ("integrator", "step_s"): "RK4 step; the initial step of the adaptive method.",
+    ("integrator", "output_step_s"): "Sampling interval of the written time history.",
+    ("integrator", "max_time_s"): "The flight ends here if nothing stopped it before.",
+    ("integrator", "rtol"): "Relative tolerance of the adaptive method.",
+    ("integrator", "atol"): "Absolute tolerance of the adaptive method (metres and m/s).",
+    ("integrator", "max_steps"): "Upper bound on the steps of one flight (a failed flight beyond "
+                                 "it).",
+    ("dynamics", "turning_frame"): "Which velocity components the turning manoeuvre keeps: "
+                                   "air-relative, inertial, or the trimmed lifting point mass.",
+    ("dynamics", "turning_scheme"): "RK4 with the paper's Eq. 10 rotation between steps, or its "
+                                    "continuous limit (the adaptive method always uses the "
+                                    "continuous one).",
+    ("stage", "name"): "Unique; no spaces, dots, quotes or `=` (it is used in parameter paths "
+                       "and events).",
+    ("stage", "inert_mass_kg"): "Mass of the stage without propellant.",
+    ("stage", "motor"): "The stage's motor, `[stage.motor]`.",
+    ("stage", "aero"): "The stack's aerodynamics, `[stage.aero]`.",
+    ("motor", "thrust"): "Thrust vs time since ignition: an inline table, a CSV file or a RASP "
+                         "`.eng` file. Either this or `constant_thrust_N`.",
+    ("motor", "constant_thrust_N"): "Constant thrust until the propellant is gone (needs "
+                                    "`isp_s`). Either this or `thrust`.",
+    ("motor", "thrust_is_vacuum"): "The thrust given is vacuum thrust: F = F_vac - p * "
+                                   "`nozzle_exit_area_m2`.",
+    ("motor", "nozzle_exit_area_m2"): "Nozzle exit area of the pressure correction.",
+    ("motor", "propellant_mass_kg"): "Propellant mass. Required, unless a `.eng` header or a "
+                                     "`propellant_remaining` table gives it.",
+    ("motor", "isp_s"): "Specific impulse: mass flow = thrust / (isp_s * isp_g0_mps2). Without "
+                        "it the propellant burns in proportion to the impulse delivered.",
+    ("motor", "isp_g0_mps2"): "The g0 of the specific impulse.",
+    ("motor", "thrust_scale"): "Multiplies the thrust (and, with `isp_s`, the mass flow): for "
+                               "dispersions and calibration.",
+    ("motor", "propellant_remaining"): "Explicit remaining propellant vs time since ignition "
+                                       "(not with `isp_s`); must not increase.",
+    ("aero", "reference_area_m2"): "Reference area of the coefficients.",
+    ("aero", "cd"): "Drag coefficient (power off). Required.",
+    ("aero", "cl"): "Lift coefficient (odd in alpha).",
+    ("aero", "cd_power_on"): "Drag coefficient while a motor of the stack burns.",
+    ("aero", "cd_scale"): "Multiplies CD.",
+    ("aero", "cl_scale"): "Multiplies CL.",
+    ("aero", "cl_alpha_per_rad"): "Lift slope added to the CL table: CL += cl_alpha * alpha "
+                                  "(alpha in rad).",
+    ("event", "when"): "The condition (see Events below).",
+    ("event", "delay_s"): "The actions fire this long after the condition.",
+    ("event", "do"): "The actions, in order (a single string is accepted too).",
+    ("window", "mach_min"): "Mach number the window requires (Mach >= mach_min).",
+    ("window", "altitude_max_m"): "Top of the altitude band.",
+    ("window", "altitude_min_m"): "Bottom of the altitude band (below `altitude_max_m`).",
+}
+
+CONDITIONS: dict[str, str] = {
+    "time": "the flight time reaches the value (a breakpoint the integrator lands on)",
+    "rail_exit": "the vehicle leaves the rail (only with `[launch]`)",
+    "burnout": "the named stage's motor burns out",
+    "ignition": "the named stage's motor ignites",
+    "apogee": "the radial velocity changes sign from up to down",
+    "impact": "the altitude descends through 0",
+    "altitude_below": "the altitude descends through the value",
+    "altitude_above": "the altitude rises through the value",
+    "mach_below": "the Mach number falls through the value",
+    "mach_above": "the Mach number rises through the value",
+    "dynamic_pressure_below": "the dynamic pressure falls through the value",
+    "dynamic_pressure_above": "the dynamic pressure rises through the value",
+}
+
+CONDITION_UNITS = {"time": "s", "altitude_below": "m", "altitude_above": "m", "mach_below": "-",
+                   "mach_above": "-", "dynamic_pressure_below": "Pa",
+                   "dynamic_pressure_above": "Pa"}
+
+ACTIONS: dict[str, str] = {
+    "ignite": "ignite the named stage's motor",
+    "jettison": "drop the named stage (its inert mass leaves; the next stack's aerodynamics "
+                "apply); not the last stage",
+    "dynamics": "switch the dynamic model",
+    "pitch_rate_dps": "set the pitch rate of free flight, deg/s, positive nose-up",
+    "elevation_deg": "set the axis elevation above the local horizon, deg, in (-180, 180]",
+    "turning_frame": "switch the turning frame for the following turning phases",
+    "stop": "end the flight",
+}
+
+SUMMARY: dict[str, str] = {
+    "mission": "The mission name.",
+    "apogee": "Highest point: altitude, time, downrange.",
+    "impact": "Altitude 0 on descent: time and downrange.",
+    "max_dynamic_pressure_ascent": "Largest dynamic pressure before apogee, with its time and "
+                                   "altitude.",
+    "max_dynamic_pressure_descent": "Largest dynamic pressure after apogee (re-entry).",
+    "max_mach_ascent": "Largest Mach number before apogee, counted where q >= 100 Pa only.",
+    "max_mach_descent": "Largest Mach number after apogee, where q >= 100 Pa.",
+    "final": "State at the end of the flight (impact, stop event or max time); velocities "
+             "Earth-relative.",
+    "rail_exit": "Time and speed at rail exit.",
+    "burnouts": "Per stage with a motor (by stage name): the state at its burnout.",
+    "window": "Only with a `[window]`: the activation window on descent (`descent` is null when "
+              "it does not occur) and the Mach number when descending through `altitude_max_m`.",
+    "warnings": "Plausibility warnings (texts), also printed on stderr.",
+    "cost": "Accepted integrator steps, right-hand-side calls, wall time of the integration "
+            "alone, and the method.",
+}
+
+UNITS: dict[str, str] = {
+    "_per_rad": "1/rad", "_kgpm3": "kg/m^3", "_mps2": "m/s^2", "_mps": "m/s", "_dps": "deg/s",
+    "_deg": "deg", "_m2": "m^2", "_kg": "kg", "_Pa": "Pa", "_N": "N", "_m": "m", "_s": "s",
+}
+
+RULES: tuple[str, ...] = (
+    "Give `[launch]` (start on a rail) or `[initial_state]`, not both.",
+    "At least one `[[stage]]`; stage names are unique. Write `[[stage]]` and `[[event]]` (arrays "
+    "of tables), not `[stage]` or `[event]`.",
+    "`[stage.aero]` with a `cd` table is required for every stage unless the atmosphere is "
+    "`\"none\"`.",
+    "A motor has `thrust` (table, CSV or `.eng`) or `constant_thrust_N`, not both; "
+    "`constant_thrust_N` needs `isp_s`; `isp_s` and `propellant_remaining` exclude each other.",
+    "Thrust times start at >= 0 and the thrust is not zero everywhere; `propellant_remaining` "
+    "does not increase and starts at or below `propellant_mass_kg`.",
+    "`window.altitude_min_m` < `window.altitude_max_m`.",
+    "With RK4, `max_time_s / step_s` must not exceed `max_steps`; `max_time_s / output_step_s` "
+    "must not exceed 2 million samples.",
+    "`dynamics:program` (an action, or `initial_state.dynamics = \"program\"`) needs a "
+    "`[pitch_program]`.",
+    "`rail_exit` needs `[launch]`; `burnout:`, `ignition:` and `ignite:` name a stage with a "
+    "motor; `jettison:` cannot name the last stage.",
+    "A key of the *used when* column has an effect only with that setting. It is rejected when "
+    "the selecting key is not written and its default is another value (`radius_m` without "
+    "`earth`), or, for `needs given`, when that key is absent; written with its default value it "
+    "is accepted anywhere. It is silently unused when the selecting key is written with another "
+    "value (`earth = \"wgs84\"` and `radius_m`).",
+)
+
+# ---------------------------------------------------------------------------------------------
+# Helpers
+
+
+def _unit(key: str) -> str:
+    for suffix, unit in sorted(UNITS.items(), key=lambda kv: -len(kv[0])):
+        if key.endswith(suffix) and len(key) > len(suffix):
+            return unit
+    return "-"
+
+
+def _value(v) -> str:
+    if isinstance(v, bool):
+        return "`true`" if v else "`false`"
+    if isinstance(v, str):
+        return f"`{json.dumps(v)}`" if v else "`\"\"`"
+    return f"`{v!r}`"
+
+
+def _default(ks) -> str:
+    if ks.default is M._REQ:
+        return "**required**"
+    if ks.default is None:
+        return "-"
+    return _value(ks.default)
+
+
+def _allowed(ks) -> str:
+    parts = []
+    if ks.choices:
+        parts.append(", ".join(_value(c) for c in ks.choices))
+    for r in ks.ranges:
+        op, bound = (r[:2], r[2:]) if r[:2] in (">=", "<=") else (r[:1], r[1:])
+        parts.append(f"{op} {bound}")
+    return " and ".join(parts) if parts else "-"
+
+
+def _needs(ks) -> str:
+    if ks.needs is None:
+        return "-"
+    sel, want = ks.needs
+    if want is M._PRESENT:
+        return f"`{sel}` given"
+    return f"`{sel} = {json.dumps(want)}`"
+
+
+_TYPE = {"number": "number", "integer": "integer", "string": "string", "boolean": "boolean",
+         "table": "table", "list": "list of strings", "section": "section"}
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def _header(section: str) -> str:
+    if section in _subsections():
+        return f"[stage.{section}]"
+    if section in M._PLAIN_SECTIONS or section in ("pitch_program", "dispersion"):
+        return f"[{section}]"
+    return f"[[{section}]]"
+
+
+def _subsections() -> list[str]:
+    """Sections that live inside another one (keys of kind 'section')."""
+    out = []
+    for keys in M._SCHEMA.values():
+        out += [k for k, ks in keys.items() if ks.kind == "section" and k in M._SCHEMA]
+    return out
+
+
+_PROBE_STAGE = "<name>"
+
+
+def _path_patterns() -> dict[tuple[str, str], str]:
+    """(section, key) -> parameter-path pattern, from the validator's own path resolver run on a
+    probe mission (one stage with motor and aero, one event)."""
+    probe = {"mission": {"name": "probe"}, "launch": {},
+             "stage": [{"name": _PROBE_STAGE, "inert_mass_kg": 1.0, "motor": {}, "aero": {}}],
+             "event": [{"when": "time:1", "do": ["stop"]}]}
+    out: dict[tuple[str, str], str] = {}
+    stage_prefix = f"stage.{_PROBE_STAGE}."
+    for slot in M._slots(probe):
+        path = slot.path
+        if path.startswith(stage_prefix):
+            rest = path[len(stage_prefix):]
+            sec = rest.split(".", 1)[0] if "." in rest else "stage"
+            pattern = "stage.<name>." + rest
+        elif path.startswith("event.0."):
+            sec, pattern = "event", "event.<i>." + path[len("event.0."):]
+        else:
+            sec, pattern = path.split(".", 1)[0], path
+        out.setdefault((sec, slot.key), pattern)
+    return out
+
+
+def _summary_leaves() -> list[tuple[str, str]]:
+    """(dotted key, JSON type) of every key of the JSON summary of a mission with one stage with
+    a motor and a window, from lhvts.trajectory.summary_dict on a zero summary vector."""
+    from lhvts.core import layout as L
+    from lhvts.trajectory import summary_dict
+
+    S = np.zeros(L.NY_G + L.BS)
+    d = summary_dict("<mission>", S, ("<stage>",), True, 0.0, "rk4")
+    out: list[tuple[str, str]] = []
+
+    def walk(prefix, v):
+        if isinstance(v, dict):
+            for k, x in v.items():
+                walk(f"{prefix}.{k}" if prefix else k, x)
+        else:
+            kind = ("string" if isinstance(v, str) else "list of strings" if isinstance(v, list)
+                    else "number")
+            out.append((prefix, kind))
+
+    walk("", d)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# The page
+
+
+def _intro() -> list[str]:
+    return [
+        "# Mission file reference",
+        "",
+        "<!-- Generated by `python -m lhvts.io.reference > docs/mission-reference.md` from the "
+        "validator's schema (lhvts/io/mission.py). Do not edit by hand: tests/test_docs.py fails "
+        "when this page and the schema disagree. -->",
+        "",
+        "A mission is one TOML file. Units are SI and part of the key names (`_m`, `_s`, `_kg`, "
+        "`_deg`, `_mps` ...); a key written without its unit suffix is an unknown key. Every "
+        "section, key, type, default, range and allowed value below is read from the validator "
+        "itself, so this page is what `lhvts` accepts. A walk-through is in the "
+        "[tutorial](tutorial.md); what each setting does to the flight is in the "
+        "[model](model.md).",
+        "",
+        "Bad input (an unknown key, a wrong type or unit, a value out of range, a non-monotonic "
+        "table, an event naming an unknown stage ...) is reported as one message naming the file, "
+        "the dotted key and what is wrong, with exit code 2.",
+        "",
+        "How to read the tables: *default* `-` means optional with no default; *used when* "
+        "names the setting a key belongs to; *path* is the key's parameter path for `--set`, "
+        "`[dispersion]`, `lhvts sweep` and `lhvts calibrate` (`<name>` a stage name, `<i>` the "
+        "event's index counting from 0 in file order).",
+        "",
+    ]
+
+
+def _sections_page() -> list[str]:
+    paths = _path_patterns()
+    lines = ["## Sections", "", "| section | what |", "|---|---|"]
+    for sec in M._TOP_KEYS:
+        where = {"pitch_program": " See [Tables](#tables).",
+                 "dispersion": " See [Dispersions](#dispersions)."}.get(sec, "")
+        lines.append(f"| `{_header(sec)}` | {_cell(SECTIONS[sec] + where)} |")
+        if sec == "stage":
+            for sub in _subsections():
+                lines.append(f"| `{_header(sub)}` | {_cell(SECTIONS[sub])} |")
+    lines.append("")
+    order = []
+    for sec in M._TOP_KEYS:
+        if sec in M._SCHEMA:
+            order.append(sec)
+        if sec == "stage":
+            order += _subsections()
+    for sec in order:
+        lines += [f"## `{_header(sec)}`", "", SECTIONS[sec], "",
+                  "| key | type | unit | default | allowed | used when | path | description |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for key, ks in M._SCHEMA[sec].items():
+            kind = _TYPE.get(ks.kind, ks.kind)
+            if ks.kind == "table" and key in M._TABLES:
+                kind = f"[table](#tables) `{key}`"
+            elif ks.kind == "section":
+                kind = f"section `{_header(key)}`"
+            path = paths.get((sec, key))
+            lines.append("| " + " | ".join([
+                f"`{key}`", kind, _unit(key), _default(ks), _allowed(ks), _needs(ks),
+                f"`{path}`" if path else "-", _cell(KEYS[(sec, key)])]) + " |")
+        lines.append("")
+    return lines
+
+
+def _tables_page() -> list[str]:
+    lines = [
+        "## Tables",
+        "",
+        "A table is an inline TOML table of columns, e.g. "
+        f"`{M._TABLES['cd'].example}`, or the name of a CSV file relative to the mission file "
+        "(a header row naming the same columns, `#` starts a comment line; a 2-D table in long "
+        "form, columns `mach,alpha_deg,value`, one row per grid point). A thrust curve may also "
+        "be a RASP `.eng` file (the first motor of the file; its header's propellant mass is used "
+        "when `propellant_mass_kg` is not given). Breakpoints are finite and strictly "
+        "increasing; interpolation is linear and clamped at the ends. A 2-D table's `value` is a "
+        "list of rows, one per `mach` breakpoint, each with one value per `alpha_deg` "
+        "breakpoint. Alpha tables given only for alpha >= 0 are mirrored (CD even, CL odd).",
+        "",
+        "| table | breakpoint columns (one of) | value column | min points | values >= 0 |",
+        "|---|---|---|---|---|",
+    ]
+    for name, tk in M._TABLES.items():
+        axes = " or ".join("(" + ", ".join(f"`{a}`" for a in ax) + ")" for ax in tk.axes)
+        lines.append(f"| `{name}` | {axes} | `{tk.value_key}` | {tk.min_points} | "
+                     f"{'yes' if tk.nonneg else 'no'} |")
+    lines += ["", "`[pitch_program]` is a section holding the table's columns directly: "
+              f"`{M._TABLES['pitch_program'].example}`.", ""]
+    return lines
+
+
+def _events_page() -> list[str]:
+    lines = [
+        "## Events",
+        "",
+        "`[[event]]` entries are checked when their condition holds and fire in file order. A "
+        "condition that names a value is a *crossing*: `altitude_below:30000` fires when the "
+        "vehicle descends through 30 km, not at launch. Each event fires once. State conditions "
+        "(rail exit, apogee, impact, altitude, Mach and dynamic-pressure crossings) are located "
+        "on the integrator's own step to 1e-10 s; `time:` and the `delay_s` of an event are "
+        "breakpoints the integrator lands on.",
+        "",
+        "Implied events (no need to write them): the first stage's motor ignites at t = 0 unless "
+        "an event ignites it; rail exit switches the ramp to the turning manoeuvre unless a "
+        "`rail_exit` event sets the dynamics; the flight stops at impact or at `max_time_s`.",
+        "",
+        "### Conditions (`when`)",
+        "",
+        "| condition | value | fires when |",
+        "|---|---|---|",
+    ]
+    forms = []
+    forms += [(k, k, "-") for k in M._COND_PLAIN]
+    forms += [(k, f"{k}:<stage>", "a stage with a motor") for k in M._COND_STAGE]
+    for k, ranges in M._COND_NUMBER.items():
+        rng = " and ".join(f"{r[:2] if r[:2] in ('>=', '<=') else r[:1]} "
+                           f"{r[2:] if r[:2] in ('>=', '<=') else r[1:]}" for r in ranges)
+        forms.append((k, f"{k}:<value>", CONDITION_UNITS.get(k, "-") + (f", {rng}" if rng else "")))
+    order = {k: i for i, k in enumerate(CONDITIONS)}
+    for k, form, value in sorted(forms, key=lambda f: order.get(f[0], len(order))):
+        lines.append(f"| `{form}` | {value} | {CONDITIONS[k]} |")
+    lines += ["", "### Actions (`do`)", "", "| action | does |", "|---|---|"]
+    for form in M._ACTION_FORMS:
+        kind = form.split(":", 1)[0]
+        lines.append(f"| `{_cell(form)}` | {_cell(ACTIONS[kind])} |")
+    lines += [
+        "",
+        f"Dynamic models: {', '.join(f'`{d}`' for d in M._DYNAMICS_MODELS)}. Turning frames: "
+        f"{', '.join(f'`{f}`' for f in M._TURNING_FRAMES)}.",
+        "",
+    ]
+    return lines
+
+
+def _dispersion_page() -> list[str]:
+    return [
+        "## Dispersions",
+        "",
+        "`[dispersion]` maps a numeric parameter path (quoted, it contains dots) to a "
+        "distribution; `lhvts montecarlo` samples them per flight:",
+        "",
+        "| form | distribution |",
+        "|---|---|",
+        "| `{ sigma = s }` | normal about the nominal value |",
+        "| `{ sigma = s, mean = m }` | normal about m |",
+        "| `{ uniform = [low, high] }` | uniform on [low, high] |",
+        "| `{ sigma = s, low = a, high = b }` | normal about the nominal (or `mean`), truncated to "
+        "[a, b]; the centre must lie inside |",
+        "",
+        "```toml",
+        "[dispersion]",
+        '"launch.elevation_deg" = { sigma = 0.3 }',
+        '"stage.S31.motor.thrust_scale" = { sigma = 0.01 }',
+        '"stage.payload.aero.cd_scale" = { uniform = [0.95, 1.05] }',
+        "```",
+        "",
+    ]
+
+
+def _paths_page() -> list[str]:
+    return [
+        "## Parameter paths",
+        "",
+        "A parameter path names one key of the mission: `launch.<key>`, `initial_state.<key>`, "
+        "`environment.<key>`, `integrator.<key>`, `dynamics.<key>`, `window.<key>`, "
+        "`mission.<key>`, `stage.<name>.<key>`, `stage.<name>.motor.<key>`, "
+        "`stage.<name>.aero.<key>`, `event.<i>.when`, `event.<i>.delay_s` (the *path* column "
+        "above). A path addresses the value written in the file or, where the key is absent from "
+        "a section that applies, its default (`stage.S31.motor.thrust_scale` is 1.0 when not "
+        "written). `--set PATH=VALUE` takes any of them (the value is read as TOML: numbers, "
+        "`true`/`false`, quoted strings, arrays, inline tables; a bare word is a string, e.g. "
+        "`--set integrator.method=adaptive`); `[dispersion]`, `lhvts sweep --param` and "
+        "`lhvts calibrate --param` take the numeric ones.",
+        "",
+    ]
+
+
+def _rules_page() -> list[str]:
+    return ["## Rules across keys", "", "Beyond each key's own type and range, the validator "
+            "checks:", ""] + [f"- {r}" for r in RULES] + [""]
+
+
+def _summary_page() -> list[str]:
+    from lhvts.studies.batch import FLAT
+
+    lines = [
+        "## The JSON summary",
+        "",
+        "`lhvts run --json` prints the summary as one JSON object (`summary.json` in the output "
+        "folder, `Trajectory.summary()` in Python). A value that does not occur (no apogee "
+        "because the flight stopped, no window) is `null`, never NaN. Keys marked *flat* are the "
+        "*summary quantities* that `lhvts calibrate --target KEY=VALUE` fits and `lhvts sweep` "
+        "tabulates (`<stage>` stands for a stage name).",
+        "",
+        "| key | type | flat | meaning |",
+        "|---|---|---|---|",
+    ]
+    seen = set()
+    for key, kind in _summary_leaves():
+        group = key.split(".", 1)[0]
+        meaning = SUMMARY[group] if group not in seen else ""
+        seen.add(group)
+        lines.append(f"| `{key}` | {kind} | {'yes' if key in FLAT else '-'} | {_cell(meaning)} |")
+    lines.append("")
+    return lines
+
+
+def render() -> str:
+    """The Markdown reference page (docs/mission-reference.md)."""
+    lines = (_intro() + _sections_page() + _tables_page() + _events_page() + _dispersion_page()
+             + _paths_page() + _rules_page() + _summary_page())
+    while lines and lines[-1] == "":
+        lines.pop()
+    return "\n".join(lines) + "\n"
+
+
+def main() -> int:
+    sys.stdout.write(render())
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
