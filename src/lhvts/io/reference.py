@@ -444,13 +444,15 @@ def _events_page() -> list[str]:
         "| condition | value | fires when |",
         "|---|---|---|",
     ]
+    written = {f.split(":", 1)[0]: f for f in M._COND_FORMS}   # the validator's own spelling
     forms = []
-    forms += [(k, k, "-") for k in M._COND_PLAIN]
-    forms += [(k, f"{k}:<stage>", "a stage with a motor") for k in M._COND_STAGE]
+    forms += [(k, written.get(k, k), "-") for k in M._COND_PLAIN]
+    forms += [(k, written.get(k, f"{k}:<stage>"), "a stage with a motor") for k in M._COND_STAGE]
     for k, ranges in M._COND_NUMBER.items():
         rng = " and ".join(f"{r[:2] if r[:2] in ('>=', '<=') else r[:1]} "
                            f"{r[2:] if r[:2] in ('>=', '<=') else r[1:]}" for r in ranges)
-        forms.append((k, f"{k}:<value>", CONDITION_UNITS.get(k, "-") + (f", {rng}" if rng else "")))
+        forms.append((k, written.get(k, f"{k}:<value>"),
+                      CONDITION_UNITS.get(k, "-") + (f", {rng}" if rng else "")))
     order = {k: i for i, k in enumerate(CONDITIONS)}
     for k, form, value in sorted(forms, key=lambda f: order.get(f[0], len(order))):
         lines.append(f"| `{form}` | {value} | {CONDITIONS[k]} |")
