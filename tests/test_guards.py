@@ -27,6 +27,14 @@ def test_non_finite_state_stops_the_flight():
     assert e.value.quantity == "state"
 
 
+def _fly_unvalidated(m):
+    """The engine itself, without the mission rules that simulate() applies (they refuse an
+    inert mass of 0 and a step budget too small for the flight): the guards are the engine's."""
+    from lhvts.core.compile import compile_mission
+    from lhvts.flight import run_compiled
+    return run_compiled(compile_mission(m))
+
+
 def test_zero_mass_stops_the_flight():
     """A stage of no inert mass burns all its propellant: the mass reaches 0."""
     body = Stage("ghost", 0.0, Motor(10.0, constant_thrust_N=1000.0, isp_s=200.0), None)
@@ -36,7 +44,7 @@ def test_zero_mass_stops_the_flight():
                 initial_state=InitialState(altitude_m=1e5, dynamics="free"),
                 integrator=Integrator(max_time_s=100.0))
     with pytest.raises(FlightError) as e:
-        simulate(m)
+        _fly_unvalidated(m)
     assert "mass" in str(e.value) and e.value.quantity == "mass_kg"
     assert e.value.time_s == pytest.approx(10.0 / (1000.0 / (200.0 * 9.80665)), rel=1e-9)
 
@@ -50,7 +58,7 @@ def test_step_that_cannot_advance_stops_the_flight():
 
 def test_step_budget_bounds_every_flight():
     with pytest.raises(FlightError) as e:
-        simulate(coast_mission(max_steps=100, tmax=100.0))
+        _fly_unvalidated(coast_mission(max_steps=100, tmax=100.0))
     assert "max_steps" in str(e.value)
 
 

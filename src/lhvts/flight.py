@@ -7,19 +7,29 @@ from pathlib import Path
 
 from lhvts.core import layout as L
 from lhvts.core.compile import Compiled, compile_mission
-from lhvts.errors import FlightError
+from lhvts.errors import FlightError, InputError
 from lhvts.spec import Mission
 from lhvts.trajectory import Trajectory, make_trajectory, summary_dict
 
 
 def resolve(mission, overrides=()) -> Mission:
+    """A validated Mission from a Mission, a mission file path or a built-in name, with
+    ``overrides`` (``"PATH=VALUE"`` strings, one such string, or a mapping path -> value).
+
+    A Mission built or edited in Python (``dataclasses.replace``) gets the mission file's rules
+    (``lhvts.io.mission.check_mission``): bad values raise InputError naming the key."""
+    from lhvts.io.mission import check_mission
     if isinstance(mission, Mission):
         if overrides:
             from lhvts.io.mission import mission_from_dict, apply_overrides
+            if mission.raw is None:
+                raise InputError("overrides apply to a mission read from a file; this Mission was "
+                                 "built in Python (change it with dataclasses.replace instead)",
+                                 key="overrides")
             raw = apply_overrides(mission.raw, overrides, file=mission.source)
             return mission_from_dict(raw, source=mission.source,
                                      base_dir=Path(mission.source).parent if mission.source else None)
-        return mission
+        return check_mission(mission)
     from lhvts.io.mission import load_mission
     return load_mission(mission, overrides)
 

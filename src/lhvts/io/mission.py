@@ -46,7 +46,8 @@ DEFAULT_MISSION = "vsb30-v07"
 __all__ = [
     "BUILTIN_DIR", "DEFAULT_MISSION", "load_mission", "mission_from_dict", "builtin_missions",
     "builtin_path", "get_path", "set_path", "numeric_paths", "apply_overrides", "parse_override",
-    "parse_value", "input_hash",
+    "parse_value", "input_hash", "check_mission", "check_path_used", "path_rule", "path_bounds",
+    "sample_violations",
 ]
 
 
@@ -93,7 +94,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "earth": _choice(_E, "earth", "wgs84", "sphere"),
         "radius_m": _num(_E, "radius_m", ">0", needs=("earth", "sphere")),
         "gravity": _choice(_E, "gravity", "j2", "point_mass", "constant"),
-        "g0_mps2": _num(_E, "g0_mps2", ">0", needs=("gravity", "constant")),
+        "g0_mps2": _num(_E, "g0_mps2", ">=0", needs=("gravity", "constant")),   # 0: no gravity
         "rotation": _Key("boolean", _dflt(_E, "rotation")),
         "atmosphere": _choice(_E, "atmosphere", "us1962", "us1976", "exponential", "none"),
         "rho0_kgpm3": _num(_E, "rho0_kgpm3", ">0", needs=("atmosphere", "exponential")),
@@ -364,16 +365,22 @@ def _section(d, schema: dict[str, _Key], prefix: str, ctx) -> dict[str, Any]:
             out[key] = ks.default
             continue
         out[key] = _scalar(d[key], ks, full, ctx)
-        if ks.needs is not None and not (ks.default is not None and out[key] == ks.default):
-            sel, want = ks.needs
-            if want is _PRESENT:
-                if d.get(sel) is None:
-                    raise ctx.err(f"is used only together with '{sel}'; give '{sel}' or remove this key", full)
-            elif sel not in d and schema[sel].default != want:
-                w = json.dumps(want)
-                raise ctx.err(f"is used only with {sel} = {w} (the default is "
-                              f"{json.dumps(schema[sel].default)}); add {sel} = {w} or remove this key", full)
+        if ks.needs is not None and not _applies(ks, d, schema):
+            raise ctx.err(_needs_message(ks, d, schema, prefix), full)
     return out
+
+
+def _needs_message(ks: _Key, d: Mapping, schema: dict[str, _Key], prefix: str) -> str:
+    """Why a key is not used: its selector (``ks.needs``) does not select it."""
+    sel, want = ks.needs
+    full_sel = _join(prefix, sel)
+    if want is _PRESENT:
+        return f"is used only together with '{full_sel}'; give '{sel}' or remove this key"
+    w = json.dumps(want)
+    got = d.get(sel) if sel in d else schema[sel].default
+    how = "" if sel in d else " (the default)"
+    return (f"is used only with {full_sel} = {w}, but {full_sel} is {json.dumps(got)}{how}, "
+            f"which ignores this key; set {sel} = {w} or remove this key")
 
 
 def _applies(ks: _Key, d: Mapping, schema: dict[str, _Key]) -> bool:
@@ -866,6 +873,10 @@ def _dispersion(raw_disp, raw, ctx) -> tuple[tuple[str, spec.Distribution], ...]
     out = []
     for path, v in raw_disp.items():
         key = f'dispersion."{path}"'
+        try:
+            check_path_used(raw, path, file=ctx.label)
+        except InputError as exc:
+            raise ctx.err(exc.reason, key) from None
         if path not in nominal:
             try:
                 _find(raw, path)
@@ -879,6 +890,238 @@ def _dispersion(raw_disp, raw, ctx) -> tuple[tuple[str, spec.Distribution], ...]
             raise ctx.err(f"unknown parameter path '{path}'{hint}", key)
         out.append((path, _distribution(v, nominal[path], key, ctx)))
     return tuple(out)
+
+
+# ---------------------------------------------------------------------------------------------
+# Checks between keys (shared by files and by Missions built in Python)
+
+MAX_STEPS_LIMIT = 2 ** 62      # integrator.max_steps must fit the engine's int64
+
+
+def _check_integrator(integrator: spec.Integrator, ctx) -> None:
+    if integrator.max_steps > MAX_STEPS_LIMIT:
+        raise ctx.err(f"must be <= {MAX_STEPS_LIMIT:.4g} (got {integrator.max_steps:.4g})",
+                      "integrator.max_steps")
+    if integrator.method == "rk4" and integrator.max_time_s / integrator.step_s > integrator.max_steps:
+        raise ctx.err(f"{integrator.step_s:g} s steps over max_time_s = {integrator.max_time_s:g} s "
+                      f"would take {integrator.max_time_s / integrator.step_s:.3g} steps, more than "
+                      f"max_steps = {integrator.max_steps}", "integrator.step_s")
+    if integrator.max_time_s / integrator.output_step_s > 2_000_000:
+        raise ctx.err(f"output every {integrator.output_step_s:g} s over max_time_s = "
+                      f"{integrator.max_time_s:g} s would write more than 2 million samples",
+                      "integrator.output_step_s")
+
+
+def _check_window(w: spec.Window, ctx) -> None:
+    if not w.altitude_min_m < w.altitude_max_m:
+        raise ctx.err(f"must be < altitude_max_m = {_fmt(w.altitude_max_m)} "
+                      f"(got {_fmt(w.altitude_min_m)})", "window.altitude_min_m")
+
+
+# ---------------------------------------------------------------------------------------------
+# Missions built or edited in Python: the same rules (the schema above), on the dataclasses
+
+def _spec_value(v):
+    """numpy scalars as Python numbers, so that the file's rules apply to them unchanged."""
+    if isinstance(v, np.generic) and not isinstance(v, np.bool_):
+        return v.item()
+    return v
+
+
+def _spec_section(obj, cls, schema: dict[str, _Key], prefix: str, ctx, skip=()) -> None:
+    """The schema's type, range, choice and selector rules on the fields of a spec dataclass
+    (``None`` is allowed where the key is optional)."""
+    if not isinstance(obj, cls):
+        raise ctx.err(f"expected a lhvts.spec.{cls.__name__}, got {type(obj).__name__}", prefix)
+    values = {}
+    for key, ks in schema.items():
+        if key in skip or key not in cls.__dataclass_fields__:
+            continue
+        full = _join(prefix, key)
+        v = _spec_value(getattr(obj, key))
+        values[key] = v
+        if ks.kind == "table":
+            if v is not None:
+                _spec_table(v, key, full, ctx)
+            continue
+        if ks.kind not in _SCALAR:
+            continue
+        if v is None:
+            if ks.default is not None:      # required, or a key with a default value
+                raise ctx.err("must be given (got None)", full)
+            continue
+        _scalar(v, ks, full, ctx)
+    for key, ks in schema.items():
+        if ks.needs is None or key not in values or values[key] is None:
+            continue
+        default = _dflt(cls, key)
+        if values[key] == default:       # a dataclass cannot tell "not written" from the default
+            continue
+        sel = ks.needs[0]
+        if not _applies(ks, values, schema):
+            raise ctx.err(_needs_message(ks, {sel: values.get(sel)}, schema, prefix),
+                          _join(prefix, key))
+
+
+def _spec_table(tab, kind: str, key: str, ctx) -> None:
+    tk = _TABLES[kind]
+    if not isinstance(tab, spec.Table):
+        raise ctx.err(f"expected a lhvts.spec.Table, got {type(tab).__name__}", key)
+    if tuple(tab.axes) not in tk.axes or len(tab.grid) != len(tab.axes):
+        forms = " or ".join("(" + ", ".join(ax) + ")" for ax in tk.axes)
+        raise ctx.err(f"needs axes {forms} (got {tuple(tab.axes)})", key)
+    grid = [check_breakpoints(g, key=f"{key}.{a}", file=ctx.label, min_points=tk.min_points)
+            for a, g in zip(tab.axes, tab.grid)]
+    arr = check_values(tab.values, tuple(g.size for g in grid), key=f"{key}.{tk.value_key}",
+                       file=ctx.label)
+    if tk.nonneg and np.any(arr < 0):
+        raise ctx.err(f"values must be >= 0 (found {_fmt(float(arr.min()))})", f"{key}.{tk.value_key}")
+
+
+def _spec_stage_name(name, i, seen, ctx) -> None:
+    if not isinstance(name, str):
+        raise ctx.err(f"expected a string, got {_what(name)}", f"stage[{i}].name")
+    if not name or _BAD_NAME.search(name):
+        raise ctx.err(f"stage name {name!r} must be non-empty, without spaces, dots, quotes or "
+                      "'=' (it is used in parameter paths such as stage.<name>.inert_mass_kg)",
+                      f"stage[{i}].name")
+    if name in seen:
+        raise ctx.err(f"duplicate stage name '{name}' (names must be unique)", f"stage[{i}].name")
+
+
+def _spec_stages(m: spec.Mission, ctx) -> dict[str, spec.Stage]:
+    stages = m.stages
+    if not isinstance(stages, (tuple, list)) or not stages:
+        raise ctx.err("a mission needs at least one stage", "stage")
+    by_name: dict[str, spec.Stage] = {}
+    for i, st in enumerate(stages):
+        if not isinstance(st, spec.Stage):
+            raise ctx.err(f"expected a lhvts.spec.Stage, got {type(st).__name__}", f"stage[{i}]")
+        _spec_stage_name(st.name, i, by_name, ctx)
+        prefix = f"stage.{st.name}"
+        _spec_section(st, spec.Stage, _SCHEMA["stage"], prefix, ctx, skip=("name",))
+        mo = st.motor
+        if mo is not None:
+            mp = f"{prefix}.motor"
+            _spec_section(mo, spec.Motor, _SCHEMA["motor"], mp, ctx, skip=("thrust",))
+            if mo.propellant_mass_kg is None:
+                raise ctx.err("missing required key 'propellant_mass_kg'", f"{mp}.propellant_mass_kg")
+            if (mo.thrust is None) == (mo.constant_thrust_N is None):
+                raise ctx.err("give either thrust (a table) or constant_thrust_N, and not both",
+                              f"{mp}.thrust")
+            if mo.thrust is not None:
+                _spec_table(mo.thrust, "thrust", f"{mp}.thrust", ctx)
+                if mo.thrust.grid[0][0] < 0:
+                    raise ctx.err("thrust times are since ignition and must start at >= 0",
+                                  f"{mp}.thrust.time_s")
+                if not np.any(np.asarray(mo.thrust.values) > 0):
+                    raise ctx.err("thrust is zero everywhere", f"{mp}.thrust.thrust_N")
+            elif mo.isp_s is None:
+                raise ctx.err("constant_thrust_N needs isp_s (the propellant burns at thrust / "
+                              "(isp_s * isp_g0_mps2) until it is gone)", f"{mp}.isp_s")
+            if mo.propellant_remaining is not None and mo.isp_s is not None:
+                raise ctx.err("give either isp_s or a propellant_remaining table, not both",
+                              f"{mp}.propellant_remaining")
+        ae = st.aero
+        if ae is not None:
+            _spec_section(ae, spec.Aero, _SCHEMA["aero"], f"{prefix}.aero", ctx)
+            if ae.cd is None:
+                raise ctx.err("missing required key 'cd' (a drag-coefficient table)", f"{prefix}.aero.cd")
+        elif m.environment.atmosphere != "none":
+            raise ctx.err("missing aero: the aerodynamics of the stack from this stage up are "
+                          f"required (the atmosphere is '{m.environment.atmosphere}')", f"{prefix}.aero")
+        by_name[st.name] = st
+    return by_name
+
+
+def _spec_events(m: spec.Mission, by_name: dict[str, spec.Stage], ctx) -> None:
+    last = m.stages[-1].name
+    for i, ev in enumerate(m.events or ()):
+        prefix = f"event[{i}]"
+        if not isinstance(ev, spec.Event):
+            raise ctx.err(f"expected a lhvts.spec.Event, got {type(ev).__name__}", prefix)
+        _scalar(_spec_value(ev.delay_s), _SCHEMA["event"]["delay_s"], f"{prefix}.delay_s", ctx)
+        c, key = ev.when, f"{prefix}.when"
+        if not isinstance(c, spec.Condition):
+            raise ctx.err(f"expected a lhvts.spec.Condition, got {type(c).__name__}", key)
+        if c.kind in _COND_STAGE:
+            _stage_ref(c.stage or "", f"{c.kind}:{c.stage}", by_name, key, ctx, motor=True)
+        elif c.kind in _COND_NUMBER:
+            _scalar(_spec_value(c.value), _Key("number", ranges=_COND_NUMBER[c.kind]), f"{key} ({c.kind})", ctx)
+        elif c.kind == "rail_exit" and m.launch is None:
+            raise ctx.err("'rail_exit' never happens: the mission starts from an initial state, "
+                          "not on a rail", key)
+        elif c.kind not in _COND_PLAIN:
+            raise ctx.err(_unknown(c.kind, list(_COND_PLAIN) + list(_COND_STAGE) + list(_COND_NUMBER),
+                                   "condition"), key)
+        key = f"{prefix}.do"
+        for a in ev.actions:      # no actions: a marker event (logged), allowed in Python
+            if not isinstance(a, spec.Action):
+                raise ctx.err(f"expected a lhvts.spec.Action, got {type(a).__name__}", key)
+            if a.kind in ("ignite", "jettison"):
+                _stage_ref(a.stage or "", f"{a.kind}:{a.stage}", by_name, key, ctx,
+                           motor=(a.kind == "ignite"))
+                if a.kind == "jettison" and a.stage == last:
+                    raise ctx.err(f"cannot jettison '{a.stage}': it is the last stage (the payload)", key)
+            elif a.kind == "dynamics":
+                if a.dynamics not in _DYNAMICS_MODELS:
+                    raise ctx.err(f"the dynamic model must be one of {', '.join(_DYNAMICS_MODELS)} "
+                                  f"(got {a.dynamics!r})", key)
+                if a.dynamics == "program" and m.pitch_program is None:
+                    raise ctx.err("'dynamics:program' needs a pitch program", key)
+            elif a.kind == "turning_frame":
+                if a.dynamics not in _TURNING_FRAMES:
+                    raise ctx.err(f"the turning frame must be one of {', '.join(_TURNING_FRAMES)} "
+                                  f"(got {a.dynamics!r})", key)
+            elif a.kind in ("pitch_rate_dps", "elevation_deg"):
+                ranges = (">-180", "<=180") if a.kind == "elevation_deg" else ()
+                _scalar(_spec_value(a.value), _Key("number", ranges=ranges), f"{key} ({a.kind})", ctx)
+            elif a.kind != "stop":
+                raise ctx.err(_unknown(a.kind, ["ignite", "jettison", "dynamics", "pitch_rate_dps",
+                                                "elevation_deg", "turning_frame", "stop"], "action"), key)
+
+
+def check_mission(m: spec.Mission) -> spec.Mission:
+    """Apply the mission file's rules (``_SCHEMA``: types, ranges, choices, selectors, and the
+    checks between keys) to a Mission built or edited in Python; returns it unchanged, or raises
+    InputError naming the key (``stage.S31.inert_mass_kg: must be > 0 (got -5)``) and, when the
+    Mission came from a file, that file."""
+    if not isinstance(m, spec.Mission):
+        raise InputError(f"expected a lhvts.spec.Mission, got {type(m).__name__}")
+    ctx = _Ctx(m.source, Path(m.source).parent if m.source else Path.cwd())
+    try:
+        _check_spec(m, ctx)
+    except InputError:
+        raise
+    except Exception as exc:  # a safety net, as for files
+        raise ctx.err(f"invalid mission ({type(exc).__name__}: {exc})") from None
+    return m
+
+
+def _check_spec(m: spec.Mission, ctx) -> None:
+    if not isinstance(m.name, str) or not m.name.strip():
+        raise ctx.err(f"must be a non-empty string (got {m.name!r})", "mission.name")
+    _spec_section(m.environment, spec.Environment, _SCHEMA["environment"], "environment", ctx)
+    if m.launch is not None and m.initial_state is not None:
+        raise ctx.err("give either launch (start on a rail) or initial_state, not both", "initial_state")
+    if m.launch is None and m.initial_state is None:
+        raise ctx.err("give launch (start on a rail) or initial_state", "launch")
+    if m.launch is not None:
+        _spec_section(m.launch, spec.Launch, _SCHEMA["launch"], "launch", ctx)
+    else:
+        _spec_section(m.initial_state, spec.InitialState, _SCHEMA["initial_state"], "initial_state", ctx)
+        if m.initial_state.dynamics == "program" and m.pitch_program is None:
+            raise ctx.err("dynamics 'program' needs a pitch_program table", "initial_state.dynamics")
+    _spec_section(m.integrator, spec.Integrator, _SCHEMA["integrator"], "integrator", ctx)
+    _check_integrator(m.integrator, ctx)
+    _spec_section(m.dynamics, spec.Dynamics, _SCHEMA["dynamics"], "dynamics", ctx)
+    if m.pitch_program is not None:
+        _spec_table(m.pitch_program, "pitch_program", "pitch_program", ctx)
+    by_name = _spec_stages(m, ctx)
+    _spec_events(m, by_name, ctx)
+    if m.window is not None:
+        _spec_section(m.window, spec.Window, _SCHEMA["window"], "window", ctx)
+        _check_window(m.window, ctx)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -929,14 +1172,7 @@ def _build(raw, ctx, source) -> spec.Mission:
 
     integrator = spec.Integrator(**_section(raw.get("integrator", {}), _SCHEMA["integrator"],
                                             "integrator", ctx))
-    if integrator.method == "rk4" and integrator.max_time_s / integrator.step_s > integrator.max_steps:
-        raise ctx.err(f"{integrator.step_s:g} s steps over max_time_s = {integrator.max_time_s:g} s "
-                      f"would take {integrator.max_time_s / integrator.step_s:.3g} steps, more than "
-                      f"max_steps = {integrator.max_steps}", "integrator.step_s")
-    if integrator.max_time_s / integrator.output_step_s > 2_000_000:
-        raise ctx.err(f"output every {integrator.output_step_s:g} s over max_time_s = "
-                      f"{integrator.max_time_s:g} s would write more than 2 million samples",
-                      "integrator.output_step_s")
+    _check_integrator(integrator, ctx)
     dynamics = spec.Dynamics(**_section(raw.get("dynamics", {}), _SCHEMA["dynamics"], "dynamics", ctx))
 
     pitch_program = None
@@ -950,11 +1186,8 @@ def _build(raw, ctx, source) -> spec.Mission:
 
     window = None
     if "window" in raw:
-        w = _section(raw["window"], _SCHEMA["window"], "window", ctx)
-        if not w["altitude_min_m"] < w["altitude_max_m"]:
-            raise ctx.err(f"must be < altitude_max_m = {_fmt(w['altitude_max_m'])} "
-                          f"(got {_fmt(w['altitude_min_m'])})", "window.altitude_min_m")
-        window = spec.Window(**w)
+        window = spec.Window(**_section(raw["window"], _SCHEMA["window"], "window", ctx))
+        _check_window(window, ctx)
 
     dispersion = _dispersion(raw.get("dispersion"), raw, ctx)
     return spec.Mission(
@@ -1013,7 +1246,7 @@ def _locate(source) -> tuple[Path, str]:
 
 def _read_toml(path: Path, label: str) -> dict:
     try:
-        text = path.read_bytes().decode("utf-8")
+        text = path.read_bytes().decode("utf-8-sig")   # a leading BOM (Windows editors) is dropped
     except OSError as exc:
         raise InputError(f"cannot read mission file: {exc.strerror or exc}", file=label) from None
     except UnicodeDecodeError as exc:
@@ -1144,6 +1377,100 @@ def set_path(raw: Mapping, path: str, value: Any, *, file: str | None = None) ->
     return new
 
 
+def check_path_used(raw: Mapping | None, path: str, *, file: str | None = None) -> None:
+    """InputError when the key at ``path`` is ignored by the mission as it stands (its selector,
+    ``_Key.needs``, does not select it: ``environment.g0_mps2`` without gravity = "constant"):
+    sweeping, dispersing or fitting it would fly identical flights."""
+    if raw is None:
+        return
+    path = str(path).strip()
+    parts = path.split(".")
+    for s in _slots(raw):
+        if s.path != path:
+            continue
+        if s.spec.needs is None:
+            return
+        schema = _SCHEMA[parts[0]] if parts[0] in _PLAIN_SECTIONS else _SCHEMA.get(parts[-2], {})
+        if s.spec.needs[0] not in schema:
+            return
+        c = s.container(False) or {}
+        if not _applies(s.spec, c, schema):
+            raise InputError(_needs_message(s.spec, c, schema, path.rsplit(".", 1)[0]),
+                             file=file, key=path)
+        return
+
+
+def path_rule(mission: spec.Mission, path: str) -> _Key | None:
+    """The schema's rule (``_Key``: kind and ranges) of the value at a parameter path, also for
+    the engine-only paths ``event.<i>.value`` (the condition's number) and ``event.<i>.do.<j>``
+    (an action's number); None for a path the schema does not know."""
+    parts = str(path).strip().split(".")
+    head = parts[0]
+    if head in _PLAIN_SECTIONS and len(parts) == 2:
+        return _SCHEMA[head].get(parts[1])
+    if head == "stage" and len(parts) == 3:
+        return _SCHEMA["stage"].get(parts[2])
+    if head == "stage" and len(parts) == 4 and parts[2] in ("motor", "aero"):
+        return _SCHEMA[parts[2]].get(parts[3])
+    if head == "event" and len(parts) >= 3 and parts[1].isdigit():
+        i = int(parts[1])
+        if parts[2] == "delay_s" and len(parts) == 3:
+            return _SCHEMA["event"]["delay_s"]
+        if i >= len(mission.events):
+            return None
+        ev = mission.events[i]
+        if parts[2] == "value" and len(parts) == 3:
+            return _Key("number", ranges=_COND_NUMBER.get(ev.when.kind, ()))
+        if parts[2] == "do" and len(parts) == 4 and parts[3].isdigit() and int(parts[3]) < len(ev.actions):
+            a = ev.actions[int(parts[3])]
+            return _Key("number", ranges=(">-180", "<=180") if a.kind == "elevation_deg" else ())
+    return None
+
+
+def path_bounds(mission: spec.Mission, path: str) -> tuple[float, float, bool, bool]:
+    """(low, high, low excluded, high excluded) of a parameter path from the schema's ranges."""
+    lo, hi, lo_open, hi_open = -math.inf, math.inf, False, False
+    ks = path_rule(mission, path)
+    for r in (ks.ranges if ks is not None else ()):
+        op, bound = re.fullmatch(r"(>=|<=|>|<)(.+)", r).groups()
+        bound = float(bound)
+        if op in (">", ">=") and bound >= lo:
+            lo, lo_open = bound, op == ">"
+        elif op in ("<", "<=") and bound <= hi:
+            hi, hi_open = bound, op == "<"
+    return lo, hi, lo_open, hi_open
+
+
+def sample_violations(mission: spec.Mission, values: Mapping[str, Any]) -> np.ndarray:
+    """The mission file's rules on study samples, vectorised: ``values`` maps parameter paths to
+    arrays (one value per flight); returns an object array with, per flight, None (every value
+    is valid) or the message of its first invalid value
+    (``"stage.S31.motor.thrust_scale: must be > 0 (got -0.31)"``)."""
+    arrays = {p: np.atleast_1d(np.asarray(v, dtype=float)) for p, v in values.items()}
+    n = max((a.size for a in arrays.values()), default=0)
+    reasons = np.full(n, None, dtype=object)
+
+    def mark(bad, text):
+        for i in np.nonzero(bad & np.equal(reasons, None))[0]:
+            reasons[i] = text(i)
+
+    for path, x in arrays.items():
+        x = np.broadcast_to(x, (n,))
+        mark(~np.isfinite(x), lambda i: f"{path}: must be a finite number (got {x[i]})")
+        ks = path_rule(mission, path)
+        if ks is None:
+            continue
+        with np.errstate(invalid="ignore"):
+            for r in ks.ranges:
+                op, bound = re.fullmatch(r"(>=|<=|>|<)(.+)", r).groups()
+                bad = np.isfinite(x) & ~_OPS[op](x, float(bound))
+                mark(bad, lambda i: f"{path}: must be {op} {_fmt(float(bound))} (got {x[i]:.6g})")
+            if ks.kind == "integer":
+                mark(np.isfinite(x) & (x != np.floor(x)),
+                     lambda i: f"{path}: expected a whole number, got {x[i]:.6g}")
+    return reasons
+
+
 def numeric_paths(raw: Mapping) -> dict[str, float]:
     """Every numeric scalar addressable by a parameter path -> its value (written or default)."""
     out: dict[str, float] = {}
@@ -1188,9 +1515,14 @@ def parse_override(item: str) -> tuple[str, Any]:
 
 def apply_overrides(raw: Mapping, overrides: Iterable[str] | Mapping[str, Any] = (), *,
                     file: str | None = None) -> dict:
-    """``raw`` with overrides applied (a new dict; ``raw`` is left alone)."""
+    """``raw`` with overrides applied (a new dict; ``raw`` is left alone). ``overrides``:
+    ``"PATH=VALUE"`` strings, a single such string (one override, not its characters), or a
+    mapping path -> value (numpy scalars are taken as Python numbers)."""
+    if isinstance(overrides, str):
+        overrides = [overrides]
     items = (list(overrides.items()) if isinstance(overrides, Mapping)
              else [parse_override(o) for o in (overrides or ())])
+    items = [(p, _spec_value(v)) for p, v in items]
     out = copy.deepcopy(dict(raw))
     for path, value in items:
         out = set_path(out, path, value, file=file)
