@@ -223,7 +223,9 @@ def test_failed_flights_are_counted_with_their_reason():
         assert r.status[f["index"]] != L.ST_OK and f["reason"]
     i = int(np.nonzero(low)[0][0])
     f = next(f for f in st["failures"] if f["index"] == i)
-    assert r.status[i] == L.ST_MASS and "mass" in f["reason"]
+    # a negative mass breaks the mission's rule (> 0): not flown, failed with that reason
+    from lhvts.studies.batch import ST_INVALID
+    assert r.status[i] == ST_INVALID and "stage.payload.inert_mass_kg: must be > 0" in f["reason"]
     table = r.table()
     assert len(table) == 300 and (table["failure_reason"] != "").sum() == st["failed_runs"]
     assert table.loc[~r.ok, "apogee.altitude_m"].isna().all()

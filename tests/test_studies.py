@@ -160,7 +160,6 @@ def test_cli_sweep_json_and_plot(tmp_path):
     (["sweep", "--param", "launch.elevation_deg", "--values", "1:x:1"], "--values"),
     (["sweep", "--param", "launch.elevation_deg", "--values", "0:100000:1"], "--values"),
     (["sweep", "--param", "launch.elevaton_deg", "--values", "84:86:1"], "did you mean"),
-    (["sweep", "--param", PAYLOAD, "--values=-10:100:10"], "must be > 0"),
     (["calibrate", "--param", "launch.elevaton_deg", "--target", "apogee.altitude_m=1"], "did you mean"),
     (["calibrate", "--param", "launch.elevation_deg", "--target", "apogee.altitud_m=1"], "did you mean"),
     (["calibrate", "--param", "launch.elevation_deg", "--target", "apogee.altitude_m=x"], "not a number"),

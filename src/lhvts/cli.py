@@ -68,6 +68,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_mission(p)
     p.add_argument("--param", action="append", required=True, metavar="PATH")
     p.add_argument("--target", action="append", required=True, metavar="KEY=VALUE")
+    p.add_argument("--bounds", action="append", default=[], metavar="PATH=LO:HI",
+                   help="bound a fitted parameter (repeatable), within the mission's own ranges")
+    p.add_argument("--tolerance", type=float, default=None, metavar="REL",
+                   help="largest |relative residual| per target (default 1e-4); exit 3 when "
+                        "a target misses it")
     p.add_argument("--json", action="store_true")
 
     p = sub.add_parser("montecarlo", help="dispersed flights from the mission's [dispersion]")

@@ -7,8 +7,14 @@ key and its value, optionally with a weight: ``apogee.altitude_m=252900@2``. Pri
 values, each target with the value reached and its relative residual, and the ``lhvts run``
 command that reproduces the result. ``--json`` prints ``{"parameters": {path: value},
 "targets": {key: {"target", "value", "residual", "weight"}}, "evaluations", "success",
-"message", "start", "batches", "engine_s", "command"}``. Exit code 1 when the solver stops
-without converging (the best point found is still printed).
+"message", "start", "batches", "engine_s", "command", "converged", "tolerance", "bounds"}``.
+
+``--bounds PATH=LO:HI`` (repeatable; ``PATH=:HI`` or ``PATH=LO:`` bound one side) keeps a fitted
+parameter in [LO, HI], inside the values the mission file allows (masses > 0, elevation in
+(0, 90] ...), which always bound the fit. ``--tolerance`` (default 1e-4) is the largest
+|relative residual| (absolute for a zero target) a target may keep: exit code 3, "targets not
+met", and ``"success": false`` when any target misses it (the best point found and every
+residual are still printed); 0 when every target is met.
 """
 
 from __future__ import annotations
@@ -21,16 +27,23 @@ def main(args) -> int:
     from lhvts.io.mission import load_mission
     from lhvts.studies.calibrate import calibrate, reproduce_command
 
+    from lhvts.studies.calibrate import DEFAULT_TOLERANCE, parse_bounds, parse_targets
+
+    tolerance = getattr(args, "tolerance", None)
+    tolerance = DEFAULT_TOLERANCE if tolerance is None else tolerance
+    bounds = parse_bounds(getattr(args, "bounds", None) or [])     # bad input before any flight
+    parse_targets(args.target)
     mission = load_mission(args.mission, args.overrides)
-    r = calibrate(mission, args.param, args.target)
+    r = calibrate(mission, args.param, args.target, bounds=bounds, tolerance=tolerance)
     command = reproduce_command(args.mission, args.overrides, r["parameters"])
     if args.json:
         out = {k: r[k] for k in ("parameters", "targets", "evaluations", "success", "message",
-                                 "start", "batches", "engine_s")}
+                                 "start", "batches", "engine_s", "converged", "tolerance", "bounds")}
         out["command"] = command
         print(json.dumps(out, indent=2))
     else:
-        print(f"{mission.name}: calibration {'converged' if r['success'] else 'DID NOT CONVERGE'} "
+        print(f"{mission.name}: calibration {'met the targets' if r['success'] else 'TARGETS NOT MET'} "
+              f"within {r['tolerance']:g} "
               f"({r['message']}; {r['evaluations']} flights in {r['batches']} batches, "
               f"engine {r['engine_s']:.3f} s)")
         width = max(len(p) for p in r["parameters"])
@@ -42,10 +55,14 @@ def main(args) -> int:
         for k, t in r["targets"].items():
             value = "-" if t["value"] is None else f"{t['value']:.10g}"
             res = "-" if t["residual"] is None else f"{t['residual']:+.3e}"
-            print(f"  {k:<{width}}  target {t['target']:.10g}  reached {value}  residual {res}")
+            print(f"  {k:<{width}}  target {t['target']:.10g}  reached {value}  residual {res}"
+                  f"{'' if t['met'] else '  (not met)'}")
         print("reproduce with:")
         print(f"  {command}")
     if not r["success"]:
-        sys.stderr.write(f"lhvts: error: the calibration did not converge: {r['message']}\n")
-        return 1
+        worst = ", ".join(f"{k} residual {'-' if t['residual'] is None else format(t['residual'], '+.3e')}"
+                          for k, t in r["targets"].items() if not t["met"])
+        sys.stderr.write(f"lhvts: error: targets not met within tolerance {r['tolerance']:g}: "
+                         f"{worst} ({r['message']})\n")
+        return 3
     return 0

@@ -10,7 +10,7 @@ re-compiling the mission for that flight (slower, same result).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -45,11 +45,18 @@ FLAT = {
 }
 
 
+# Not an engine status: the flight's parameters break the mission file's rules (a negative
+# thrust scale, an elevation above 90 deg ...), so it is not flown and counts as failed.
+ST_INVALID = -1
+INVALID_TEXT = "invalid input, not flown"
+
+
 @dataclass(frozen=True)
 class BatchResult:
-    status: np.ndarray          # per flight: 0 ok, else layout.ST_* (the flight failed)
-    S: np.ndarray               # per flight: the engine's summary vector
+    status: np.ndarray          # per flight: 0 ok, ST_INVALID, else layout.ST_* (the flight failed)
+    S: np.ndarray               # per flight: the engine's summary vector (NaN when not flown)
     compiled: Compiled
+    invalid: dict = field(default_factory=dict)   # flight -> why its parameters are invalid
 
     @property
     def ok(self) -> np.ndarray:
@@ -72,13 +79,53 @@ class BatchResult:
         return {k: self.column(k) for k in FLAT}
 
     def failure_reasons(self) -> list[tuple[int, str]]:
-        return [(int(i), L.STATUS_TEXT.get(int(self.status[i]), str(int(self.status[i]))))
+        return [(int(i), self.invalid.get(int(i)) or status_text(int(self.status[i])))
                 for i in np.nonzero(~self.ok)[0]]
 
     def summary(self, i: int) -> dict:
         m = self.compiled.mission
         return summary_dict(m.name, self.S[i], self.compiled.stage_names, m.window is not None,
                             None, m.integrator.method)
+
+
+def status_text(status: int) -> str:
+    if status == ST_INVALID:
+        return INVALID_TEXT
+    return L.STATUS_TEXT.get(int(status), f"engine status {int(status)}")
+
+
+def invalid_reasons(c: Compiled, values: dict[str, np.ndarray], n: int | None = None) -> dict[int, str]:
+    """Flight index -> why its parameters break the mission file's rules (the schema's ranges
+    per path, vectorised; for the paths flown by re-validating the mission, the validator's
+    message). Flights not listed are valid."""
+    from lhvts.io.mission import sample_violations
+    if n is None:
+        n = len(next(iter(values.values()))) if values else 1
+    arrays = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)) for k, v in values.items()}
+    reasons = sample_violations(c.mission, arrays) if arrays else np.full(n, None, dtype=object)
+    out = {int(i): f"invalid input: {reasons[i]}" for i in range(n) if reasons[i] is not None}
+    slow = {k: v for k, v in arrays.items() if k not in c.paths}
+    if slow:
+        for i in range(n):
+            if i not in out:
+                try:
+                    _slow_mission(c, slow, i)
+                except InputError as exc:
+                    out[i] = f"invalid input: {exc.key + ': ' if exc.key else ''}{exc.reason}"
+    return out
+
+
+def _slow_mission(c: Compiled, slow: dict[str, np.ndarray], i: int) -> Compiled:
+    """The mission re-validated and compiled with flight i's values of the ``slow`` paths."""
+    from pathlib import Path
+
+    from lhvts.io.mission import mission_from_dict, set_path
+    m = c.mission
+    raw = m.raw
+    for k, v in slow.items():
+        raw = set_path(raw, k, float(v[i]), file=m.source)
+    return compile_mission(mission_from_dict(raw, source=m.source,
+                                             base_dir=Path(m.source).parent if m.source else None))
 
 
 def parameter_matrix(c: Compiled, values: dict[str, np.ndarray], n: int | None = None) -> np.ndarray:
@@ -117,32 +164,48 @@ def run_matrix(c: Compiled, Pm: np.ndarray, threads: int | None = None) -> Batch
 
 def run_batch(mission, values: dict[str, np.ndarray], threads: int | None = None) -> BatchResult:
     """Fly one flight per entry of ``values`` (path -> array, all the same length). Paths the
-    kernel cannot vary in place fall back to one compile per flight."""
-    c = mission if isinstance(mission, Compiled) else compile_mission(mission)
+    kernel cannot vary in place fall back to one compile per flight. A flight whose values break
+    the mission file's rules (``invalid_reasons``) is not flown: its status is ST_INVALID and
+    ``invalid`` says why."""
+    if isinstance(mission, Compiled):
+        c = mission
+    else:
+        from lhvts.flight import resolve
+        c = compile_mission(resolve(mission))
+    n = len(next(iter(values.values()))) if values else 1
+    values = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)) for k, v in values.items()}
+    invalid = invalid_reasons(c, values, n)
+    if not invalid:
+        status, S = _fly(c, values, n, threads)
+        return BatchResult(status, S, c)
+    good = np.array([i for i in range(n) if i not in invalid], dtype=np.int64)
+    status = np.full(n, ST_INVALID, dtype=np.int64)
+    S = np.full((n, L.NY_G + len(c.stage_names) * L.BS), np.nan)
+    if good.size:
+        st, Sg = _fly(c, {k: v[good] for k, v in values.items()}, good.size, threads)
+        status[good] = st
+        S[good] = Sg
+    return BatchResult(status, S, c, invalid)
+
+
+def _fly(c: Compiled, values: dict[str, np.ndarray], n: int, threads) -> tuple[np.ndarray, np.ndarray]:
     fast = {k: v for k, v in values.items() if k in c.paths}
     slow = {k: v for k, v in values.items() if k not in c.paths}
-    n = len(next(iter(values.values()))) if values else 1
     if not slow:
-        return run_matrix(c, parameter_matrix(c, fast, n), threads)
+        r = run_matrix(c, parameter_matrix(c, fast, n), threads)
+        return r.status, r.S
     from lhvts.core.integrate import fly
-    from lhvts.io.mission import mission_from_dict, set_path
-    from pathlib import Path
-    m = c.mission
     status = np.empty(n, dtype=np.int64)
     S = np.empty((n, L.NY_G + len(c.stage_names) * L.BS))
     for i in range(n):
-        raw = m.raw
-        for k, v in slow.items():
-            raw = set_path(raw, k, float(v[i]), file=m.source)
-        ci = compile_mission(mission_from_dict(raw, source=m.source,
-                                               base_dir=Path(m.source).parent if m.source else None))
+        ci = _slow_mission(c, slow, i)
         P = ci.P.copy()
         for k, v in fast.items():
             P[ci.paths[k]] = float(v[i])
         st, Si, _, _, _ = fly(P, ci.I, ci.T, False)
         status[i] = st
         S[i] = Si
-    return BatchResult(status, S, c)
+    return status, S
 
 
 def nominal_value(c: Compiled, path: str) -> float:

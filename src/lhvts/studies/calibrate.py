@@ -25,15 +25,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from lhvts.errors import InputError
+from lhvts.io.mission import check_path_used, path_bounds
 from lhvts.studies.batch import FLAT, compile_mission, ensure_batch_compiled, nominal_value, run_batch
 
 REL_STEP = 1e-4
 FAILED_RESIDUAL = 1e3      # residual of a target whose flight failed or whose quantity is absent
 
-# Physical bounds by the last part of a path: masses, scales, areas ... stay positive, delays
-# non-negative, the launch elevation in (0, 90] deg; the fitted values are validated as a mission.
-_POSITIVE = ("_kg", "_scale", "_m2", "isp_s", "isp_g0_mps2", "step_s", "thrust_N",
-             "rail_length_m", "max_time_s", "rtol", "atol")
+DEFAULT_TOLERANCE = 1e-4   # |relative residual| each target must reach (absolute for a zero target)
 
 
 @dataclass(frozen=True)
@@ -96,6 +94,7 @@ def parse_params(items, c) -> list[tuple[str, ...]]:
             raise InputError(f"empty parameter path {item!r}", key="--param")
         for p in paths:
             nominal_value(c, p)     # InputError with did-you-mean for an unknown path
+            check_path_used(c.mission.raw, p, file=c.mission.source)   # ignored by its selector
             if p in seen:
                 raise InputError(f"parameter '{p}' is named twice", key="--param")
             seen.add(p)
@@ -105,16 +104,52 @@ def parse_params(items, c) -> list[tuple[str, ...]]:
     return groups
 
 
-def _bounds(path: str, x0: float) -> tuple[float, float, bool]:
-    """(lower, upper, lower bound excluded) of a parameter."""
-    leaf = path.rsplit(".", 1)[-1]
-    if leaf == "elevation_deg" and path.startswith("launch."):
-        return 0.0, 90.0, True
-    if leaf.endswith(_POSITIVE) and x0 > 0.0:
-        return 0.0, math.inf, True
-    if leaf == "delay_s" and x0 >= 0.0:
-        return 0.0, math.inf, False
-    return -math.inf, math.inf, False
+def parse_bounds(items) -> dict[str, tuple[float, float]]:
+    """``["PATH=LO:HI", ...]`` (or a dict path -> (lo, hi)) -> {path: (lo, hi)}; an empty LO or
+    HI leaves that side to the mission's rules (``PATH=:100``)."""
+    if isinstance(items, dict):
+        items = [f"{k}={lo!r}:{hi!r}" for k, (lo, hi) in items.items()]
+    out: dict[str, tuple[float, float]] = {}
+    for item in items or ():
+        path, eq, text = str(item).partition("=")
+        path = path.strip()
+        lo_text, colon, hi_text = text.partition(":")
+        if not eq or not colon or not path:
+            raise InputError(f"expected PATH=LO:HI, got {item!r}", key="--bounds")
+        lo = _number(lo_text, f"LO of {path}", item) if lo_text.strip() else -math.inf
+        hi = _number(hi_text, f"HI of {path}", item) if hi_text.strip() else math.inf
+        if not lo < hi:
+            raise InputError(f"LO must be < HI (got {lo:g}:{hi:g} in {item!r})", key="--bounds")
+        if path in out:
+            raise InputError(f"{path} is bounded twice", key="--bounds")
+        out[path] = (lo, hi)
+    return out
+
+
+def _bounds(c, group: tuple[str, ...], user: dict) -> tuple[float, float, bool, bool]:
+    """(lower, upper, lower excluded, upper excluded) of a parameter: the mission file's ranges
+    (``io.mission.path_bounds``) of every path of the group, within the user's ``--bounds``."""
+    lo, hi, lo_open, hi_open = -math.inf, math.inf, False, False
+    for p in group:
+        a, b, ao, bo = path_bounds(c.mission, p)
+        if a > lo or (a == lo and ao):
+            lo, lo_open = a, ao
+        if b < hi or (b == hi and bo):
+            hi, hi_open = b, bo
+    for p in group:
+        if p not in user:
+            continue
+        ulo, uhi = user[p]
+        for v, side in ((ulo, "LO"), (uhi, "HI")):
+            if math.isfinite(v) and not ((lo < v if lo_open else lo <= v) and (v < hi if hi_open else v <= hi)):
+                rng = f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+                raise InputError(f"{side} = {v:g} of {p} is outside the values the mission allows "
+                                 f"{rng}", key="--bounds")
+        if ulo > lo or (ulo == lo and not lo_open):
+            lo, lo_open = ulo, False
+        if uhi < hi or (uhi == hi and not hi_open):
+            hi, hi_open = uhi, False
+    return lo, hi, lo_open, hi_open
 
 
 def _resolve(mission):
@@ -144,6 +179,9 @@ class _Problem:
         values = {p: X[:, j] for j, g in enumerate(self.groups) for p in g}
         t0 = time.perf_counter()
         r = run_batch(self.c, values, threads=self.threads)
+        if r.invalid:          # never fit on a flight the mission's rules refuse
+            i, why = min(r.invalid.items())
+            raise InputError(f"the fit reached an invalid parameter value ({why})", key="--param")
         self.engine_s += time.perf_counter() - t0
         self.flights += X.shape[0]
         self.batches += 1
@@ -209,23 +247,42 @@ def reproduce_command(mission_arg: str, overrides, parameters: dict[str, float])
 
 
 def calibrate(mission, params, targets, threads: int | None = None, rel_step: float = REL_STEP,
-              max_evaluations: int = 100, tol: float = 1e-12) -> dict:
+              max_evaluations: int = 100, tol: float = 1e-12, bounds=None,
+              tolerance: float = DEFAULT_TOLERANCE) -> dict:
     """Fit ``params`` (paths, or comma-joined groups of paths sharing one value) so that the
     summary matches ``targets`` (``"KEY=VALUE[@WEIGHT]"`` strings or a dict key -> value).
 
-    Returns ``parameters`` {path: value}, ``targets`` {key: {target, value, residual, weight}},
-    ``start`` {path: value}, ``evaluations`` (flights), ``batches``, ``engine_s``, ``success``,
-    ``message``, ``cost`` (half the sum of squared residuals)."""
+    ``bounds``: ``["PATH=LO:HI", ...]`` or {path: (lo, hi)}, within the mission file's ranges
+    (which always apply: masses > 0, elevation in (0, 90] ...). ``tolerance``: the largest
+    |relative residual| (absolute for a zero target) a target may keep.
+
+    Returns ``parameters`` {path: value}, ``targets`` {key: {target, value, residual, weight,
+    met}}, ``start`` {path: value}, ``evaluations`` (flights), ``batches``, ``engine_s``,
+    ``success`` (every target within ``tolerance``), ``converged`` (the solver's own verdict),
+    ``tolerance``, ``bounds`` {path: [lo, hi]}, ``message``, ``cost`` (half the sum of squared
+    weighted residuals)."""
     from scipy.optimize import least_squares
 
     c = _resolve(mission)
     tg = parse_targets(targets)
     groups = parse_params(params, c)
+    tolerance = float(tolerance)
+    if not (math.isfinite(tolerance) and tolerance > 0.0):
+        raise InputError(f"must be a number > 0 (got {tolerance})", key="--tolerance")
+    user = parse_bounds(bounds)
+    named = {p for g in groups for p in g}
+    for p in user:
+        if p not in named:
+            raise InputError(f"{p} is not one of the fitted parameters (--param)", key="--bounds")
     x0 = np.array([nominal_value(c, g[0]) for g in groups])
-    b = [_bounds(g[0], x) for g, x in zip(groups, x0)]
-    lb = np.array([lo for lo, _, _ in b])
-    ub = np.array([hi for _, hi, _ in b])
-    lb_open = np.array([op for _, _, op in b])
+    b = [_bounds(c, g, user) for g in groups]
+    s = np.where(x0 != 0.0, np.abs(x0), 1.0)
+    # an excluded bound moves in by 1e-9 of the scale: neither the fit nor its finite
+    # differences fly a value the mission's rules refuse
+    lb = np.array([lo + (1e-9 * sj * max(1.0, abs(lo)) if op else 0.0)
+                   for (lo, _, op, _), sj in zip(b, s)])
+    ub = np.array([hi - (1e-9 * sj * max(1.0, abs(hi)) if op else 0.0)
+                   for (_, hi, _, op), sj in zip(b, s)])
     x0 = np.clip(x0, lb, ub)
     s = np.where(x0 != 0.0, np.abs(x0), 1.0)
     ensure_batch_compiled()
@@ -237,29 +294,39 @@ def calibrate(mission, params, targets, threads: int | None = None, rel_step: fl
     if absent:
         raise InputError(f"the starting flight has no value for {', '.join(absent)} (the quantity "
                          f"does not occur, or the flight failed)", key="--target")
-    # bounds in the solver's variables; an excluded lower bound moves in by 1e-9 s
-    lb_z = np.where(np.isfinite(lb), prob.z_of(lb + np.where(lb_open, 1e-9 * s, 0.0)), -np.inf)
+    lb_z = np.where(np.isfinite(lb), prob.z_of(lb), -np.inf)
     ub_z = np.where(np.isfinite(ub), prob.z_of(ub), np.inf)
     sol = least_squares(prob.fun, z0, jac=prob.jac, bounds=(lb_z, ub_z), method="trf",
                         x_scale=1.0, ftol=tol, xtol=tol, gtol=tol, max_nfev=max_evaluations)
-    x = prob.x_of(sol.x)
-    r, _, y = prob.evaluate(sol.x)
+    x = np.clip(prob.x_of(sol.x), lb, ub)
+    r, _, y = prob.evaluate(prob.z_of(x))
     parameters = {p: float(x[j]) for j, g in enumerate(groups) for p in g}
     _check_valid(c, parameters)
+    out_targets = {}
+    for t, v in zip(tg, y):
+        res = (float(v) - t.value) / t.scale if math.isfinite(v) else None
+        out_targets[t.key] = {"target": t.value, "value": (float(v) if math.isfinite(v) else None),
+                              "residual": res, "weight": t.weight,
+                              "met": res is not None and abs(res) <= tolerance}
+    met = all(t["met"] for t in out_targets.values())
     return {
         "parameters": parameters,
-        "targets": {t.key: {"target": t.value, "value": (float(v) if math.isfinite(v) else None),
-                            "residual": (float(v) - t.value) / t.scale if math.isfinite(v) else None,
-                            "weight": t.weight}
-                    for t, v in zip(tg, y)},
+        "targets": out_targets,
         "start": {p: float(x0[j]) for j, g in enumerate(groups) for p in g},
         "evaluations": prob.flights,
         "batches": prob.batches,
         "engine_s": prob.engine_s,
-        "success": bool(sol.success) and bool(np.all(np.isfinite(y))),
+        "success": met,
+        "converged": bool(sol.success) and bool(np.all(np.isfinite(y))),
+        "tolerance": tolerance,
+        "bounds": {p: [_num_or_none(lb[j]), _num_or_none(ub[j])] for j, g in enumerate(groups) for p in g},
         "message": str(sol.message),
         "cost": float(0.5 * np.sum(r * r)),
     }
+
+
+def _num_or_none(x: float):
+    return float(x) if math.isfinite(x) else None
 
 
 def _check_valid(c, parameters: dict[str, float]) -> None:

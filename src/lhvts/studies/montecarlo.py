@@ -58,6 +58,25 @@ DEFAULT_METHOD = "adaptive"      # what `lhvts montecarlo` flies unless told oth
 LOCAL_CHUNK = 2000               # flights per kernel call, locally (progress granularity)
 MAX_FAILURES_LISTED = 100
 CHECKPOINT_VERSION = 2
+MAX_FLIGHTS = 100_000_000        # -n above this is refused (and above what the memory can hold)
+_COPIES = 4                      # per-flight arrays held at once: chunks, assembled, table, file
+
+
+def check_size(n: int, m: Mission) -> None:
+    """Refuse a study larger than MAX_FLIGHTS, or whose per-flight results (summary vector,
+    samples, status, about four copies at once) would not fit in this machine's memory."""
+    if n > MAX_FLIGHTS:
+        raise InputError(f"at most {MAX_FLIGHTS:,} flights in one study (got {n:,}); split it "
+                         "into several seeds", key="-n")
+    per_flight = 8 * (L.NY_G + len(m.stages) * L.BS + len(m.dispersion) + 1) * _COPIES
+    try:
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return
+    if n * per_flight > 0.8 * memory:
+        raise InputError(f"{n:,} flights need about {n * per_flight / 2**30:.1f} GiB for their "
+                         f"results, more than this machine's memory ({memory / 2**30:.1f} GiB); "
+                         f"at most about {int(0.8 * memory / per_flight):,} flights here", key="-n")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -68,7 +87,8 @@ def prepare(mission, overrides: Iterable[str] | dict = (), method: str | None = 
     the integrator method applied. InputError if it has no [dispersion]."""
     from lhvts.io.mission import apply_overrides, load_mission, mission_from_dict, set_path
     if isinstance(mission, Mission):
-        m = mission
+        from lhvts.io.mission import check_mission
+        m = check_mission(mission)
         if overrides:
             if m.raw is None:
                 raise InputError("overrides need a mission read from a file", key="--set")
@@ -247,8 +267,9 @@ def software_token() -> str:
     return h.hexdigest()
 
 
-_ENGINE_SOURCES = ("layout.py", "dynamics.py", "integrate.py", "compile.py", "tables.py",
-                   "atmosphere.py", "earth.py", "studies/batch.py", "studies/dispersion.py")
+_ENGINE_SOURCES = ("core/layout.py", "core/dynamics.py", "core/integrate.py", "core/compile.py",
+                   "core/tables.py", "core/atmosphere.py", "core/earth.py", "studies/batch.py",
+                   "studies/dispersion.py", "io/mission.py")   # io/mission.py: which samples are valid
 
 
 def _atomic_write_text(path: Path, text: str):
@@ -333,7 +354,10 @@ def sensitivity(X: np.ndarray, y: np.ndarray, names) -> dict:
 
 
 def failure_reason(status: int, S_row: np.ndarray) -> str:
-    text = L.STATUS_TEXT.get(int(status), f"engine status {int(status)}")
+    from lhvts.studies.batch import ST_INVALID, status_text
+    text = status_text(int(status))
+    if int(status) == ST_INVALID:
+        return text
     where = []
     if math.isfinite(S_row[L.Y_FAIL_T]):
         where.append(f"t = {S_row[L.Y_FAIL_T]:.6g} s")
@@ -362,6 +386,7 @@ class MonteCarloResult:
     has_window: bool
     window: tuple | None = None  # (mach_min, altitude_min_m, altitude_max_m) of the criteria
     execution: dict = field(default_factory=dict, compare=False)  # workers, scheduler, timing
+    invalid: dict = field(default_factory=dict)  # flight -> why its sample breaks the mission's rules
 
     @property
     def n(self) -> int:
@@ -392,7 +417,8 @@ class MonteCarloResult:
         return {p: self.X[:, j] for j, p in enumerate(self.parameters)}
 
     def failures(self) -> list[tuple[int, str]]:
-        return [(int(i), failure_reason(self.status[i], self.S[i])) for i in np.nonzero(~self.ok)[0]]
+        return [(int(i), self.invalid.get(int(i)) or failure_reason(self.status[i], self.S[i]))
+                for i in np.nonzero(~self.ok)[0]]
 
     def window_occurs(self) -> np.ndarray:
         """Per successful flight: does the descent activation window occur?"""
@@ -518,7 +544,11 @@ def run_montecarlo(mission, n: int, seed: int, workers: int | None = None,
         raise InputError(f"the chunk size must be >= 1 (got {chunk!r})", key="chunk")
     if workers is not None and scheduler is not None:
         raise InputError("give either --workers or --scheduler, not both", key="--scheduler")
+    if scheduler is not None:
+        from lhvts.commands.common import check_scheduler
+        scheduler = check_scheduler(scheduler)
     m = prepare(mission, overrides, method)
+    check_size(n, m)
     c = compile_mission(m)
     names = tuple(p for p, _ in m.dispersion)
     t0 = time.perf_counter()
@@ -578,6 +608,7 @@ def run_montecarlo(mission, n: int, seed: int, workers: int | None = None,
                   "elapsed_s": time.perf_counter() - t0, "flight_s": fly_s,
                   "flights_per_s": todo_flights / fly_s if fly_s > 0 and todo_flights else None}
     result = MonteCarloResult(
+        invalid=_invalid_samples(c, names, X, status),
         mission=m.name, seed=seed, method=m.integrator.method, parameters=names,
         distributions=tuple(d for _, d in m.dispersion), nominal_parameters=nominal_values(c),
         X=X, status=status, S=S, nominal_S=nominal_S, stage_names=c.stage_names,
@@ -587,6 +618,17 @@ def run_montecarlo(mission, n: int, seed: int, workers: int | None = None,
     if ckpt is not None and not keep_checkpoint:
         ckpt.remove()
     return result
+
+
+def _invalid_samples(c, names, X: np.ndarray, status: np.ndarray) -> dict[int, str]:
+    """Why each flight that was not flown (batch.ST_INVALID) has an invalid sample; recomputed
+    from the samples X, so it holds for resumed and Dask chunks alike."""
+    from lhvts.studies.batch import INVALID_TEXT, ST_INVALID, invalid_reasons
+    bad = np.nonzero(status == ST_INVALID)[0]
+    if not bad.size:
+        return {}
+    reasons = invalid_reasons(c, {p: X[bad, j] for j, p in enumerate(names)}, bad.size)
+    return {int(i): reasons.get(k, INVALID_TEXT) for k, i in enumerate(bad)}
 
 
 def discard_checkpoint(folder: str | Path) -> None:

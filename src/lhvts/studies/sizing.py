@@ -77,6 +77,9 @@ class _Evaluator:
                       threads=self.threads)
         self.engine_s += time.perf_counter() - t0
         self.batches += 1
+        if r.invalid:       # the search must not fly (or count) a payload the rules refuse
+            i, why = min(r.invalid.items())
+            raise InputError(f"payload sizing reached an invalid flight ({why})", key=self.path)
         mach = r.column(MACH_AT)
         self.masses.extend(m.tolist())
         self.mach.extend(mach.tolist())

@@ -76,17 +76,13 @@ def _resolve(mission):
     return compile_mission(resolve(mission))
 
 
-def _check_values(c, path: str, values: np.ndarray) -> None:
-    """Validate the sweep's end values as mission inputs (the file's ranges are intervals, so
-    the values in between are valid too): a negative mass is bad input, not a failed flight."""
-    from pathlib import Path
-
-    from lhvts.io.mission import mission_from_dict, set_path
-    m = c.mission
-    base = Path(m.source).parent if m.source else None
-    for v in {float(values.min()), float(values.max())}:
-        raw = set_path(m.raw, path, v, file=m.source)
-        mission_from_dict(raw, source=m.source, base_dir=base)
+def _check_path(c, path: str) -> None:
+    """A path the mission ignores (its selector does not select it: ``environment.g0_mps2``
+    without gravity = "constant") is bad input: the sweep would fly identical rows. Values the
+    mission file's rules refuse (a negative mass) are not: their rows are failed flights with
+    the reason (``studies.batch.invalid_reasons``)."""
+    from lhvts.io.mission import check_path_used
+    check_path_used(c.mission.raw, path, file=c.mission.source)
 
 
 def sweep(mission, path: str, values, threads: int | None = None) -> dict:
@@ -102,7 +98,7 @@ def sweep(mission, path: str, values, threads: int | None = None) -> dict:
     vals = np.asarray(values, dtype=float).ravel()
     if vals.size == 0:
         raise InputError("no values to sweep", key="--values")
-    _check_values(c, path, vals)
+    _check_path(c, path)
     ensure_batch_compiled()
     t0 = time.perf_counter()
     r = run_batch(c, {path: vals}, threads=threads)

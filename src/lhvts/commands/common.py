@@ -1,0 +1,54 @@
+"""Checks shared by the commands, run before any compilation or flight so that bad options are
+exit code 2 with one message, at once (not a traceback after minutes of flights)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from lhvts.errors import InputError
+
+_ADDRESS = re.compile(r"(?:(?P<scheme>[a-z][a-z0-9+.-]*)://)?(?P<host>\[[0-9a-fA-F:.]+\]|[A-Za-z0-9_.-]+)"
+                      r":(?P<port>[0-9]{1,5})/?")
+SCHEMES = ("tcp", "tls")
+
+
+def usable_out_dir(folder: Path | str, option: str = "--out") -> Path:
+    """The output folder, created if needed; InputError when it is a file, lies under a file,
+    or cannot be created."""
+    folder = Path(folder)
+    label = f"{option} {str(folder)!r}"
+    if folder.exists() and not folder.is_dir():
+        raise InputError("is an existing file, not a folder (give a folder for the output files)",
+                         key=label)
+    for parent in folder.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise InputError(f"cannot create the output folder: {str(parent)!r} is a file, "
+                                 "not a folder", key=label)
+            break
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the output folder: {exc.strerror or exc}", key=label) from None
+    probe = folder / ".lhvts-write-test"
+    try:
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(f"cannot write into the output folder: {exc.strerror or exc}", key=label) from None
+    return folder
+
+
+def check_scheduler(address) -> str:
+    """A Dask scheduler address of the form ``tcp://HOST:PORT`` (also ``tls://``, or
+    ``HOST:PORT`` meaning tcp); InputError otherwise, before any connection is tried."""
+    text = str(address).strip()
+    m = _ADDRESS.fullmatch(text)
+    if m is None or (m.group("scheme") is not None and m.group("scheme") not in SCHEMES):
+        raise InputError(f"expected a Dask scheduler address tcp://HOST:PORT (e.g. "
+                         f"tcp://127.0.0.1:8786), got {text!r}", key="--scheduler")
+    port = int(m.group("port"))
+    if not 1 <= port <= 65535:
+        raise InputError(f"the port must be 1..65535 (got {port} in {text!r})", key="--scheduler")
+    return text
