@@ -163,14 +163,20 @@ def main(args) -> int:
     workers = getattr(args, "workers", None)
     if workers is not None and workers < 1:
         raise InputError(f"must be >= 1 (got {workers})", key="--workers")
+    from lhvts.commands.common import check_scheduler, usable_out_dir
+    from lhvts.studies.montecarlo import check_size
+    scheduler = getattr(args, "scheduler", None)
+    if scheduler is not None:
+        scheduler = check_scheduler(scheduler)
     method = _method(args)
     own = prepare(args.mission, args.overrides)               # InputError names `dispersion`
     mission = prepare(own, (), method)
-    folder = out_dir(args, mission.name)
+    check_size(n, mission)
+    folder = usable_out_dir(out_dir(args, mission.name))       # before any compilation or flight
     ckpt = folder / ".montecarlo-chunks"
     try:
         result = run_montecarlo(mission, n, seed, workers=workers,
-                                scheduler=getattr(args, "scheduler", None),
+                                scheduler=scheduler,
                                 progress=not args.json, checkpoint_dir=ckpt,
                                 resume=bool(getattr(args, "resume", False)), keep_checkpoint=True)
     except BaseException:

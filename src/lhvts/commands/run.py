@@ -74,14 +74,6 @@ def _write_run(traj, mission, folder: Path, fmt: str, overrides=()) -> list[Path
     return paths
 
 
-def _fly(source, overrides=()):
-    from lhvts.io.mission import load_mission
-    from lhvts.flight import simulate
-
-    mission = load_mission(source, overrides)
-    return mission, simulate(mission)
-
-
 def main(args) -> int:
     from lhvts.io import output
 
@@ -96,11 +88,19 @@ def main(args) -> int:
     # (a library's notice) goes to stderr.
     redirect = contextlib.redirect_stdout(sys.stderr) if as_json else contextlib.nullcontext()
     with redirect:
-        mission, traj = _fly(args.mission, overrides)
-        other = _fly(compare) if compare else None
+        from lhvts.commands.common import usable_out_dir
+        from lhvts.flight import simulate
+        from lhvts.io.mission import load_mission
 
+        # every input (missions, --out) is checked before any compilation or flight
+        mission = load_mission(args.mission, overrides)
+        other_mission = load_mission(compare) if compare else None
         out_dir = Path(args.out) if getattr(args, "out", None) else \
             Path("lhvts-out") / folder_name(mission.name)
+        usable_out_dir(out_dir)
+        traj = simulate(mission)
+        other = (other_mission, simulate(other_mission)) if compare else None
+
         written = _write_run(traj, mission, out_dir, fmt, overrides)
         cmp_dir = None
         if other is not None:

@@ -26,13 +26,15 @@ def main(args) -> int:
     from lhvts.io.mission import load_mission
     from lhvts.studies.sweep import parse_values, plot_sweep, sweep, table_rows, write_csv
 
+    from lhvts.commands.common import usable_out_dir
+
     values = parse_values(args.values)
     mission = load_mission(args.mission, args.overrides)
+    out = Path(args.out) if args.out else Path("lhvts-out") / f"{_safe(mission.name)}-sweep"
+    usable_out_dir(out)                          # before any compilation or flight
     result = sweep(mission, args.param, values)
 
-    out = Path(args.out) if args.out else Path("lhvts-out") / f"{_safe(result['mission'])}-sweep"
     try:
-        out.mkdir(parents=True, exist_ok=True)
         write_csv(result, out / "sweep.csv")
         written = [out / "sweep.csv"]
         if not args.no_plots:

@@ -1,0 +1,111 @@
+"""Bad options are exit code 2 with one message, no traceback, within 5 s: found before any
+compilation or flight. Oracle: mission-format.md's exit codes (2 for bad input, one message on
+stderr naming the file or option, the key and what is wrong)."""
+
+import subprocess
+import sys
+import time
+
+import pytest
+
+
+def _lhvts(*args, cwd):
+    t0 = time.perf_counter()
+    p = subprocess.run([sys.executable, "-m", "lhvts", *args], capture_output=True, text=True,
+                       timeout=60, cwd=cwd)
+    return p, time.perf_counter() - t0
+
+
+def _assert_one_message(p, elapsed, *needles):
+    assert p.returncode == 2, p.stdout + p.stderr
+    assert "Traceback" not in p.stderr
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("lhvts: error: "), p.stderr
+    for n in needles:
+        assert n in lines[0], lines[0]
+    assert elapsed < 5.0, f"took {elapsed:.1f} s: the check must come before any flight"
+
+
+SETS = ["--set", "integrator.max_steps=1e30"]
+CASES = {
+    "montecarlo": ["montecarlo", "vsb30-v07", "-n", "10", "--no-plots"],
+    "run": ["run", "vsb30-v07", "--no-plots"],
+    "sweep": ["sweep", "vsb30-v07", "--param", "launch.elevation_deg", "--values", "85:86:1", "--no-plots"],
+}
+
+
+@pytest.fixture
+def afile(tmp_path):
+    f = tmp_path / "afile"
+    f.write_text("not a folder\n")
+    return f
+
+
+@pytest.mark.parametrize("command", sorted(CASES))
+def test_out_is_an_existing_file(command, afile, tmp_path):
+    p, dt = _lhvts(*CASES[command], "--out", str(afile), cwd=tmp_path)
+    _assert_one_message(p, dt, "--out", "existing file")
+    assert afile.read_text() == "not a folder\n"            # left alone
+
+
+@pytest.mark.parametrize("command", sorted(CASES))
+def test_out_cannot_be_created(command, afile, tmp_path):
+    """Tests run as root, which writes anywhere: a folder under a regular file is unwritable
+    for everyone."""
+    p, dt = _lhvts(*CASES[command], "--out", str(afile / "sub"), cwd=tmp_path)
+    _assert_one_message(p, dt, "--out", "cannot create the output folder")
+
+
+@pytest.mark.parametrize("args", [
+    CASES["montecarlo"] + SETS,
+    CASES["run"] + SETS,
+    CASES["sweep"] + SETS,
+    ["size-payload", "vsb30-v07"] + SETS,
+    ["calibrate", "vsb30-v07", "--param", "launch.elevation_deg", "--target", "apogee.altitude_m=1"] + SETS,
+], ids=["montecarlo", "run", "sweep", "size-payload", "calibrate"])
+def test_max_steps_too_large_for_the_engine(args, tmp_path):
+    """1e30 overflowed the engine's int64 (OverflowError traceback before)."""
+    p, dt = _lhvts(*args, cwd=tmp_path)
+    _assert_one_message(p, dt, "integrator.max_steps", "must be <=", "vsb30-v07")
+
+
+def test_montecarlo_n_beyond_the_bound(tmp_path):
+    """10^11 flights: MemoryError before; now refused against MAX_FLIGHTS (10^8)."""
+    p, dt = _lhvts("montecarlo", "vsb30-v07", "-n", "100000000000", cwd=tmp_path)
+    _assert_one_message(p, dt, "-n", "at most 100,000,000 flights")
+
+
+def test_montecarlo_n_beyond_the_memory():
+    """Below MAX_FLIGHTS but above this machine's memory: refused by the estimate."""
+    from lhvts.errors import InputError
+    from lhvts.io.mission import load_mission
+    from lhvts.studies.montecarlo import MAX_FLIGHTS, check_size
+    m = load_mission("vsb30-v07")
+    check_size(1000, m)
+    with pytest.raises(InputError, match="GiB"):
+        with pytest.MonkeyPatch.context() as mp:
+            import os
+            mp.setattr(os, "sysconf", lambda name: 4096 if name == "SC_PAGE_SIZE" else 2**18)  # 1 GiB
+            check_size(MAX_FLIGHTS // 2, m)
+
+
+def test_scheduler_address_form(tmp_path):
+    """Was a traceback after a 31 s hang; now the form tcp://HOST:PORT is checked up front."""
+    p, dt = _lhvts(*CASES["montecarlo"], "--scheduler", "notanaddress", cwd=tmp_path)
+    _assert_one_message(p, dt, "--scheduler", "tcp://HOST:PORT", "'notanaddress'")
+
+
+def test_scheduler_forms():
+    from lhvts.commands.common import check_scheduler
+    from lhvts.errors import InputError
+    from lhvts.studies.montecarlo import run_montecarlo
+    for a in ("tcp://127.0.0.1:8786", "tls://sched.example.org:8786", "10.0.0.5:8786",
+              "tcp://[::1]:8786"):
+        assert check_scheduler(a) == a
+    for a in ("tcp://127.0.0.1", "http://127.0.0.1:8786", "tcp://127.0.0.1:99999", ""):
+        with pytest.raises(InputError, match="--scheduler"):
+            check_scheduler(a)
+    t0 = time.perf_counter()          # the library checks it too, before compiling
+    with pytest.raises(InputError, match="--scheduler"):
+        run_montecarlo("vsb30-v07", 10, 1, scheduler="notanaddress", progress=False)
+    assert time.perf_counter() - t0 < 5.0
