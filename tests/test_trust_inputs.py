@@ -167,3 +167,18 @@ def test_overrides_as_one_string_and_as_a_mapping_match_the_list_form():
     with pytest.raises(InputError) as e:
         lhvts.simulate("vsb30-v07", overrides="launch.elevation_deg")
     assert "PATH=VALUE" in str(e.value)
+
+
+def test_edits_in_python_are_not_lost_to_the_file_dict(v07):
+    """A Mission edited with dataclasses.replace keeps its old raw TOML dict; code that
+    re-builds the mission from that dict (overrides, the Dask payload) would silently fly the
+    file's values. Oracle: the compiled arrays of the Mission and of its dict."""
+    from lhvts.io.mission import raw_is_current
+    edited = dataclasses.replace(v07, launch=dataclasses.replace(v07.launch, elevation_deg=80.0))
+    assert raw_is_current(v07) and not raw_is_current(edited)
+    with pytest.raises(InputError, match="edited in Python"):
+        lhvts.simulate(edited, overrides=["integrator.method=adaptive"])
+    # without overrides the edit is what flies
+    a = lhvts.simulate(edited, record=False).summary()["apogee"]["altitude_m"]
+    b = lhvts.simulate(v07, overrides={"launch.elevation_deg": 80.0}, record=False).summary()["apogee"]["altitude_m"]
+    assert a == b

@@ -22,10 +22,17 @@ def resolve(mission, overrides=()) -> Mission:
     if isinstance(mission, Mission):
         if overrides:
             from lhvts.io.mission import mission_from_dict, apply_overrides
+            from lhvts.io.mission import raw_is_current
             if mission.raw is None:
                 raise InputError("overrides apply to a mission read from a file; this Mission was "
                                  "built in Python (change it with dataclasses.replace instead)",
                                  key="overrides")
+            if not raw_is_current(check_mission(mission)):
+                # the overrides would re-build the mission from its file and lose the edits
+                raise InputError("overrides apply to the mission file's values, and this Mission "
+                                 "was edited in Python (dataclasses.replace) since it was read; "
+                                 "make every change with dataclasses.replace, or all as overrides",
+                                 file=mission.source, key="overrides")
             raw = apply_overrides(mission.raw, overrides, file=mission.source)
             return mission_from_dict(raw, source=mission.source,
                                      base_dir=Path(mission.source).parent if mission.source else None)

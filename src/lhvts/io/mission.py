@@ -1081,6 +1081,25 @@ def _spec_events(m: spec.Mission, by_name: dict[str, spec.Stage], ctx) -> None:
                                                 "elevation_deg", "turning_frame", "stop"], "action"), key)
 
 
+def raw_is_current(m: spec.Mission) -> bool:
+    """Whether ``m.raw`` (the TOML dict it was read from) still describes ``m``: False after a
+    ``dataclasses.replace`` that changed what flies (then the raw dict must not be used to
+    re-build the mission: overrides, Dask payloads). Compared on the compiled arrays."""
+    if m.raw is None:
+        return False
+    from lhvts.core.compile import compile_mission
+    try:
+        again = mission_from_dict(m.raw, source=m.source,
+                                  base_dir=Path(m.source).parent if m.source else None)
+        a, b = compile_mission(m), compile_mission(again)
+    except InputError:
+        return False
+    return (a.P.shape == b.P.shape and np.array_equal(a.P, b.P, equal_nan=True)
+            and np.array_equal(a.I, b.I) and a.T.shape == b.T.shape
+            and np.array_equal(a.T, b.T, equal_nan=True) and a.paths == b.paths
+            and m.dispersion == again.dispersion)
+
+
 def check_mission(m: spec.Mission) -> spec.Mission:
     """Apply the mission file's rules (``_SCHEMA``: types, ranges, choices, selectors, and the
     checks between keys) to a Mission built or edited in Python; returns it unchanged, or raises

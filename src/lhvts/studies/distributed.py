@@ -115,7 +115,8 @@ class DaskRun:
                 raise InputError(f"no Dask worker joined the scheduler at {address!r} within "
                                  f"{WORKER_WAIT_S} s", key="--scheduler") from None
             self.token = mission_token(mission)
-            if mission.raw is not None:
+            from lhvts.io.mission import raw_is_current
+            if mission.raw is not None and raw_is_current(mission):   # else: edited in Python
                 base = str(Path(mission.source).parent) if mission.source else None
                 self.payload = ("raw", mission.raw, mission.source, base)
             else:

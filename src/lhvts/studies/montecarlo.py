@@ -85,18 +85,9 @@ def check_size(n: int, m: Mission) -> None:
 def prepare(mission, overrides: Iterable[str] | dict = (), method: str | None = None) -> Mission:
     """A Mission (object, file path or built-in name) with ``--set`` overrides and, if given,
     the integrator method applied. InputError if it has no [dispersion]."""
-    from lhvts.io.mission import apply_overrides, load_mission, mission_from_dict, set_path
-    if isinstance(mission, Mission):
-        from lhvts.io.mission import check_mission
-        m = check_mission(mission)
-        if overrides:
-            if m.raw is None:
-                raise InputError("overrides need a mission read from a file", key="--set")
-            raw = apply_overrides(m.raw, overrides, file=m.source)
-            m = mission_from_dict(raw, source=m.source,
-                                  base_dir=Path(m.source).parent if m.source else None)
-    else:
-        m = load_mission(mission, overrides)
+    from lhvts.flight import resolve
+    from lhvts.io.mission import set_path
+    m = resolve(mission, overrides)     # validated (Missions built in Python too), overrides applied
     if method is not None:
         if method not in ("rk4", "adaptive"):
             raise InputError(f"unknown integrator method {method!r} (rk4 | adaptive)", key="--method")
