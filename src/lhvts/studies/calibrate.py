@@ -93,8 +93,8 @@ def parse_params(items, c) -> list[tuple[str, ...]]:
         if not paths:
             raise InputError(f"empty parameter path {item!r}", key="--param")
         for p in paths:
-            nominal_value(c, p)     # InputError with did-you-mean for an unknown path
             check_path_used(c.mission.raw, p, file=c.mission.source)   # ignored by its selector
+            nominal_value(c, p)     # InputError with did-you-mean for an unknown path
             if p in seen:
                 raise InputError(f"parameter '{p}' is named twice", key="--param")
             seen.add(p)

@@ -94,11 +94,11 @@ def sweep(mission, path: str, values, threads: int | None = None) -> dict:
     when the mission has a [window])."""
     c = _resolve(mission)
     path = str(path).strip()
+    _check_path(c, path)        # a path its selector ignores (names the selector)
     nominal_value(c, path)      # InputError (did-you-mean) for an unknown or non-numeric path
     vals = np.asarray(values, dtype=float).ravel()
     if vals.size == 0:
         raise InputError("no values to sweep", key="--values")
-    _check_path(c, path)
     ensure_batch_compiled()
     t0 = time.perf_counter()
     r = run_batch(c, {path: vals}, threads=threads)
