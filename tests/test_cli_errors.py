@@ -29,7 +29,10 @@ def _assert_one_message(p, elapsed, *needles):
 SETS = ["--set", "integrator.max_steps=1e30"]
 CASES = {
     "montecarlo": ["montecarlo", "vsb30-v07", "-n", "10", "--no-plots"],
-    "run": ["run", "vsb30-v07", "--no-plots"],
+    # a flight that fails at once (tolerances no step can meet): were it flown before --out
+    # is checked, its FlightError would be the message
+    "run": ["run", "vsb30-v07", "--no-plots", "--set", "integrator.method=adaptive",
+            "--set", "integrator.rtol=1e-30", "--set", "integrator.atol=1e-30"],
     "sweep": ["sweep", "vsb30-v07", "--param", "launch.elevation_deg", "--values", "85:86:1", "--no-plots"],
 }
 
