@@ -79,6 +79,9 @@ class _Evaluator:
                       threads=self.threads)
         self.engine_s += time.perf_counter() - t0
         self.batches += 1
+        if r.invalid:       # the search must not fly (or count) a payload the rules refuse
+            i, why = min(r.invalid.items())
+            raise InputError(f"payload sizing reached an invalid flight ({why})", key=self.path)
         if self.record is not None:
             self.record.append((self.label, m.copy(), r))
         mach = r.column(MACH_AT)
