@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from lhvts.core.layout import P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA
+from lhvts.core.layout import P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA, R_X, R_Y, V_X, V_Y
 
 # WGS84 (NIMA TR8350.2, 3rd ed., Table 3.1 and 3.2; J2 = -sqrt(5) * C20bar, C20bar = -4.84166774985e-4)
 WGS84_A_M = 6378137.0
@@ -61,6 +61,12 @@ def wrap_angle(a):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def earth_relative_velocity(s, omega):
+    """u_E = v_I - omega x r of state s (the rotation axis is z): (u_x, u_y)."""
+    return s[V_X] + omega * s[R_Y], s[V_Y] - omega * s[R_X]
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def downrange_m(r_x, r_y, t, P):
     """Arc length on the surface from the launch site to the sub-vehicle point, measured in the
     rotating Earth, positive in the launch direction (the launch site is on +x at t = 0)."""
@@ -68,4 +74,5 @@ def downrange_m(r_x, r_y, t, P):
 
 
 __all__ = ["WGS84_A_M", "WGS84_INV_F", "WGS84_GM_M3PS2", "WGS84_OMEGA_RADPS", "WGS84_J2", "G0_MPS2",
-           "GRAVITY_CODES", "gravity_radial", "gravity", "wrap_angle", "downrange_m"]
+           "GRAVITY_CODES", "gravity_radial", "gravity", "wrap_angle", "downrange_m",
+           "earth_relative_velocity"]

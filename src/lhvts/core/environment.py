@@ -13,6 +13,7 @@ import math
 from numba import njit
 
 from lhvts.core.atmosphere import atmosphere_state
+from lhvts.core.earth import earth_relative_velocity
 from lhvts.core.layout import (
     I_ATMOSPHERE, I_WIND_TAB, P_EARTH_A_M, P_EARTH_OMEGA, P_RHO0, P_SCALE_HEIGHT_M, R_X, R_Y,
     V_X, V_Y, X_ALT_M, X_MACH, X_PRESSURE_PA, X_Q_PA, X_RHO, X_SOUND_MPS, X_TEMP_K, X_VA_MPS,
@@ -35,8 +36,7 @@ def air_state(s, P, I, T):
     temp_K, pres_Pa, rho, sound_mps = atmosphere_state(I[I_ATMOSPHERE], alt_m, P[P_RHO0],
                                                        P[P_SCALE_HEIGHT_M])
     # Earth-relative u_E = v_I - omega x r, and air-relative v_A = u_E - wind
-    u_E_x = s[V_X] + omega * r_y
-    u_E_y = s[V_Y] - omega * r_x
+    u_E_x, u_E_y = earth_relative_velocity(s, omega)
     v_A_x = u_E_x
     v_A_y = u_E_y
     if I[I_WIND_TAB] >= 0:

@@ -14,8 +14,9 @@ import math
 
 from numba import njit
 
+from lhvts.core.aerodynamics import alpha_of
 from lhvts.core.atmosphere import top_altitude_m
-from lhvts.core.earth import G0_MPS2, downrange_m, wrap_angle
+from lhvts.core.earth import G0_MPS2, downrange_m, earth_relative_velocity, wrap_angle
 from lhvts.core.layout import (
     AERO_TABLES, B_ALT, B_DR, B_MACH, B_MASS, B_T, B_V, I_ATMOSPHERE, I_N_STAGES, M_BOTTOM,
     M_DYN, MS_BURN_END_T, O_ALPHA, O_ALT, O_DOWNRANGE, O_DRAG, O_ELEV, O_FPA_A, O_FPA_I,
@@ -55,8 +56,7 @@ def fill_row(t, y, aux, P, I, M, row):
     phi = math.atan2(r_y, r_x)
     cphi = math.cos(phi)
     sphi = math.sin(phi)
-    u_E_x = v_x + omega * r_y
-    u_E_y = v_y - omega * r_x
+    u_E_x, u_E_y = earth_relative_velocity(y, omega)
     u_east = -u_E_x * sphi + u_E_y * cphi
     u_up = u_E_x * cphi + u_E_y * sphi
     speed_I = math.hypot(v_x, v_y)
@@ -82,9 +82,7 @@ def fill_row(t, y, aux, P, I, M, row):
     if v_A > V_MIN_MPS:
         c = math.cos(th)
         s = math.sin(th)
-        v_A_x = aux[X_VA_X]
-        v_A_y = aux[X_VA_Y]
-        row[O_ALPHA] = sign * math.atan2(v_A_x * s - v_A_y * c, v_A_x * c + v_A_y * s) / RAD
+        row[O_ALPHA] = sign * alpha_of(aux[X_VA_X], aux[X_VA_Y], c, s) / RAD
     else:
         row[O_ALPHA] = NAN
     row[O_MACH] = aux[X_MACH] if aux[X_SOUND_MPS] > 0 else NAN
