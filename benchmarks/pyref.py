@@ -17,10 +17,11 @@ no numpy in the loop) of
   Atmosphere 1962 / 1976, exponential, none) on the module's own defining constants and
   derived layer bases, copied into Python lists at import;
 - the fixed-step RK4 of ``lhvts.core.integrate.fly``: the same breakpoints (thrust-table points,
-  ignition, burnout, timed events, the output grid, max time), the same Illinois search on the
-  one-step map for state events (rail exit, lift-off, apogee, impact, altitude / Mach / q
-  crossings), the same event actions and the same summary (samples on the output grid and at
-  every event instant).
+  ignition, burnout, timed events, max time; not the output grid), the same Illinois search on
+  the one-step map for state events (rail exit, lift-off, apogee, impact, altitude / Mach / q
+  crossings) and the same event actions. Its summary extrema and window come from the values at
+  every step boundary (the engine locates them inside the steps: these bound them from below,
+  to about 1e-7 relative at the 0.01 s step).
 
 It reads the mission from ``lhvts.core.compile.compile_mission`` (the flat arrays P, I, T, converted to
 Python lists), so it flies exactly the engine's inputs. Not covered (``NotImplementedError``):
@@ -623,7 +624,7 @@ class Reference:
             S[L.Y_W_BOT] = min(W[2], ae)
         W[0] = 0.0
 
-    # ---- the flight (lhvts.core.integrate.loop.fly, RK4 branch) ------------------------------------------
+    # ---- the flight (lhvts.core.integrate.loop.run, RK4 branch) ------------------------------------------
     def fly(self) -> list:
         """Fly the mission; returns the summary vector S (lhvts.core.layout Y_*), as the engine does."""
         P, I = self.P, self.I
@@ -748,9 +749,6 @@ class Reference:
                     tb = min(tb, ti + self.stages[k].thrust.next_breakpoint(tau))
                     if self.tend[k] > t + TIME_TOL:
                         tb = min(tb, self.tend[k])
-            while jout * outstep <= t + TIME_TOL:
-                jout += 1
-            tb = min(tb, jout * outstep)
             if not k1_valid:
                 # flags for the interval (t, tb): motors burning at the interval's mid time
                 tm = 0.5 * (t + min(tb, t + h))
@@ -764,9 +762,9 @@ class Reference:
                             ev_state[e] = 2
                 if first:
                     gprev = [self.event_g(kinds[e], self.ev_value[e], aux) for e in range(ne)]
-            # samples: on the output grid and at every event instant
-            on_grid = abs(t - (jout - 1) * outstep) <= TIME_TOL
-            if first or on_grid or (log_t and log_t[-1] == t):
+            # samples for the summary: every step boundary (the engine locates its extrema
+            # inside the steps: these boundary values bound them from below)
+            if True:
                 self.track(self.row(t, y, aux), S, W, descent)
             first = False
             if status != L.ST_OK or stop or t >= tmax - TIME_TOL:

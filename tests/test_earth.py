@@ -76,7 +76,8 @@ def test_altitude_downrange_position_round_trip(h, dr, t, direction):
     x, y = (WGS84_A_M + h) * math.cos(ang), (WGS84_A_M + h) * math.sin(ang)
     alt = air_state(np.array([x, y, 0.0, 0.0, 0.0]), P, I, T)[3]
     assert abs(alt - h) < 1e-6 * max(1.0, abs(h))
-    assert abs(downrange_m(x, y, t, P) - dr) < 1e-6 * max(1.0, abs(dr))
+    M = np.zeros(L.M_NG)             # no whole turns yet, the last angle at the site
+    assert abs(downrange_m(x, y, t, P, M) - dr) < 1e-6 * max(1.0, abs(dr))
 
 
 def test_still_air_moves_with_the_earth():

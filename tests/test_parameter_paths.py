@@ -41,6 +41,8 @@ KEYS = ("apogee.altitude_m", "apogee.time_s", "impact.downrange_m", "impact.time
 INERT = {
     "integrator.max_time_s": "the flight impacts near 500 s, long before 3000 s",
     "integrator.max_steps": "a bound the flight never reaches",
+    "integrator.output_step_s": "the summary is located on the integrator's own steps, never read "
+                                "from output samples (tests/test_trust_numbers.py)",
     "window.altitude_min_m": "0.01 m instead of 0: the window ends near 16.7 km (Mach < 6.8)",
     "stage.S31.aero.cl_scale": "no CL table and no lift slope on the ascent stacks",
     "stage.S30.aero.cl_scale": "no CL table and no lift slope on the ascent stacks",
@@ -177,8 +179,10 @@ def test_set_on_the_command_line(tmp_path):
     api = lhvts.simulate("vsb30-hypersonic", overrides={"event.2.do.2": -0.3},
                          record=False).summary()
     base = lhvts.simulate("vsb30-hypersonic", record=False).summary()
-    assert cli["impact"]["downrange_m"] == pytest.approx(api["impact"]["downrange_m"], rel=1e-12)
-    assert abs(api["impact"]["downrange_m"] - base["impact"]["downrange_m"]) > 100.0
+    # -0.3 deg/s pitches the lifting vehicle past 90 deg of alpha: a long, warned glide
+    assert cli["final"]["downrange_m"] == pytest.approx(api["final"]["downrange_m"], rel=1e-12)
+    assert abs(api["final"]["downrange_m"] - base["final"]["downrange_m"]) > 100.0
+    assert any("beyond 90 deg" in w for w in api["warnings"])
 
 
 @pytest.mark.parametrize("name", BUILTINS)

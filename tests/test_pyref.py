@@ -22,7 +22,15 @@ pyref = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(pyref)
 
 REL = 1e-9
-HEADLINE = ("apogee.altitude_m", "impact.downrange_m", "max_dynamic_pressure_descent.value_Pa")
+HEADLINE = ("apogee.altitude_m", "impact.downrange_m")
+# extrema and window edges: the engine locates them inside the steps (on its one-step map: with
+# the paper's first-order turning scheme a shorter step is a slightly different discretization,
+# 4e-6 of max q on ascent), the reference takes the step boundaries and interpolates window edges
+# linearly between them (3.5 m at the 30 km top, where the edge is the slow Mach crossing): the
+# located maxima are the larger and agree to LOCATED_REL, the window edges to WINDOW_REL
+LOCATED = ("max_dynamic_pressure", "max_mach", "window.")
+LOCATED_REL = 1e-5
+WINDOW_REL = 2e-4
 
 
 def _rel(a, b):
@@ -52,13 +60,17 @@ def test_reference_reproduces_the_compiled_flight(mission):
     ref = pyref.simulate_reference(mission)
     for key in HEADLINE:
         assert _rel(pyref.get(ref, key), pyref.get(eng, key)) <= REL, key
-    diffs = pyref.compare(ref, eng, [k for k in pyref.COMPARED if not k.startswith("cost.")])
-    bad = {k: d for k, d in diffs.items() if d is not None and not d <= REL}
+    keys = [k for k in pyref.COMPARED if not k.startswith("cost.")]
+    diffs = pyref.compare(ref, eng, keys)
+    bad = {k: d for k, d in diffs.items() if d is not None
+           and not d <= (WINDOW_REL if k.startswith("window.") else
+                         LOCATED_REL if k.startswith(LOCATED) else REL)}
     assert not bad, bad
-    # the same steps; RHS calls differ only by the engine's count of a shortened step (+1 each)
+    for key in keys:
+        if key.startswith(("max_dynamic_pressure", "max_mach")) and key.endswith(("value", "_Pa")):
+            assert pyref.get(eng, key) >= pyref.get(ref, key) * (1 - 1e-12), key
+    # the same steps (the engine spends more RHS calls: it locates the extrema)
     assert ref["cost"]["steps"] == eng["cost"]["steps"]
-    extra = eng["cost"]["rhs_calls"] - ref["cost"]["rhs_calls"]
-    assert extra in (0, ref["cost"]["shortened_steps"])
 
 
 def test_reference_short_flight_phase_by_phase():
@@ -73,4 +85,4 @@ def test_reference_short_flight_phase_by_phase():
                 "max_dynamic_pressure_ascent.value_Pa", "max_mach_ascent.value"):
         a, b = pyref.get(ref, key), pyref.get(eng, key)
         assert a is not None and b is not None and math.isfinite(a), key
-        assert _rel(a, b) <= REL, (key, a, b)
+        assert _rel(a, b) <= (LOCATED_REL if key.startswith(LOCATED) else REL), (key, a, b)

@@ -14,7 +14,7 @@ import math
 from numba import njit
 
 from lhvts.core.layout import (
-    IS_CD_KIND, IS_CD_TAB, IS_CDP_KIND, IS_CDP_TAB, IS_CL_KIND, IS_CL_TAB, IS_HAS_AERO, M_BOTTOM,
+    IS_CDP_KIND, IS_CDP_TAB, IS_CD_KIND, IS_CD_TAB, IS_CL_KIND, IS_CL_TAB, IS_HAS_AERO, M_BOTTOM,
     PS_CD_SCALE, PS_CL_ALPHA, PS_CL_SCALE, PS_SREF_M2, TAB_ALPHA, TAB_MACH, TAB_MACH_ALPHA,
     stage_i, stage_p,
 )

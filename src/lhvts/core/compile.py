@@ -26,6 +26,7 @@ from lhvts.spec import Action, Condition, Event, Mission, Table, Window
 DEFAULT_WINDOW = Window(mach_min=6.8, altitude_max_m=30000.0, altitude_min_m=0.0)
 NO_NUMBER = ("rail_exit", "burnout", "ignition", "apogee", "impact")   # conditions without a value
 ACTION_NUMBERS = ("pitch_rate_dps", "elevation_deg")                   # actions with a value
+IMPLIED_APOGEE = "apogee"        # the implied apogee event: every apogee is logged
 TABLE_KINDS = {(): L.TAB_NONE, ("mach",): L.TAB_MACH, ("alpha_deg",): L.TAB_ALPHA,
                ("mach", "alpha_deg"): L.TAB_MACH_ALPHA}
 
@@ -110,7 +111,7 @@ def _implied_events(m: Mission) -> tuple[list[tuple[str, Event]], int]:
                        Event(Condition("rail_exit"), (Action("dynamics", dynamics="turning"),))))
     if on_rail:
         events.append(("lift-off", Event(Condition("liftoff"), ())))
-    events.append(("apogee", Event(Condition("apogee"), ())))
+    events.append((IMPLIED_APOGEE, Event(Condition("apogee"), ())))
     events.append(("impact", Event(Condition("impact"), (Action("stop"),))))
     return events, n_user
 
@@ -237,6 +238,7 @@ def _events(m: Mission, events, n_user, index, P, I, paths):
         I[ie + L.IE_STAGE] = index[c.stage] if c.stage is not None else -1
         I[ie + L.IE_FIRST_ACTION] = a_next
         I[ie + L.IE_N_ACTIONS] = len(ev.actions)
+        I[ie + L.IE_REPEAT] = 1 if label == IMPLIED_APOGEE else 0
         user = e < n_user
         _fill(P, pe, R.P_EVENT, ev, paths, register=False)
         if user:

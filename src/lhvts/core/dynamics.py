@@ -28,7 +28,7 @@ from lhvts.core.earth import gravity_radial
 from lhvts.core.environment import air_state, sample_air, store_air  # noqa: F401 (re-export)
 from lhvts.core.layout import (
     DYN_PROGRAM, DYN_RAMP, DYN_TURNING, I_GRAVITY, M_DYN, P_EARTH_A_M, P_EARTH_GM, P_EARTH_J2,
-    P_G0_MPS2, P_EARTH_OMEGA, P_START_ALT_M, R_X, R_Y, THETA, V_X, V_Y, X_DRAG_N, X_F_AXIAL,
+    P_EARTH_OMEGA, P_G0_MPS2, P_START_ALT_M, R_X, R_Y, THETA, V_X, V_Y, X_DRAG_N, X_F_AXIAL,
     X_F_NORMAL, X_LIFT_N, X_MASS_KG, X_RAIL_S_M, X_THRUST_N,
 )
 from lhvts.core.phases import free, program, ramp, turning

@@ -13,7 +13,9 @@ import math
 import numpy as np
 from numba import njit
 
-from lhvts.core.layout import P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA, R_X, R_Y, V_X, V_Y
+from lhvts.core.layout import (
+    M_LAST_ANGLE, M_TURNS, P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA, R_X, R_Y, V_X, V_Y,
+)
 
 # WGS84 (NIMA TR8350.2, 3rd ed., Table 3.1 and 3.2; J2 = -sqrt(5) * C20bar, C20bar = -4.84166774985e-4)
 WGS84_A_M = 6378137.0
@@ -67,10 +69,17 @@ def earth_relative_velocity(s, omega):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def downrange_m(r_x, r_y, t, P):
+def downrange_m(r_x, r_y, t, P, M):
     """Arc length on the surface from the launch site to the sub-vehicle point, measured in the
-    rotating Earth, positive in the launch direction (the launch site is on +x at t = 0)."""
-    return P[P_DIRECTION] * P[P_EARTH_A_M] * wrap_angle(math.atan2(r_y, r_x) - P[P_EARTH_OMEGA] * t)
+    rotating Earth, positive in the launch direction (the launch site is on +x at t = 0), and
+    continuous: the whole turns so far (M_TURNS, from the angle at the last step) are added."""
+    ang = wrap_angle(math.atan2(r_y, r_x) - P[P_EARTH_OMEGA] * t)
+    turns = M[M_TURNS]
+    if ang - M[M_LAST_ANGLE] > math.pi:
+        turns -= 1.0
+    elif ang - M[M_LAST_ANGLE] < -math.pi:
+        turns += 1.0
+    return P[P_DIRECTION] * P[P_EARTH_A_M] * (ang + 2.0 * math.pi * turns)
 
 
 __all__ = ["WGS84_A_M", "WGS84_INV_F", "WGS84_GM_M3PS2", "WGS84_OMEGA_RADPS", "WGS84_J2", "G0_MPS2",

@@ -25,8 +25,8 @@ import math
 from numba import njit
 
 from lhvts.core.layout import (
-    FRAME_INERTIAL, FRAME_TRIM, I_PROGRAM_TAB, M_FRAME, M_HELD, M_PITCH_RATE, M_T_MID,
-    P_DIRECTION, P_EARTH_OMEGA, R_X, R_Y, THETA, V_X, V_Y, X_RAIL_ACC,
+    FRAME_INERTIAL, FRAME_TRIM, I_PROGRAM_TAB, M_FRAME, M_HELD, M_PITCH_RATE,
+    M_T_MID, P_DIRECTION, P_EARTH_OMEGA, R_X, R_Y, THETA, V_X, V_Y, X_RAIL_ACC,
 )
 from lhvts.core.tables import slope1
 
@@ -103,3 +103,24 @@ def program(s, r_m, a_x, a_y, P, I, T, M, dy):
     dy[V_Y] = a_y
     dphi = (s[R_X] * s[V_Y] - s[R_Y] * s[V_X]) / (r_m * r_m)
     dy[THETA] = dphi - P[P_DIRECTION] * slope1(T, I[I_PROGRAM_TAB], M[M_T_MID]) * RAD
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def true_rates(s, dy, P, M, out):
+    """The full derivative from a derivative of the paper's split turning scheme, which drops
+    the normal acceleration from d(v)/dt (Eq. 10 rotates the velocity instead): that
+    acceleration is d(theta)/dt times the axial velocity (Eq. 3), along the body normal."""
+    for i in range(dy.shape[0]):
+        out[i] = dy[i]
+    cth = math.cos(s[THETA])
+    sth = math.sin(s[THETA])
+    if int(M[M_FRAME]) == FRAME_INERTIAL:
+        t_x = s[V_X]
+        t_y = s[V_Y]
+    else:
+        omega = P[P_EARTH_OMEGA]
+        t_x = s[V_X] + omega * s[R_Y]
+        t_y = s[V_Y] - omega * s[R_X]
+    a_normal = dy[THETA] * (t_x * cth + t_y * sth)
+    out[V_X] += -a_normal * sth
+    out[V_Y] += a_normal * cth

@@ -12,10 +12,10 @@ from __future__ import annotations
 from numba import njit
 
 from lhvts.core.layout import (
-    I_N_STAGES, IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, IS_VACUUM, M_BOTTOM,
-    MASS_ISP, MASS_TABLE, MS_BURN_END_T, MS_BURNING, MS_IGNITION_T, PS_CONST_THRUST_N,
-    PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE,
-    PS_EXIT_AREA_M2, stage_i, stage_m, stage_p,
+    IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, IS_VACUUM, I_N_STAGES, MASS_ISP,
+    MASS_TABLE, MS_BURNING, MS_BURN_END_T, MS_IGNITION_T, M_BOTTOM, PS_CONST_THRUST_N,
+    PS_EXIT_AREA_M2, PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_TABLE_IMPULSE_NS,
+    PS_THRUST_SCALE, stage_i, stage_m, stage_p,
 )
 from lhvts.core.tables import integral1c, interp1, next_breakpoint1
 

@@ -31,6 +31,7 @@ prefix     block                                          stride / size constant
 ``Y_``     the summary vector                             ``NY_G``
 ``B_``     summary, per stage burnout                     ``B_N``
 ``W_``     the observer's activation-window tracker       ``NW``
+``MON_``   monitors (extrema and window edges)            ``NMON``
 =========  =============================================  ====================================
 
 Frames: ``I`` inertial (Earth-centred, not rotating), ``E`` Earth-relative (rotating with the
@@ -217,6 +218,7 @@ I_EVENT = _b("IE_", "IE_N", "I, per event", [
     ("IE_STAGE", "index", "", "the condition's stage, -1 if none"),
     ("IE_FIRST_ACTION", "index", "", "first action of the event"),
     ("IE_N_ACTIONS", "-", "", "number of actions"),
+    ("IE_REPEAT", "0/1", "", "re-armed after firing (the implied apogee: every apogee is logged)"),
 ])
 
 I_ACTION = _b("IA_", "IA_N", "I, per action", [
@@ -234,6 +236,10 @@ M_GLOBAL = _b("M_", "M_NG", "M, global", [
     ("M_T_MID", "s", "", "mid time of the current interval (one-sided slopes of tables)"),
     ("M_HELD", "0/1", "", "the vehicle rests on the launcher (before lift-off)"),
     ("M_FRAME", "code", "", "turning frame in force (FRAME_*)"),
+    ("M_TURNS", "-", "", "whole turns of the sub-vehicle point around the Earth (downrange)"),
+    ("M_LAST_ANGLE", "rad", "E", "angle of the sub-vehicle point from the site at the last step"),
+    ("M_APOGEES", "-", "", "apogees so far (descending from the start counts as one)"),
+    ("M_LIFTED", "0/1", "", "the vehicle has left the launcher (lift-off or a start in flight)"),
 ], extra=1)
 
 M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
@@ -355,15 +361,20 @@ WINDOW_TRACKER = _b("W_", "NW", "window tracker", [
     ("W_IN_RUN", "0/1", "", "inside a contiguous part of the window"),
     ("W_T0", "s", "", "start of the open part"),
     ("W_ALT0", "m", "", "altitude at its start"),
-    ("W_PREV_T", "s", "", "previous sample: time"),
-    ("W_PREV_ALT", "m", "", "previous sample: altitude"),
-    ("W_PREV_MARGIN", "-", "", "previous sample: window margin (>= 0 inside)"),
-    ("W_HAS_PREV", "0/1", "", "a previous sample exists"),
-    ("W_PREV_MACH", "-", "A", "previous sample: Mach"),
+])
+
+# ---- monitors: functions of the state watched at every step, their zeros located on the
+# integrator's own step (extrema: zeros of the rate along the flow; window edges: crossings)
+MONITOR = _b("MON_", "NMON", "monitors", [
+    ("MON_Q_RATE", "Pa/s", "A", "dq/dt along the flow (a downward zero is a local max of q)"),
+    ("MON_MACH_RATE", "1/s", "A", "dMach/dt along the flow (a downward zero: a local max)"),
+    ("MON_WINDOW", "-", "", "window margin: min(Mach - mach_min, alt_max - alt, alt - alt_min)"),
+    ("MON_WINDOW_TOP", "m", "", "altitude above the window top (a downward zero: Mach there)"),
 ])
 
 BLOCKS = (STATE, P_GLOBAL, P_STAGE, P_EVENT, P_ACTION, I_GLOBAL, I_STAGE, I_EVENT, I_ACTION,
-          M_GLOBAL, M_STAGE, AUX, COLUMN_BLOCK, SUMMARY, BURNOUT, WINDOW_TRACKER)
+          M_GLOBAL, M_STAGE, AUX, COLUMN_BLOCK, SUMMARY, BURNOUT, WINDOW_TRACKER,
+          MONITOR)
 
 
 def column_name(slot: Slot) -> str:
@@ -400,6 +411,10 @@ STATUS = (   # engine status codes: (name, text); ST_OK first
     ("ST_MAXSTEPS", "the flight exceeded integrator.max_steps"),
     ("ST_EMPTY", "every stage has been jettisoned: nothing is left to fly"),
     ("ST_HISTORY_FULL", "internal: the time history needs more rows (the flight is flown again)"),
+    ("ST_RAIL_TIME", "the flight reached integrator.max_time_s while still on the rail (after "
+                     "lift-off): raise max_time_s"),
+    ("ST_SPEED", "the speed exceeded 3 times the escape speed: the flight is not physical (a lift "
+                 "slope or a tolerance out of range?)"),
 )
 
 WARNINGS = (   # plausibility warning bits of Y_WARN: (name, text)
@@ -408,6 +423,14 @@ WARNINGS = (   # plausibility warning bits of Y_WARN: (name, text)
                    "clamped)"),
     ("WARN_MACH", "Mach number beyond the CD/CL table (values clamped at the last Mach)"),
     ("WARN_ATM_TOP", "the flight leaves the atmosphere model's top (density 0 above it)"),
+    ("WARN_ALPHA_90", "angle of attack beyond 90 deg where q >= 100 Pa: the vehicle flies "
+                      "backwards or tumbles (a point mass cannot represent that)"),
+    ("WARN_CL_SLOPE", "a linear lift slope (cl_alpha_per_rad) is used beyond 15 deg of angle of "
+                      "attack, where lift is no longer linear"),
+    ("WARN_MACH_LOW", "Mach number below the first point of a CD/CL table (values clamped)"),
+    ("WARN_ISP", "a motor's implied specific impulse (impulse / (propellant g0)) is outside "
+                 "100-500 s"),
+    ("WARN_CUT_OFF", "the flight ended at integrator.max_time_s before reaching the ground"),
 )
 
 

@@ -11,9 +11,9 @@ from numba import njit
 from lhvts.core.integrate.events import arm_after
 from lhvts.core.layout import (
     ACT_DYNAMICS, ACT_ELEVATION_DEG, ACT_IGNITE, ACT_JETTISON, ACT_PITCH_RATE_DPS, ACT_STOP,
-    ACT_TURNING_FRAME, DYN_PROGRAM, I_N_STAGES, I_PROGRAM_TAB, IA_ARG, IA_KIND, IA_STAGE,
-    IE_FIRST_ACTION, IE_N_ACTIONS, IS_HAS_MOTOR, M_BOTTOM, M_DYN, M_FRAME, M_PITCH_RATE, M_STOP,
-    MS_BURN_END_T, MS_IGNITION_T, P_DIRECTION, PA_VALUE, R_X, R_Y, ST_EMPTY, ST_OK, THETA,
+    ACT_TURNING_FRAME, DYN_PROGRAM, IA_ARG, IA_KIND, IA_STAGE, IE_FIRST_ACTION, IE_N_ACTIONS,
+    IS_HAS_MOTOR, I_N_STAGES, I_PROGRAM_TAB, MS_BURN_END_T, MS_IGNITION_T, M_BOTTOM, M_DYN,
+    M_FRAME, M_HELD, M_PITCH_RATE, M_STOP, PA_VALUE, P_DIRECTION, R_X, R_Y, ST_EMPTY, ST_OK, THETA,
     action_i, action_p, event_i, stage_i, stage_m,
 )
 from lhvts.core.propulsion import burn_time
@@ -62,6 +62,8 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
                 if st + 1 >= I[I_N_STAGES]:
                     status = ST_EMPTY
         elif kind == ACT_DYNAMICS:
+            if M[M_HELD] != 0.0:         # a vehicle held on its launcher is not released
+                continue
             M[M_DYN] = I[ai + IA_ARG]
             if I[ai + IA_ARG] == DYN_PROGRAM:
                 set_axis_elevation(y, interp1(T, I[I_PROGRAM_TAB], t), P)

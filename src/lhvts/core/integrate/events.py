@@ -14,15 +14,15 @@ import math
 from numba import njit
 
 from lhvts.core.dynamics import evaluate
+from lhvts.core.integrate.extrema import monitor_value
 from lhvts.core.integrate.steppers import K_STAGE, step
 from lhvts.core.layout import (
-    COND_ALTITUDE_ABOVE, COND_ALTITUDE_BELOW, COND_APOGEE, COND_BURNOUT, COND_DYNAMIC_PRESSURE_ABOVE,
-    COND_IGNITION, IE_STAGE,
-    COND_DYNAMIC_PRESSURE_BELOW, COND_IMPACT, COND_LIFTOFF, COND_MACH_ABOVE, COND_MACH_BELOW,
-    COND_RAIL_EXIT, COND_TIME, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, I_METHOD, I_N_EVENTS,
-    I_START, IE_COND, M_DYN, METHOD_RK4, P_RAIL_LENGTH_M,
-    PE_DELAY_S, PE_VALUE, START_RAIL, X_ALT_M, X_MACH, X_Q_PA, X_RAIL_ACC, X_RAIL_S_M, X_VR_MPS,
-    event_i, event_p,
+    COND_ALTITUDE_ABOVE, COND_ALTITUDE_BELOW, COND_APOGEE, COND_BURNOUT,
+    COND_DYNAMIC_PRESSURE_ABOVE, COND_DYNAMIC_PRESSURE_BELOW, COND_IGNITION, COND_IMPACT,
+    COND_LIFTOFF, COND_MACH_ABOVE, COND_MACH_BELOW, COND_RAIL_EXIT, COND_TIME, DYN_RAMP, EV_ARMED,
+    EV_DONE, EV_PENDING, IE_COND, IE_STAGE, I_METHOD, I_N_EVENTS, I_START, METHOD_RK4, M_DYN,
+    M_HELD, M_LIFTED, PE_DELAY_S, PE_VALUE, P_RAIL_LENGTH_M, START_RAIL, X_ALT_M, X_MACH, X_Q_PA,
+    X_RAIL_ACC, X_RAIL_S_M, X_VA_MPS, X_VR_MPS, Y_RAIL_T, Y_RAIL_V, event_i, event_p,
 )
 
 ROOT_TOL = 1e-10         # state-event location tolerance (s)
@@ -65,27 +65,46 @@ def downward(kind):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def arm_events(P, I, ev_state, ev_t):
+def arm_events(P, I, M, ev_state, ev_t):
     """At the start: timed events become pending; a rail exit never happens from an initial
-    state and happens at once on a zero-length rail."""
+    state (which starts off the launcher)."""
+    if I[I_START] != START_RAIL:
+        M[M_LIFTED] = 1.0
     for e in range(I[I_N_EVENTS]):
         kind = I[event_i(I, e) + IE_COND]
         pe = event_p(I, e)
         if kind == COND_TIME:
             ev_state[e] = EV_PENDING
             ev_t[e] = P[pe + PE_VALUE] + P[pe + PE_DELAY_S]
-        if kind == COND_RAIL_EXIT:
-            if I[I_START] != START_RAIL:
-                ev_state[e] = EV_DONE             # no rail: never happens
-            elif P[P_RAIL_LENGTH_M] <= 0.0:       # a zero-length rail is left at once
-                ev_state[e] = EV_PENDING
-                ev_t[e] = P[pe + PE_DELAY_S]
+        if kind == COND_RAIL_EXIT and I[I_START] != START_RAIL:
+            ev_state[e] = EV_DONE                 # no rail: never happens
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def locate(kind, value, g0, g1, t, y, hs, k1, P, I, T, M, K, yev, aux):
-    """The step length in (0, hs] at which g of ``kind`` reaches 0 (g oriented so that
-    g0 < 0 <= g1), by an Illinois search on the one-step map. Returns (length, RHS calls)."""
+def lift_off(t, aux, P, I, M, S, ev_state, ev_t):
+    """The axial force first exceeds the axial weight at t: the vehicle leaves its rest on the
+    launcher (lift-off events are done). Without a rail (length 0) it leaves the launcher at
+    once: the rail exit is at lift-off, along the launch axis."""
+    M[M_HELD] = 0.0
+    M[M_LIFTED] = 1.0
+    for e in range(I[I_N_EVENTS]):
+        kind = I[event_i(I, e) + IE_COND]
+        if kind == COND_LIFTOFF:
+            ev_state[e] = EV_DONE
+        elif kind == COND_RAIL_EXIT and P[P_RAIL_LENGTH_M] <= 0.0 and ev_state[e] == EV_ARMED:
+            ev_state[e] = EV_PENDING
+            ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
+            if not (S[Y_RAIL_T] == S[Y_RAIL_T]):
+                S[Y_RAIL_T] = t
+                S[Y_RAIL_V] = aux[X_VA_MPS]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def locate(kind, value, monitor, down, g0, g1, tol, t, y, hs, k1, P, I, T, M, K, yev, aux, gmon):
+    """The step length in (0, hs] at which the event function of condition ``kind`` (or, with
+    ``monitor``, the monitor ``kind``) reaches 0, by an Illinois search on the one-step map;
+    g0 < 0 <= g1 are its values at the ends, oriented (``down``: negated). Returns (length,
+    RHS calls)."""
     rhs_per_try = 4 if I[I_METHOD] == METHOD_RK4 else 7
     a_ = 0.0
     b_ = hs
@@ -94,7 +113,7 @@ def locate(kind, value, g0, g1, t, y, hs, k1, P, I, T, M, K, yev, aux):
     side = 0
     nrhs = 0
     for it in range(MAX_ROOT_ITER):
-        if b_ - a_ <= ROOT_TOL:
+        if b_ - a_ <= tol:
             break
         c_ = (a_ * gb - b_ * ga) / (gb - ga)
         if not (a_ < c_ < b_):
@@ -102,8 +121,11 @@ def locate(kind, value, g0, g1, t, y, hs, k1, P, I, T, M, K, yev, aux):
         step(t, y, c_, k1, P, I, T, M, K, yev, aux)
         evaluate(t + c_, yev, P, I, T, M, False, K[K_STAGE], aux)
         nrhs += rhs_per_try
-        gc = event_g(kind, value, t + c_, yev, aux, P)
-        if downward(kind):
+        if monitor:
+            gc = monitor_value(kind, yev, K[K_STAGE], aux, P, I, T, M, K, gmon)
+        else:
+            gc = event_g(kind, value, t + c_, yev, aux, P)
+        if down:
             gc = -gc
         if gc >= 0.0:
             b_ = c_
@@ -145,7 +167,8 @@ def detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev
             g1 = -g1
         if not (g0 < -EVENT_ARM and g1 >= 0.0):   # armed only by a definite sign
             continue
-        hloc[e], n = locate(kind, val, g0, g1, t, y, hs, k1, P, I, T, M, K, yev, aux)
+        hloc[e], n = locate(kind, val, False, downward(kind), g0, g1, ROOT_TOL, t, y, hs, k1, P, I,
+                            T, M, K, yev, aux, gnew)
         nrhs += n
         if hloc[e] < hmin:
             hmin = hloc[e]

@@ -1,17 +1,26 @@
 """The flight loop: ``fly`` (one flight) and ``fly_batch`` (many, in parallel).
 
-Each pass of the loop handles one instant t, then takes one step:
+``fly`` allocates the work arrays and calls ``run``, which flies without numba's reference
+counting (the per-step stages below are inlined into it). Each pass of the loop handles one
+instant t, then takes one step:
 
 1. the instant: burnout states, a sample before the events if some are due, then the pending
    timed events fire (``actions.do_actions``), repeatedly, until none is due;
 2. a new interval (after a breakpoint or an event): its end ``tb``, the earliest breakpoint
-   (``next_breakpoint``: timed events, thrust tables and burn ends, pitch-program points, the
-   RK4 output grid, max time), the motors' burning flags at its mid time, f(t, y), lift-off;
-3. samples on the output grid and at every event instant (``observer``);
-4. the end conditions (stop, max time, zero mass, never leaving the rail, step budget);
+   (``next_breakpoint``: timed events, thrust tables and burn ends, pitch-program points, max
+   time), the motors' burning flags at its mid time, f(t, y), lift-off, the monitors at t;
+3. samples on the output grid and at every event instant (recording only: the summary never
+   reads them);
+4. the end conditions (stop, max time, zero mass, the ground, never leaving the rail, budget);
 5. one step not past ``tb`` (``steppers``; adaptive steps retried until accepted), the state
-   events over it located and the step truncated to the first (``events.detect``), dense
-   samples inside it (adaptive), acceptance, and the located state events fire.
+   events over it located and the step truncated at the first (``events.detect``); then the
+   monitors (``extrema``): maxima of q and Mach and the window edges located inside the step,
+   an event hidden under a peak located (the step truncated there); dense output samples,
+   acceptance, and the located state events fire.
+
+The RK4 step is the step asked for: output samples between steps come from the cubic Hermite
+interpolant of (y, f) at the step's ends, for both methods, so the steps never depend on the
+output grid.
 """
 
 from __future__ import annotations
@@ -21,28 +30,33 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from lhvts.core.dynamics import evaluate, sample_air
+from lhvts.core.dynamics import evaluate
+from lhvts.core.earth import downrange_m, wrap_angle
 from lhvts.core.integrate.actions import do_actions, set_axis_elevation
-from lhvts.core.integrate.events import ROOT_TOL, arm_events, detect, event_g, is_state_event
-from lhvts.core.integrate.observer import (
-    TIME_TOL, close_window, fill_row, record_burnouts, track,
+from lhvts.core.integrate.events import (
+    ROOT_TOL, arm_events, detect, event_g, is_state_event, lift_off, locate,
 )
+from lhvts.core.integrate.extrema import (
+    candidate, close_window, finish_extrema, monitors, open_window, restart_descent,
+)
+from lhvts.core.integrate.observer import TIME_TOL, fill_row, plausibility, record_burnouts
 from lhvts.core.integrate.steppers import K_STAGE, step, turning_split
 from lhvts.core.layout import (
-    B_N, COND_APOGEE, COND_IMPACT, COND_LIFTOFF, COND_RAIL_EXIT, DYN_PROGRAM, DYN_RAMP, EV_ARMED,
-    EV_DONE, EV_PENDING, I_DYN0, I_FRAME, I_MAX_STEPS, I_METHOD, I_N_EVENTS, I_N_STAGES,
-    I_PROGRAM_TAB, I_START, I_WIND_TAB, IE_COND, M_BOTTOM, M_DYN, M_FRAME, M_HELD, M_NG,
-    M_PITCH_RATE, M_STOP, M_T_MID, METHOD_RK4, MS_BURN_END_T, MS_BURNING, MS_IGNITION_T,
-    MS_N, NCOL, NSTATE, NW, NX, NY_G, O_DOWNRANGE, O_MASS, O_ALT, O_TIME, O_VEL_EAST, O_VEL_UP,
-    P_EARTH_A_M, P_EARTH_OMEGA, P_MAX_TIME_S, P_OUTPUT_STEP_S, P_START_ALT_M,
-    P_START_ELEV_DEG, P_START_PITCH_DPS, P_START_VE_MPS, P_START_VU_MPS, P_STEP_S,
-    P_WINDOW_ALT_MAX_M, P_DIRECTION, PE_DELAY_S, PE_VALUE, R_X, R_Y, ST_MASS, ST_MAXSTEPS,
-    ST_HISTORY_FULL, ST_NONFINITE, ST_OK, ST_RAIL, ST_STEP, START_RAIL, THETA, V_X, V_Y, W_IN_RUN, W_PREV_ALT, W_PREV_T, WARN_RAIL, X_ALT_M,
-    X_MASS_KG, X_RAIL_ACC, X_VA_MPS, Y_APO_ALT, Y_APO_DR, Y_APO_T, Y_F_ALT, Y_F_DR, Y_F_MASS,
-    Y_F_T, Y_F_VE, Y_F_VU, Y_FAIL_CODE, Y_FAIL_PHASE, Y_FAIL_T, Y_IMP_DR, Y_IMP_T, Y_RAIL_T,
-    Y_RAIL_V, Y_RHS, Y_STEPS, Y_WARN, event_i, event_p, stage_m,
+    B_N, COND_APOGEE, COND_DYNAMIC_PRESSURE_ABOVE, COND_IMPACT, COND_LIFTOFF, COND_MACH_ABOVE,
+    COND_RAIL_EXIT, DYN_PROGRAM, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, IE_COND, IE_N_ACTIONS,
+    IE_REPEAT, I_DYN0, I_FRAME, I_MAX_STEPS, I_METHOD, I_N_EVENTS, I_N_STAGES, I_PROGRAM_TAB,
+    I_START, I_WIND_TAB, METHOD_RK4, MON_MACH_RATE, MON_Q_RATE, MON_WINDOW, MON_WINDOW_TOP,
+    MS_BURNING, MS_BURN_END_T, MS_IGNITION_T, MS_N, M_APOGEES, M_BOTTOM, M_DYN, M_FRAME, M_HELD,
+    M_LAST_ANGLE, M_LIFTED, M_NG, M_PITCH_RATE, M_STOP, M_TURNS, M_T_MID, NCOL, NMON, NSTATE, NW,
+    NX, NY_G, O_ALT, O_DOWNRANGE, O_MASS, O_TIME, O_VEL_EAST, O_VEL_UP, PE_DELAY_S, PE_VALUE,
+    P_DIRECTION, P_EARTH_A_M, P_EARTH_GM, P_EARTH_OMEGA, P_MAX_TIME_S, P_OUTPUT_STEP_S,
+    P_START_ALT_M, P_START_ELEV_DEG, P_START_PITCH_DPS, P_START_VE_MPS, P_START_VU_MPS, P_STEP_S,
+    R_X, R_Y, START_RAIL, ST_HISTORY_FULL, ST_MASS, ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_RAIL,
+    ST_RAIL_TIME, ST_SPEED, ST_STEP, THETA, V_X, V_Y, WARN_CUT_OFF, WARN_RAIL, W_IN_RUN, X_ALT_M,
+    X_MACH, X_MASS_KG, X_Q_PA, X_RAIL_ACC, X_VA_MPS, X_VR_MPS, Y_APO_ALT, Y_APO_DR, Y_APO_T,
+    Y_FAIL_CODE, Y_FAIL_PHASE, Y_FAIL_T, Y_F_ALT, Y_F_DR, Y_F_MASS, Y_F_T, Y_F_VE, Y_F_VU,
+    Y_IMP_DR, Y_IMP_T, Y_RAIL_T, Y_RAIL_V, Y_RHS, Y_STEPS, Y_WARN, Y_W_MACH_AT, event_i, event_p, stage_m,
 )
-from lhvts.core.earth import downrange_m
 from lhvts.core.propulsion import next_breakpoint as propulsion_breakpoint
 from lhvts.core.propulsion import set_burning_flags
 from lhvts.core.tables import interp1, next_breakpoint1
@@ -50,14 +64,15 @@ from lhvts.core.tables import interp1, next_breakpoint1
 RAD = math.pi / 180.0
 NAN = math.nan
 RAIL_SPEED_MIN_MPS = 15.0  # a rail exit slower than this is a plausibility warning
-SAMPLE_CEILING_M = 120e3  # summary-only adaptive runs sample the output grid below this
 HISTORY_ROWS_MAX = 2_000_000  # initial capacity cap of the history (it grows if needed)
+LOG_EXTRA = 64           # room in the event log beyond one entry per event (repeated apogees)
 STEP_GROWTH_MAX = 5.0    # adaptive step control: bounds of the step-size factor, safety factor
 STEP_SHRINK_MIN = 0.2
 STEP_SAFETY = 0.9
 STEP_UNDERFLOW = 1e-12   # relative step below which the adaptive step cannot advance
 V_REST_MPS = 1e-9        # on the rail, slower than this is at rest
-
+EXTREMUM_TOL_S = 1e-7    # location tolerance of a maximum (the value is flat there)
+SPEED_ESCAPE_FACTOR = 3.0  # a speed above this many escape speeds is not a physical flight
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -102,7 +117,7 @@ def start(P, I, T, M, y):
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog):
     """Fire every pending timed event due at t (and those their actions make due), in file
-    order. Returns (events logged, status, whether any fired)."""
+    order. Returns (events logged, -1 if the log is full; status; whether any fired)."""
     status = ST_OK
     any_fired = False
     again = True
@@ -110,7 +125,9 @@ def fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog):
         again = False
         for e in range(I[I_N_EVENTS]):
             if ev_state[e] == EV_PENDING and ev_t[e] <= t + TIME_TOL:
-                ev_state[e] = EV_DONE
+                if nlog >= log_t.shape[0]:
+                    return -1, status, any_fired
+                ev_state[e] = EV_ARMED if I[event_i(I, e) + IE_REPEAT] != 0 else EV_DONE
                 log_t[nlog] = t
                 log_e[nlog] = e
                 nlog += 1
@@ -123,10 +140,9 @@ def fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def next_breakpoint(t, jout, P, I, T, M, ev_state, ev_t):
+def next_breakpoint(t, P, I, T, M, ev_state, ev_t):
     """The end of the interval starting at t: the earliest pending timed event, propulsion
-    breakpoint, pitch-program point, RK4 output-grid instant, or max time. Returns (tb, the
-    next output index)."""
+    breakpoint, pitch-program point, or max time."""
     tb = P[P_MAX_TIME_S]
     for e in range(I[I_N_EVENTS]):
         if ev_state[e] == EV_PENDING and ev_t[e] < tb:
@@ -134,16 +150,11 @@ def next_breakpoint(t, jout, P, I, T, M, ev_state, ev_t):
     tb = propulsion_breakpoint(t, tb, P, I, T, M)
     if int(M[M_DYN]) == DYN_PROGRAM:
         tb = min(tb, next_breakpoint1(T, I[I_PROGRAM_TAB], t + TIME_TOL))
-    if I[I_METHOD] == METHOD_RK4:
-        outstep = P[P_OUTPUT_STEP_S]
-        while jout * outstep <= t + TIME_TOL:
-            jout += 1
-        tb = min(tb, jout * outstep)
-    return tb, jout
+    return tb
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, ev_state):
+def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t):
     """Mode flags for the interval (t, tb) (mid time, burning motors), f(t, y) into k1, and
     lift-off when the thrust now exceeds the axial weight."""
     tm = 0.5 * (t + min(tb, t + h))
@@ -151,10 +162,7 @@ def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, ev_state):
     set_burning_flags(tm, I, M)
     evaluate(t, y, P, I, T, M, turning_split(I, M), k1, aux)
     if M[M_HELD] != 0.0 and aux[X_RAIL_ACC] > 0.0:     # thrust exceeds the axial weight now
-        M[M_HELD] = 0.0
-        for e in range(I[I_N_EVENTS]):
-            if I[event_i(I, e) + IE_COND] == COND_LIFTOFF:
-                ev_state[e] = EV_DONE
+        lift_off(t, aux, P, I, M, S, ev_state, ev_t)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -182,6 +190,24 @@ def end_status(t, status, aux, P, I, M, ev_state, nsteps):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def on_ground(t, aux, P, I, M, S, ev_state, ev_t):
+    """A flight off its launcher at or below the ground, not climbing, ends there: its impact
+    events become pending at once (a start at altitude 0 going down or at rest, a fall that the
+    crossing search cannot see). Returns whether it did."""
+    if M[M_LIFTED] == 0.0 or int(M[M_DYN]) == DYN_RAMP:
+        return False
+    if not (aux[X_ALT_M] <= 0.0 and aux[X_VR_MPS] <= 0.0):
+        return False
+    hit = False
+    for e in range(I[I_N_EVENTS]):
+        if ev_state[e] == EV_ARMED and I[event_i(I, e) + IE_COND] == COND_IMPACT:
+            ev_state[e] = EV_PENDING
+            ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
+            hit = True
+    return hit
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end):
     """One accepted step from t, not past tb (landing on it if it would be crossed); adaptive
     steps shrink until the error is accepted. Returns (length, error, landing, RHS calls,
@@ -203,6 +229,7 @@ def attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end):
             return hs, err, False, nrhs, ST_STEP
 
 
+
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def next_step_size(hs, err):
     """The adaptive step after an accepted step of length hs with error norm err."""
@@ -212,20 +239,14 @@ def next_step_size(hs, err):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows, row, P, I, T, M, K,
-                  aux, S, W, descent):
-    """Adaptive steps: the output-grid samples inside (told, told + hs], from the cubic Hermite
-    interpolant of (y, f) at the step's ends. Summary-only runs skip them where the whole step is
-    above the sensible atmosphere (SAMPLE_CEILING_M, or the window top if higher): q and Mach
-    extremes are below it. Returns (nrows, -1 if the history is full; jout; RHS calls)."""
+def dense_samples(told, hs, jout, y, ynew, k1, f_end, rows, nrows, row, P, I, T, M, K, aux):
+    """Recording: the output-grid samples inside (told, told + hs) (one at the step's end is
+    taken after its events), from the cubic Hermite interpolant of (y, f) at the step's ends.
+    Returns (nrows, -1 if the history is full; jout; RHS calls)."""
     outstep = P[P_OUTPUT_STEP_S]
     nrhs = 0
     while jout * outstep <= told + TIME_TOL:
         jout += 1
-    alt_lo = min(math.hypot(y[R_X], y[R_Y]), math.hypot(ynew[R_X], ynew[R_Y])) - P[P_EARTH_A_M]
-    if not record and alt_lo > max(SAMPLE_CEILING_M, P[P_WINDOW_ALT_MAX_M]):
-        while jout * outstep < told + hs - TIME_TOL:
-            jout += 1
     ys = K[K_STAGE]
     while jout * outstep < told + hs - TIME_TOL:
         to = jout * outstep
@@ -236,12 +257,9 @@ def dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows, row, 
         h11 = sfrac * sfrac * (sfrac - 1)
         for i in range(NSTATE):
             ys[i] = h00 * y[i] + h10 * hs * k1[i] + h01 * ynew[i] + h11 * hs * f_end[i]
-        if record:
-            evaluate(to, ys, P, I, T, M, False, K[6], aux)
-            nrhs += 1
-        else:                    # the summary needs the air data only
-            sample_air(ys, P, I, T, aux)
-        nrows = observe(to, ys, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
+        evaluate(to, ys, P, I, T, M, False, K[6], aux)
+        nrhs += 1
+        nrows = observe(to, ys, aux, P, I, M, rows, nrows, row)
         if nrows < 0:
             break
         jout += 1
@@ -249,47 +267,216 @@ def dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows, row, 
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def fire_located(t, hs, truncated, y, aux, P, I, M, S, ev_state, ev_t, gprev, gnew, hloc,
-                 descent):
-    """After a step of length hs ending at t: the state events located in it become pending
-    (apogee, impact, lift-off and rail exit recorded in the summary); the others keep g at the
-    new state. Returns (whether any fired, descending)."""
+def fire_located(t, hs, truncated, y, aux, P, I, M, S, W, ev_state, ev_t, gprev, gnew, hloc,
+                 mon, log_t, log_e, nlog):
+    """After a step of length hs ending at t: the state events located in it fire (apogee,
+    impact, lift-off and rail exit recorded in the summary; a repeating event is logged and
+    stays armed); the others keep g at the new state. Returns (whether any fired, nlog or -1
+    when the log is full)."""
     fired = False
     for e in range(I[I_N_EVENTS]):
         kind = I[event_i(I, e) + IE_COND]
         if ev_state[e] != EV_ARMED or not is_state_event(kind):
             continue
         if hloc[e] == hloc[e] and hloc[e] <= hs + ROOT_TOL:
-            if kind == COND_APOGEE and not (S[Y_APO_T] == S[Y_APO_T]):
+            if kind == COND_APOGEE and not (aux[X_ALT_M] <= S[Y_APO_ALT]):   # the highest
                 S[Y_APO_T] = t
                 S[Y_APO_ALT] = aux[X_ALT_M]
-                S[Y_APO_DR] = downrange_m(y[R_X], y[R_Y], t, P)
-                descent = True
+                S[Y_APO_DR] = downrange_m(y[R_X], y[R_Y], t, P, M)
+                M[M_APOGEES] += 1.0
+                restart_descent(t, aux, S, W, mon[MON_WINDOW])
             if kind == COND_IMPACT and not (S[Y_IMP_T] == S[Y_IMP_T]):
                 S[Y_IMP_T] = t
-                S[Y_IMP_DR] = downrange_m(y[R_X], y[R_Y], t, P)
+                S[Y_IMP_DR] = downrange_m(y[R_X], y[R_Y], t, P, M)
             if kind == COND_LIFTOFF:
-                M[M_HELD] = 0.0
+                lift_off(t, aux, P, I, M, S, ev_state, ev_t)
             if kind == COND_RAIL_EXIT and not (S[Y_RAIL_T] == S[Y_RAIL_T]):
                 S[Y_RAIL_T] = t
                 S[Y_RAIL_V] = aux[X_VA_MPS]
                 if aux[X_VA_MPS] < RAIL_SPEED_MIN_MPS:
                     S[Y_WARN] = int(S[Y_WARN]) | WARN_RAIL
-            ev_state[e] = EV_PENDING
-            ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
             fired = True
+            if I[event_i(I, e) + IE_REPEAT] != 0 and I[event_i(I, e) + IE_N_ACTIONS] == 0:
+                if nlog >= log_t.shape[0]:
+                    return fired, -1
+                log_t[nlog] = t                 # logged now, armed for the next one
+                log_e[nlog] = e
+                nlog += 1
+                gprev[e] = event_g(kind, P[event_p(I, e) + PE_VALUE], t, y, aux, P)
+            else:
+                ev_state[e] = EV_PENDING
+                ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
         elif gnew[e] == gnew[e] and not truncated:
             gprev[e] = gnew[e]          # computed at this very state in the detection
         else:
             gprev[e] = event_g(kind, P[event_p(I, e) + PE_VALUE], t, y, aux, P)
-    return fired, descent
+    return fired, nlog
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def peak(kind, t, y, hs, k1, mon, P, I, T, M, K, yev, aux_c):
+    """A local maximum of the quantity whose rate is monitor ``kind`` inside the step, if its rate
+    goes from > 0 (mon[0]) to <= 0 (mon[1]): (its step length c, RHS calls) with the state at c
+    in yev and its aux values in aux_c; c = -1 if none."""
+    if not (mon[0, kind] > 0.0 and mon[1, kind] <= 0.0):
+        return -1.0, 0
+    c, n = locate(kind, 0.0, True, True, -mon[0, kind], -mon[1, kind], EXTREMUM_TOL_S, t, y, hs,
+                  k1, P, I, T, M, K, yev, aux_c, mon[2])
+    step(t, y, c, k1, P, I, T, M, K, yev, aux_c)
+    evaluate(t + c, yev, P, I, T, M, False, K[K_STAGE], aux_c)
+    return c, n + (4 if I[I_METHOD] == METHOD_RK4 else 7)
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def hidden_crossing(t, y, hs, k1, c_peak, q_peak, mach_peak, quantity, P, I, T, M, K, yev, aux_c,
+                    ev_state, gprev, hloc, mon):
+    """An armed dynamic_pressure_above / mach_above event whose quantity rises above its value
+    inside the step and falls back before its end (a peak between two step ends below the value):
+    its located crossing in hloc. Returns (the earliest such crossing or inf, RHS calls)."""
+    cx = math.inf
+    nrhs = 0
+    for e in range(I[I_N_EVENTS]):
+        kind = I[event_i(I, e) + IE_COND]
+        if ev_state[e] != EV_ARMED or kind != quantity:
+            continue
+        val = P[event_p(I, e) + PE_VALUE]
+        top = q_peak if kind == COND_DYNAMIC_PRESSURE_ABOVE else mach_peak
+        if not (gprev[e] < 0.0 and top - val >= 0.0):
+            continue
+        c, n = locate(kind, val, False, False, gprev[e], top - val, 1e-10, t, y, c_peak, k1, P, I,
+                      T, M, K, yev, aux_c, mon[2])
+        nrhs += n
+        hloc[e] = c
+        cx = min(cx, c)
+    return cx, nrhs
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev, aux_c):
+    """The monitors over an accepted step (t, t + hs]: the maxima of q and Mach inside it and
+    its end as candidates, the window's edges and the Mach number at its top, each located.
+    Returns RHS calls."""
+    nrhs = 0
+    for kind in (MON_Q_RATE, MON_MACH_RATE):
+        c, n = peak(kind, t, y, hs, k1, mon, P, I, T, M, K, yev, aux_c)
+        nrhs += n
+        if c > 0.0:
+            candidate(t + c, aux_c, S)
+    g0 = mon[0, MON_WINDOW]
+    g1 = mon[1, MON_WINDOW]
+    if (g0 < 0.0 <= g1) or (g0 > 0.0 > g1 and W[W_IN_RUN] != 0.0):
+        down = g0 > 0.0
+        a = -g0 if down else g0
+        b = -g1 if down else g1
+        c, n = locate(MON_WINDOW, 0.0, True, down, a, b, 1e-10, t, y, hs, k1, P, I, T, M, K, yev,
+                      aux_c, mon[2])
+        step(t, y, c, k1, P, I, T, M, K, yev, aux_c)
+        evaluate(t + c, yev, P, I, T, M, False, K[K_STAGE], aux_c)
+        nrhs += n + 7
+        if down:
+            close_window(S, W, t + c, aux_c[X_ALT_M])
+        else:
+            open_window(S, W, t + c, aux_c[X_ALT_M])
+    elif g0 == 0.0 and g1 < 0.0:
+        close_window(S, W, t, aux[X_ALT_M])
+    g0 = mon[0, MON_WINDOW_TOP]
+    g1 = mon[1, MON_WINDOW_TOP]
+    if g0 > 0.0 >= g1 and not (S[Y_W_MACH_AT] == S[Y_W_MACH_AT]):
+        c, n = locate(MON_WINDOW_TOP, 0.0, True, True, -g0, -g1, 1e-10, t, y, hs, k1, P, I, T, M, K,
+                      yev, aux_c, mon[2])
+        step(t, y, c, k1, P, I, T, M, K, yev, aux_c)
+        evaluate(t + c, yev, P, I, T, M, False, K[K_STAGE], aux_c)
+        nrhs += n + 7
+        S[Y_W_MACH_AT] = aux_c[X_MACH]
+    candidate(t + hs, aux_end, S)
+    return nrhs
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P, I, T, M,
+              ev_state, gprev, gnew, hloc):
+    """One step from t (``attempt``), f at its end, the mass, finiteness and speed checks, the
+    state events over it (the step truncated at the earliest located crossing, or at an event
+    hidden under a peak of q or Mach), and the monitors at its end. Returns (length, next step
+    size, landing on tb, truncated, RHS calls, status)."""
+    rk4 = I[I_METHOD] == METHOD_RK4
+    hs, err, landing, nrhs, status = attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end)
+    if status != ST_OK:
+        return hs, h, landing, False, nrhs, status
+    if rk4:
+        evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
+        nrhs += 1
+    else:
+        copy_into(f_end, K[6])
+        h = next_step_size(hs, err)
+    if aux_end[X_MASS_KG] <= 0.0:
+        return hs, h, landing, False, nrhs, ST_MASS
+    if not finite_state(ynew):
+        return hs, h, landing, False, nrhs, ST_NONFINITE
+    r2 = ynew[R_X] * ynew[R_X] + ynew[R_Y] * ynew[R_Y]
+    v2 = ynew[V_X] * ynew[V_X] + ynew[V_Y] * ynew[V_Y]
+    if v2 * math.sqrt(r2) > SPEED_ESCAPE_FACTOR ** 2 * 2.0 * P[P_EARTH_GM]:
+        return hs, h, landing, False, nrhs, ST_SPEED
+    hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev, gnew,
+                     hloc)
+    nrhs += n
+    truncated = hmin < math.inf and hmin < hs - ROOT_TOL
+    if truncated:
+        hs = hmin
+        landing = False
+        nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4)
+    monitors(ynew, f_end, aux_end, P, I, T, M, K, mon[1])
+    for quantity in (COND_DYNAMIC_PRESSURE_ABOVE, COND_MACH_ABOVE):
+        if not armed_kind(quantity, I, ev_state):
+            continue
+        kind = MON_Q_RATE if quantity == COND_DYNAMIC_PRESSURE_ABOVE else MON_MACH_RATE
+        c, n = peak(kind, t, y, hs, k1, mon, P, I, T, M, K, yev, aux_c)
+        nrhs += n
+        if c > 0.0:
+            cx, n = hidden_crossing(t, y, hs, k1, c, aux_c[X_Q_PA], aux_c[X_MACH], quantity, P, I,
+                                    T, M, K, yev, aux_c, ev_state, gprev, hloc, mon)
+            nrhs += n
+            if cx < hs - ROOT_TOL:
+                hs = cx
+                landing = False
+                truncated = True
+                nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4)
+                monitors(ynew, f_end, aux_end, P, I, T, M, K, mon[1])
+    return hs, h, landing, truncated, nrhs, ST_OK
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def armed_kind(kind, I, ev_state):
+    """Whether an armed event has condition ``kind``."""
+    for e in range(I[I_N_EVENTS]):
+        if ev_state[e] == EV_ARMED and I[event_i(I, e) + IE_COND] == kind:
+            return True
+    return False
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4):
+    """The step re-taken with length hs: its end state, f and aux values. Returns RHS calls."""
+    step(t, y, hs, k1, P, I, T, M, K, ynew, aux_end)
+    evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
+    return 4 if rk4 else 7
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def update_turns(y, t, P, M):
+    """Whole turns of the sub-vehicle point (downrange keeps growing past half a circumference)."""
+    ang = wrap_angle(math.atan2(y[R_Y], y[R_X]) - P[P_EARTH_OMEGA] * t)
+    if ang - M[M_LAST_ANGLE] > math.pi:
+        M[M_TURNS] -= 1.0
+    elif ang - M[M_LAST_ANGLE] < -math.pi:
+        M[M_TURNS] += 1.0
+    M[M_LAST_ANGLE] = ang
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
-    """The summary's end: the open window part, the final state, the cost, the failure."""
-    if W[W_IN_RUN] != 0.0:
-        close_window(S, W, W[W_PREV_T], W[W_PREV_ALT])
+    """The summary's end: the extrema and the window, the final state, the cost, the failure."""
+    finish_extrema(t, aux, M, S, W)
     fill_row(t, y, aux, P, I, M, row)
     S[Y_F_T] = t
     S[Y_F_ALT] = row[O_ALT]
@@ -300,7 +487,9 @@ def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
     S[Y_STEPS] = nsteps
     S[Y_RHS] = nrhs
     if status == ST_OK and int(M[M_DYN]) == DYN_RAMP and I[I_START] == START_RAIL:
-        status = ST_RAIL
+        status = ST_RAIL_TIME if M[M_LIFTED] != 0.0 and t >= P[P_MAX_TIME_S] - TIME_TOL else ST_RAIL
+    if status == ST_OK and not (S[Y_IMP_T] == S[Y_IMP_T]) and t >= P[P_MAX_TIME_S] - TIME_TOL:
+        S[Y_WARN] = int(S[Y_WARN]) | WARN_CUT_OFF
     if status != ST_OK:
         S[Y_FAIL_T] = t
         S[Y_FAIL_CODE] = status
@@ -341,9 +530,9 @@ def history_capacity(P, I, record):
 
 
 @njit(cache=True, error_model="numpy")
-def work_arrays(P, I, capacity):
-    """The flight's arrays: mode, summary, window tracker, states, stages, aux values, one row,
-    the history, the event log and the event work arrays."""
+def work_arrays(P, I, capacity, log_capacity):
+    """The flight's arrays: mode, summary, window tracker, states, stages, aux values, monitors,
+    one row, the history, the event log and the event work arrays."""
     ns = I[I_N_STAGES]
     ne = I[I_N_EVENTS]
     M = np.zeros(M_NG + ns * MS_N)                # the mode (layout M_*)
@@ -351,45 +540,49 @@ def work_arrays(P, I, capacity):
     S[Y_WARN] = 0.0
     W = np.zeros(NW)                              # the window tracker (layout W_*)
     states = np.zeros((5, NSTATE))                # state, step end, event trial, f(t), f(t + h)
-    K = np.zeros((K_STAGE + 1, NSTATE))           # stages of a step
-    auxes = np.zeros((2, NX))                     # aux values at t and at the step's end
+    K = np.zeros((K_STAGE + 1, NSTATE))           # stages of a step (row 0: scratch)
+    auxes = np.zeros((3, NX))                     # aux values at t, at the step's end, at a root
+    mon = np.zeros((4, NMON))                     # monitors at t, at the step's end; scratch
     row = np.zeros(NCOL)
     rows = np.empty((capacity, NCOL))
-    log_t = np.full(ne + 1, NAN)                  # the event log: instant and event index
-    log_e = np.full(ne + 1, -1)
+    log_t = np.full(log_capacity, NAN)            # the event log: instant and event index
+    log_e = np.full(log_capacity, -1)
     ev_state = np.zeros(ne, dtype=np.int64)      # EV_ARMED, EV_PENDING, EV_DONE
     ev = np.full((4, ne), NAN)                    # pending time, g before, g after, crossing
-    return M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_state, ev
+    return M, S, W, states, K, auxes, mon, row, rows, log_t, log_e, ev_state, ev
 
 
 @njit(cache=True, error_model="numpy")
 def fly(P, I, T, record):
     """Fly one mission. Returns (status, summary S, rows[:n] if record, event log (t, index))."""
     capacity = history_capacity(P, I, record)
+    log_capacity = I[I_N_EVENTS] + LOG_EXTRA
     while True:
-        M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_state, ev = work_arrays(P, I, capacity)
-        status, nrows, nlog = run(P, I, T, record, M, S, W, states, K, auxes, row, rows, log_t,
-                                  log_e, ev_state, ev)
+        M, S, W, states, K, auxes, mon, row, rows, log_t, log_e, ev_state, ev = work_arrays(
+            P, I, capacity, log_capacity)
+        status, nrows, nlog = run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows,
+                                  log_t, log_e, ev_state, ev)
         if status != ST_HISTORY_FULL:
             return status, S, rows[:nrows], log_t[:nlog], log_e[:nlog]
         capacity *= 2
+        log_capacity *= 2
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run(P, I, T, record, M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_state, ev):
+def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e, ev_state, ev):
     """The flight loop on the given work arrays (no allocation). Returns (status, rows, events
-    logged); ST_HISTORY_FULL when the history needs more rows."""
+    logged); ST_HISTORY_FULL when the history or the event log needs more room."""
     y, ynew, yev, k1, f_end = states[0], states[1], states[2], states[3], states[4]
-    aux, aux_end = auxes[0], auxes[1]
+    aux, aux_end, aux_c = auxes[0], auxes[1], auxes[2]
     ev_t, gprev, gnew, hloc = ev[0], ev[1], ev[2], ev[3]
     nrows = 0
     nlog = 0
-    rk4 = I[I_METHOD] == METHOD_RK4
     nsteps = 0
     nrhs = 0
     status = ST_OK
-    descent = start(P, I, T, M, y)
-    arm_events(P, I, ev_state, ev_t)
+    if start(P, I, T, M, y):
+        M[M_APOGEES] = 1.0                        # starting downwards: all of it is descent
+    arm_events(P, I, M, ev_state, ev_t)
     t = 0.0
     h = P[P_STEP_S]
     tb = P[P_MAX_TIME_S]
@@ -399,62 +592,69 @@ def run(P, I, T, record, M, S, W, states, K, auxes, row, rows, log_t, log_e, ev_
     first = True
     while True:
         # 1. the instant t: burnout states and a pre-event sample, then the due timed events
-        nrows, nlog, st, fired = instant(t, first, fired_any, y, aux, P, I, T, M, S, W, descent,
-                                         record, rows, nrows, row, ev_state, ev_t, log_t, log_e,
-                                         nlog)
-        if nrows < 0:
+        nrows, nlog, st, fired = instant(t, first, fired_any, y, aux, P, I, T, M, S, record, rows,
+                                         nrows, row, ev_state, ev_t, log_t, log_e, nlog)
+        if nrows < 0 or nlog < 0:
             return ST_HISTORY_FULL, 0, 0
-        if st != ST_OK:
-            status = st
-        if fired:
-            k1_valid = False
-        fired_any = False
-        # 2. a new interval: its end, the flags of the coming interval, f(t, y)
+        status = st if st != ST_OK else status
+        k1_valid = k1_valid and not fired
+        # 2. a new interval: its end, the flags of the coming interval, f(t, y), the monitors
         if not k1_valid:
-            tb, jout = next_breakpoint(t, jout, P, I, T, M, ev_state, ev_t)
-            begin_interval(t, tb, h, y, k1, aux, P, I, T, M, ev_state)
+            tb = next_breakpoint(t, P, I, T, M, ev_state, ev_t)
+            begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
+            monitors(y, k1, aux, P, I, T, M, K, mon[0])
             nrhs += 1
             k1_valid = True
             if first:
                 initial_g(t, y, aux, P, I, gprev)
-        # 3. samples: on the output grid (RK4 lands on it) and at every event instant
-        on_grid = rk4 and abs(t - (jout - 1) * P[P_OUTPUT_STEP_S]) <= TIME_TOL
-        if first or on_grid or nlog > 0 and log_t[nlog - 1] == t:
-            nrows = observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
+                candidate(t, aux, S)
+                if mon[0, MON_WINDOW] >= 0.0:
+                    open_window(S, W, t, aux[X_ALT_M])
+        # 3. samples (recording): on the output grid and at every event instant
+        k = round(t / P[P_OUTPUT_STEP_S])
+        on_grid = abs(t - k * P[P_OUTPUT_STEP_S]) <= TIME_TOL
+        if record and (first or on_grid or nlog > 0 and log_t[nlog - 1] == t):
+            nrows = observe(t, y, aux, P, I, M, rows, nrows, row)
             if nrows < 0:
                 return ST_HISTORY_FULL, 0, 0
         first = False
         # 4. the end
+        if status == ST_OK and on_ground(t, aux, P, I, M, S, ev_state, ev_t):
+            fired_any = True
+            continue
         stop, status = end_status(t, status, aux, P, I, M, ev_state, nsteps)
         if stop:
             break
         # 5. one step, not past the next breakpoint, truncated at the first state event
         hs, h, landing, truncated, n, status = take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux,
-                                                         aux_end, P, I, T, M, ev_state, gprev,
-                                                         gnew, hloc)
+                                                         aux_end, aux_c, mon, P, I, T, M,
+                                                         ev_state, gprev, gnew, hloc)
         nrhs += n
         if status != ST_OK:
-            if status == ST_MASS:
-                t = t + hs
+            t = t + hs if status == ST_MASS else t
             break
-        told = t
-        if not rk4:
-            nrows, jout, n = dense_samples(told, hs, jout, y, ynew, k1, f_end, record, rows, nrows,
-                                           row, P, I, T, M, K, aux, S, W, descent)
+        nrhs += watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev, aux_c)
+        plausibility(ynew, aux_end, P, I, T, M, S)
+        if record:
+            nrows, jout, n = dense_samples(t, hs, jout, y, ynew, k1, f_end, rows, nrows, row, P,
+                                           I, T, M, K, aux_c)
             if nrows < 0:
                 return ST_HISTORY_FULL, 0, 0
             nrhs += n
         # accept, then fire the located state events
-        t = tb if landing else told + hs
+        t = tb if landing else t + hs
         copy_into(y, ynew)
         copy_into(k1, f_end)
         copy_into(aux, aux_end)
+        copy_into(mon[0], mon[1])
+        update_turns(y, t, P, M)
         nsteps += 1
-        fired, descent = fire_located(t, hs, truncated, y, aux, P, I, M, S, ev_state, ev_t, gprev,
-                                      gnew, hloc, descent)
+        fired, nlog = fire_located(t, hs, truncated, y, aux, P, I, M, S, W, ev_state, ev_t, gprev,
+                                   gnew, hloc, mon[0], log_t, log_e, nlog)
+        if nlog < 0:
+            return ST_HISTORY_FULL, 0, 0
         fired_any = fired or landing
-        if fired_any:
-            k1_valid = False             # flags or tables change at a breakpoint or an event
+        k1_valid = not fired_any         # flags or tables change at a breakpoint or an event
     status = finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs)
     if record and (nrows == 0 or rows[nrows - 1, O_TIME] != t):
         if nrows >= rows.shape[0]:
@@ -471,50 +671,17 @@ def copy_into(dst, src):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, P, I, T, M, ev_state, gprev,
-              gnew, hloc):
-    """One step from t (``attempt``), f at its end, the mass and finiteness checks, and the
-    state events over it: the step is truncated at the earliest located crossing. Returns
-    (length, next step size, landing on tb, truncated, RHS calls, status)."""
-    rk4 = I[I_METHOD] == METHOD_RK4
-    hs, err, landing, nrhs, status = attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end)
-    if status != ST_OK:
-        return hs, h, landing, False, nrhs, status
-    if rk4:
-        evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
-        nrhs += 1
-    else:
-        copy_into(f_end, K[6])
-        h = next_step_size(hs, err)
-    if aux_end[X_MASS_KG] <= 0.0:
-        return hs, h, landing, False, nrhs, ST_MASS
-    if not finite_state(ynew):
-        return hs, h, landing, False, nrhs, ST_NONFINITE
-    hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev, gnew,
-                     hloc)
-    nrhs += n
-    truncated = hmin < math.inf and hmin < hs - ROOT_TOL
-    if truncated:
-        step(t, y, hmin, k1, P, I, T, M, K, yev, aux)
-        copy_into(ynew, yev)
-        hs = hmin
-        evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
-        nrhs += 4 if rk4 else 7
-        landing = False
-    return hs, h, landing, truncated, nrhs, ST_OK
-
-
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def instant(t, first, fired_any, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row,
-            ev_state, ev_t, log_t, log_e, nlog):
+def instant(t, first, fired_any, y, aux, P, I, T, M, S, record, rows, nrows, row, ev_state,
+            ev_t, log_t, log_e, nlog):
     """The instant t before its step: burnout states, a sample before the events if some are
-    due, then (after a breakpoint or an event) the due timed events fire. Returns (nrows, -1 if
-    the history is full; nlog; status; whether any fired)."""
+    due (recording), then (after a breakpoint or an event) the due timed events fire. Returns
+    (nrows, -1 if the history is full; nlog, -1 if the log is full; status; whether any
+    fired)."""
     if not first:
         due = any_due(t, I, ev_state, ev_t)
         record_burnouts(t, y, aux, P, I, M, S, row)
-        if due:
-            nrows = observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row)
+        if due and record:
+            nrows = observe(t, y, aux, P, I, M, rows, nrows, row)
     status = ST_OK
     fired = False
     if fired_any:
@@ -523,17 +690,14 @@ def instant(t, first, fired_any, y, aux, P, I, T, M, S, W, descent, record, rows
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def observe(t, y, aux, P, I, T, M, S, W, descent, record, rows, nrows, row):
-    """One sample at t: the row, the summary and (recording) the history. Returns the number of
-    rows, -1 if the history is full (the flight is then flown again with more room)."""
+def observe(t, y, aux, P, I, M, rows, nrows, row):
+    """One row of the history at t. Returns the number of rows, -1 if the history is full (the
+    flight is then flown again with more room)."""
     fill_row(t, y, aux, P, I, M, row)
-    track(row, S, W, descent, I, P, T, M)
-    if record:
-        if nrows >= rows.shape[0]:
-            return -1
-        copy_into(rows[nrows], row)
-        nrows += 1
-    return nrows
+    if nrows >= rows.shape[0]:
+        return -1
+    copy_into(rows[nrows], row)
+    return nrows + 1
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

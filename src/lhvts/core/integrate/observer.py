@@ -18,22 +18,21 @@ from lhvts.core.aerodynamics import alpha_of
 from lhvts.core.atmosphere import top_altitude_m
 from lhvts.core.earth import G0_MPS2, downrange_m, earth_relative_velocity, wrap_angle
 from lhvts.core.layout import (
-    AERO_TABLES, B_ALT, B_DR, B_MACH, B_MASS, B_T, B_V, I_ATMOSPHERE, I_N_STAGES, M_BOTTOM,
-    M_DYN, MS_BURN_END_T, O_ALPHA, O_ALT, O_DOWNRANGE, O_DRAG, O_ELEV, O_FPA_A, O_FPA_I,
-    O_LIFT, O_LOAD_AXIAL, O_LOAD_NORMAL, O_MACH, O_MASS, O_PHASE, O_PRESSURE, O_Q, O_RHO,
-    O_SOUND, O_SPEED_A, O_SPEED_I, O_STAGE, O_TEMP, O_THETA, O_THRUST, O_TIME, O_VEL_EAST,
-    O_VEL_UP, O_VX, O_VY, O_X, O_Y, P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA, P_WINDOW_ALT_MAX_M,
-    P_WINDOW_ALT_MIN_M, P_WINDOW_MACH, R_X, R_Y, TAB_ALPHA, TAB_MACH, TAB_MACH_ALPHA, THETA,
-    V_X, V_Y, W_ALT0, W_HAS_PREV, W_IN_RUN, W_PREV_ALT, W_PREV_MACH, W_PREV_MARGIN, W_PREV_T,
-    W_T0, WARN_ALPHA, WARN_ATM_TOP, WARN_MACH, X_DRAG_N, X_F_AXIAL, X_F_NORMAL, X_LIFT_N,
-    X_MACH, X_MASS_KG, X_PRESSURE_PA, X_Q_PA, X_RHO, X_SOUND_MPS, X_TEMP_K, X_THRUST_N,
-    X_VA_MPS, X_VA_X, X_VA_Y, X_VR_MPS, Y_MA_ALT, Y_MA_T, Y_MA_V, Y_MD_ALT, Y_MD_T, Y_MD_V,
-    Y_QA_ALT, Y_QA_T, Y_QA_V, Y_QD_ALT, Y_QD_T, Y_QD_V, Y_W_BOT, Y_W_MACH_AT, Y_W_T0, Y_W_T1,
-    Y_W_TOP, Y_WARN, burnout_y, stage_i, stage_m,
+    AERO_TABLES, B_ALT, B_DR, B_MACH, B_MASS, B_T, B_V, IS_CDP_KIND, IS_CD_KIND, IS_CL_KIND,
+    I_ATMOSPHERE, I_N_STAGES, MS_BURN_END_T, M_BOTTOM, M_DYN, O_ALPHA, O_ALT, O_DOWNRANGE, O_DRAG,
+    O_ELEV, O_FPA_A, O_FPA_I, O_LIFT, O_LOAD_AXIAL, O_LOAD_NORMAL, O_MACH, O_MASS, O_PHASE,
+    O_PRESSURE, O_Q, O_RHO, O_SOUND, O_SPEED_A, O_SPEED_I, O_STAGE, O_TEMP, O_THETA, O_THRUST,
+    O_TIME, O_VEL_EAST, O_VEL_UP, O_VX, O_VY, O_X, O_Y, PS_CL_ALPHA, P_DIRECTION, P_EARTH_A_M,
+    P_EARTH_OMEGA, R_X, R_Y, TAB_ALPHA, TAB_MACH, TAB_MACH_ALPHA, THETA, V_X, V_Y, WARN_ALPHA,
+    WARN_ALPHA_90, WARN_ATM_TOP, WARN_CL_SLOPE, WARN_MACH, WARN_MACH_LOW, X_ALT_M, X_DRAG_N,
+    X_F_AXIAL, X_F_NORMAL, X_LIFT_N, X_MACH, X_MASS_KG, X_PRESSURE_PA, X_Q_PA, X_RHO, X_SOUND_MPS,
+    X_TEMP_K, X_THRUST_N, X_VA_MPS, X_VA_X, X_VA_Y, X_VR_MPS, Y_WARN, burnout_y,
+    stage_i, stage_m, stage_p,
 )
 
 RAD = math.pi / 180.0
 NAN = math.nan
+CL_SLOPE_MAX_DEG = 15.0  # a linear lift slope beyond this angle of attack is a warning
 TIME_TOL = 1e-9          # two instants closer than this are the same instant (s)
 MACH_Q_MIN_PA = 100.0    # Mach extremes count in the sensible atmosphere only (q >= 100 Pa)
 V_MIN_MPS = 1e-9         # below this speed a direction (alpha, flight-path angle) is undefined
@@ -70,7 +69,7 @@ def fill_row(t, y, aux, P, I, M, row):
     row[O_VX] = v_x
     row[O_VY] = v_y
     row[O_ALT] = math.hypot(r_x, r_y) - P[P_EARTH_A_M]
-    row[O_DOWNRANGE] = downrange_m(r_x, r_y, t, P)
+    row[O_DOWNRANGE] = downrange_m(r_x, r_y, t, P, M)
     row[O_SPEED_I] = speed_I
     row[O_SPEED_A] = v_A
     row[O_VEL_EAST] = u_east
@@ -100,31 +99,42 @@ def fill_row(t, y, aux, P, I, M, row):
     row[O_THETA] = th
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def window_margin(alt_m, mach, P):
-    """>= 0 inside the activation window (Mach above its minimum, altitude inside its band)."""
-    return min(mach - P[P_WINDOW_MACH], P[P_WINDOW_ALT_MAX_M] - alt_m, alt_m - P[P_WINDOW_ALT_MIN_M])
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def alpha_matters(ib, pb, P, I):
+    """The configuration's forces depend on alpha (an alpha table or a lift slope)."""
+    return (P[pb + PS_CL_ALPHA] != 0.0 or I[ib + IS_CD_KIND] >= TAB_ALPHA
+            or I[ib + IS_CL_KIND] >= TAB_ALPHA or I[ib + IS_CDP_KIND] >= TAB_ALPHA)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def plausibility(row, S, P, I, T, M):
-    """Physical plausibility warnings (bits in S[Y_WARN]): Mach beyond the CD table, angle of
-    attack beyond the alpha range of the aerodynamic tables (both where q >= 100 Pa), a flight
-    above the atmosphere model's top."""
+def plausibility(y, aux, P, I, T, M, S):
+    """Physical plausibility warnings at a step's end (bits in S[Y_WARN]): above the atmosphere
+    model's top; where q >= 100 Pa: Mach beyond or below a CD/CL table, alpha beyond a table's
+    alpha range, alpha beyond 90 deg, a linear lift slope used beyond 15 deg."""
     w = int(S[Y_WARN])
-    if row[O_ALT] > top_altitude_m(I[I_ATMOSPHERE]):
+    if aux[X_ALT_M] > top_altitude_m(I[I_ATMOSPHERE]):
         w |= WARN_ATM_TOP
-    if row[O_Q] >= MACH_Q_MIN_PA:
-        ib = stage_i(int(M[M_BOTTOM]))
-        mach = row[O_MACH]
-        a = abs(row[O_ALPHA])
+    if aux[X_Q_PA] >= MACH_Q_MIN_PA:
+        bottom = int(M[M_BOTTOM])
+        ib = stage_i(bottom)
+        mach = aux[X_MACH]
+        a = NAN
+        if aux[X_VA_MPS] > V_MIN_MPS and alpha_matters(ib, stage_p(bottom), P, I):
+            a = abs(alpha_of(aux[X_VA_X], aux[X_VA_Y], math.cos(y[THETA]), math.sin(y[THETA]))) / RAD
+            if a > 90.0:
+                w |= WARN_ALPHA_90
+            if a > CL_SLOPE_MAX_DEG and P[stage_p(bottom) + PS_CL_ALPHA] != 0.0:
+                w |= WARN_CL_SLOPE
         for tab_slot, kind_slot in AERO_TABLES:
             off = I[ib + tab_slot]
             kind = I[ib + kind_slot]
             if kind == TAB_MACH or kind == TAB_MACH_ALPHA:
                 n = int(T[off])
-                if mach == mach and mach > T[off + (2 if kind == TAB_MACH_ALPHA else 1) + n - 1]:
+                first = off + (2 if kind == TAB_MACH_ALPHA else 1)
+                if mach > T[first + n - 1]:
                     w |= WARN_MACH
+                if mach < T[first]:
+                    w |= WARN_MACH_LOW
             if kind == TAB_ALPHA:
                 n = int(T[off])
                 if a == a and a > T[off + n]:
@@ -135,76 +145,6 @@ def plausibility(row, S, P, I, T, M):
                 if a == a and a > T[off + 2 + nx + ny - 1]:
                     w |= WARN_ALPHA
     S[Y_WARN] = w
-
-
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def keep_max(S, i_value, i_time, i_alt, value, t, alt_m):
-    """S[i_value] = value (with its time and altitude) if value exceeds it (NaN: none yet)."""
-    if not (value <= S[i_value]):
-        S[i_value] = value
-        S[i_time] = t
-        S[i_alt] = alt_m
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)
-def track(row, S, W, descent, I, P, T, M):
-    """Update the summary with one sample (W: the window tracker, layout W_*)."""
-    plausibility(row, S, P, I, T, M)
-    q = row[O_Q]
-    mach = row[O_MACH]
-    alt = row[O_ALT]
-    t = row[O_TIME]
-    if q > 0.0:
-        if descent:
-            keep_max(S, Y_QD_V, Y_QD_T, Y_QD_ALT, q, t, alt)
-        else:
-            keep_max(S, Y_QA_V, Y_QA_T, Y_QA_ALT, q, t, alt)
-    if mach == mach and q >= MACH_Q_MIN_PA:
-        if descent:
-            keep_max(S, Y_MD_V, Y_MD_T, Y_MD_ALT, mach, t, alt)
-        else:
-            keep_max(S, Y_MA_V, Y_MA_T, Y_MA_ALT, mach, t, alt)
-    # Mach when descending through the window's top altitude (payload sizing)
-    top = P[P_WINDOW_ALT_MAX_M]
-    if (descent and W[W_HAS_PREV] != 0.0 and W[W_PREV_ALT] > top >= alt
-            and not (S[Y_W_MACH_AT] == S[Y_W_MACH_AT])):
-        f = (W[W_PREV_ALT] - top) / (W[W_PREV_ALT] - alt)
-        S[Y_W_MACH_AT] = W[W_PREV_MACH] + f * (mach - W[W_PREV_MACH])
-    m = window_margin(alt, mach, P) if (descent and mach == mach) else -1.0
-    if W[W_HAS_PREV] != 0.0:
-        pm = W[W_PREV_MARGIN]
-        if m >= 0.0 and pm < 0.0:                     # enters the window between the samples
-            f = pm / (pm - m)
-            W[W_IN_RUN] = 1.0
-            W[W_T0] = W[W_PREV_T] + f * (t - W[W_PREV_T])
-            W[W_ALT0] = W[W_PREV_ALT] + f * (alt - W[W_PREV_ALT])
-        elif m < 0.0 and pm >= 0.0 and W[W_IN_RUN] != 0.0:   # leaves it
-            f = pm / (pm - m)
-            te = W[W_PREV_T] + f * (t - W[W_PREV_T])
-            ae = W[W_PREV_ALT] + f * (alt - W[W_PREV_ALT])
-            close_window(S, W, te, ae)
-    elif m >= 0.0:
-        W[W_IN_RUN] = 1.0
-        W[W_T0] = t
-        W[W_ALT0] = alt
-    W[W_PREV_T] = t
-    W[W_PREV_ALT] = alt
-    W[W_PREV_MARGIN] = m
-    W[W_HAS_PREV] = 1.0
-    W[W_PREV_MACH] = mach
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)
-def close_window(S, W, te, ae):
-    """Close the open part of the window at (te, ae); keep it if it is the longest so far."""
-    if W[W_IN_RUN] == 0.0:
-        return
-    if not (te - W[W_T0] <= S[Y_W_T1] - S[Y_W_T0]):      # longest contiguous part (NaN: first)
-        S[Y_W_T0] = W[W_T0]
-        S[Y_W_T1] = te
-        S[Y_W_TOP] = max(W[W_ALT0], ae)
-        S[Y_W_BOT] = min(W[W_ALT0], ae)
-    W[W_IN_RUN] = 0.0
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

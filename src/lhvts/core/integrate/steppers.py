@@ -10,8 +10,8 @@ from numba import njit
 
 from lhvts.core.dynamics import evaluate
 from lhvts.core.layout import (
-    DYN_TURNING, FRAME_AIR, FRAME_TRIM, I_METHOD, I_SCHEME, M_DYN, M_FRAME, METHOD_RK4,
-    NSTATE, P_ATOL, P_EARTH_OMEGA, P_RTOL, R_X, R_Y, SCHEME_PAPER, THETA, V_X, V_Y,
+    DYN_TURNING, FRAME_AIR, FRAME_TRIM, I_METHOD, I_SCHEME, METHOD_RK4, M_DYN, M_FRAME, NSTATE,
+    P_ATOL, P_EARTH_OMEGA, P_RTOL, R_X, R_Y, SCHEME_PAPER, THETA, V_X, V_Y,
 )
 
 # Dormand & Prince (1980) RK5(4)7M coefficients (Hairer, Norsett, Wanner, Solving ODE I, Table 5.2)

@@ -1,0 +1,139 @@
+"""Located extrema and window edges: the monitors watched at every step and the summary's
+running maxima.
+
+Every headline figure is located on the integrator's own step, never read from output samples:
+
+- max q and max Mach: at every step end the rates dq/dt and dMach/dt along the flow (a forward
+  difference of the air data along f(t, y), FLOW_EPS_S) are monitored; a step over which a rate
+  goes from > 0 to <= 0 holds a local maximum, located as the zero of the rate by the event
+  locator on the one-step map; every step boundary is a candidate too (maxima at breakpoints,
+  e.g. at burnout, sit on one).
+- the activation window: each edge is a zero of the window margin min(Mach - mach_min,
+  alt_max - alt, alt - alt_min), located; the Mach number descending through alt_max is taken at
+  the located crossing.
+- ascent and descent: everything after the highest apogee is the descent, before it the ascent
+  (a flight starting downwards starts with an apogee; one that never has one is all ascent). The
+  running maxima since the highest apogee so far sit in the descent slots; a higher apogee moves
+  them into the ascent slots and restarts the descent (and its window).
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from lhvts.core.environment import air_state
+from lhvts.core.integrate.steppers import turning_split
+from lhvts.core.phases import true_rates
+from lhvts.core.layout import (
+    MON_MACH_RATE, MON_Q_RATE, MON_WINDOW, MON_WINDOW_TOP, M_APOGEES, NSTATE, P_WINDOW_ALT_MAX_M,
+    P_WINDOW_ALT_MIN_M, P_WINDOW_MACH, W_ALT0, W_IN_RUN, W_T0, X_ALT_M, X_MACH, X_Q_PA,
+    X_SOUND_MPS, Y_MA_ALT, Y_MA_T, Y_MA_V, Y_MD_ALT, Y_MD_T, Y_MD_V, Y_QA_ALT, Y_QA_T, Y_QA_V,
+    Y_QD_ALT, Y_QD_T, Y_QD_V, Y_W_BOT, Y_W_MACH_AT, Y_W_T0, Y_W_T1, Y_W_TOP,
+)
+
+NAN = float("nan")
+FLOW_EPS_S = 1e-5        # forward-difference step of the rates along the flow (s)
+MACH_Q_MIN_PA = 100.0    # Mach extremes count in the sensible atmosphere only (q >= 100 Pa)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def window_margin(alt_m, mach, P):
+    """>= 0 inside the activation window (Mach above its minimum, altitude inside its band)."""
+    return min(mach - P[P_WINDOW_MACH], P[P_WINDOW_ALT_MAX_M] - alt_m, alt_m - P[P_WINDOW_ALT_MIN_M])
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def monitors(y, dy, aux, P, I, T, M, K, g):
+    """Every monitor (layout MON_*) at state y with derivative dy and aux values, into g. With
+    the paper's split turning scheme dy lacks the normal acceleration: it is put back (K[1]
+    holds the true derivative then; K[0] the state along the flow)."""
+    if turning_split(I, M):
+        true_rates(y, dy, P, M, K[1])
+        dy = K[1]
+    scratch = K[0]
+    for i in range(NSTATE):
+        scratch[i] = y[i] + FLOW_EPS_S * dy[i]
+    air = air_state(scratch, P, I, T)
+    g[MON_Q_RATE] = (air[14] - aux[X_Q_PA]) / FLOW_EPS_S
+    g[MON_MACH_RATE] = (air[13] - aux[X_MACH]) / FLOW_EPS_S
+    g[MON_WINDOW] = window_margin(aux[X_ALT_M], aux[X_MACH], P)
+    g[MON_WINDOW_TOP] = aux[X_ALT_M] - P[P_WINDOW_ALT_MAX_M]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def monitor_value(kind, y, dy, aux, P, I, T, M, K, g):
+    """One monitor's value (for the locator; dy the full derivative)."""
+    for i in range(NSTATE):
+        K[0, i] = y[i] + FLOW_EPS_S * dy[i]
+    air = air_state(K[0], P, I, T)
+    g[MON_Q_RATE] = (air[14] - aux[X_Q_PA]) / FLOW_EPS_S
+    g[MON_MACH_RATE] = (air[13] - aux[X_MACH]) / FLOW_EPS_S
+    g[MON_WINDOW] = window_margin(aux[X_ALT_M], aux[X_MACH], P)
+    g[MON_WINDOW_TOP] = aux[X_ALT_M] - P[P_WINDOW_ALT_MAX_M]
+    return g[kind]
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def keep_max(S, i_value, i_time, i_alt, value, t, alt_m):
+    """S[i_value] = value (with its time and altitude) if value exceeds it (NaN: none yet)."""
+    if not (value <= S[i_value]):
+        S[i_value] = value
+        S[i_time] = t
+        S[i_alt] = alt_m
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def candidate(t, aux, S):
+    """A point of the trajectory: the running maxima of q and Mach since the highest apogee."""
+    q = aux[X_Q_PA]
+    alt = aux[X_ALT_M]
+    if q > 0.0:
+        keep_max(S, Y_QD_V, Y_QD_T, Y_QD_ALT, q, t, alt)
+    if aux[X_SOUND_MPS] > 0.0 and q >= MACH_Q_MIN_PA:
+        keep_max(S, Y_MD_V, Y_MD_T, Y_MD_ALT, aux[X_MACH], t, alt)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def close_window(S, W, te, ae):
+    """Close the open part of the window at (te, ae); keep it if it is the longest so far."""
+    if W[W_IN_RUN] == 0.0:
+        return
+    if not (te - W[W_T0] <= S[Y_W_T1] - S[Y_W_T0]):      # longest contiguous part (NaN: first)
+        S[Y_W_T0] = W[W_T0]
+        S[Y_W_T1] = te
+        S[Y_W_TOP] = max(W[W_ALT0], ae)
+        S[Y_W_BOT] = min(W[W_ALT0], ae)
+    W[W_IN_RUN] = 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def open_window(S, W, t, alt_m):
+    W[W_IN_RUN] = 1.0
+    W[W_T0] = t
+    W[W_ALT0] = alt_m
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def restart_descent(t, aux, S, W, margin):
+    """A new highest apogee at t: the maxima so far are the ascent's; the descent (its maxima,
+    its window, the Mach at the window top) starts again here."""
+    keep_max(S, Y_QA_V, Y_QA_T, Y_QA_ALT, S[Y_QD_V], S[Y_QD_T], S[Y_QD_ALT])
+    keep_max(S, Y_MA_V, Y_MA_T, Y_MA_ALT, S[Y_MD_V], S[Y_MD_T], S[Y_MD_ALT])
+    for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT, Y_W_TOP, Y_W_BOT, Y_W_T0,
+              Y_W_T1, Y_W_MACH_AT):
+        S[i] = NAN
+    W[W_IN_RUN] = 0.0
+    candidate(t, aux, S)
+    if margin >= 0.0:
+        open_window(S, W, t, aux[X_ALT_M])
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def finish_extrema(t, aux, M, S, W):
+    """The end of the flight: the open window part closes; without any apogee the whole flight
+    was an ascent."""
+    close_window(S, W, t, aux[X_ALT_M])
+    if M[M_APOGEES] == 0.0:
+        restart_descent(t, aux, S, W, -1.0)
+        for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT):
+            S[i] = NAN
