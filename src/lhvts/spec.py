@@ -32,8 +32,8 @@ class Table:
 
 @dataclass(frozen=True)
 class Motor:
-    """A solid motor. Thrust is a table vs time since ignition, or constant until the propellant
-    is gone. Propellant is burned in proportion to the (vacuum) impulse delivered, or by
+    """A solid motor. Thrust is a table vs time since ignition (zero outside its first and last
+    points, and once the propellant is gone), or constant until the propellant is gone. Propellant is burned in proportion to the (vacuum) impulse delivered, or by
     ``m_dot = thrust / (isp_s * isp_g0_mps2)`` when ``isp_s`` is given, or follows an explicit
     table of remaining propellant vs time since ignition."""
 
@@ -41,11 +41,14 @@ class Motor:
     thrust: Table | None = None               # axes ("time_s",), values in N
     constant_thrust_N: float | None = None
     thrust_is_vacuum: bool = False
-    nozzle_exit_area_m2: float = 0.0
+    nozzle_exit_area_m2: float = 0.0          # F = F_table + (p_ref - p) A_exit
+    reference_pressure_Pa: float = 101325.0   # p_ref of a sea-level table (a vacuum table: 0)
     isp_s: float | None = None
     isp_g0_mps2: float = 9.80665
     thrust_scale: float = 1.0                 # multiplies thrust and mass flow
     propellant_remaining: Table | None = None  # axes ("time_s",), values in kg
+    case_mass_kg: float = 0.0                 # RASP .eng header: total - propellant mass
+    motor_case_in_inert: bool = False         # True: inert_mass_kg already holds the case
 
 
 @dataclass(frozen=True)
@@ -98,6 +101,11 @@ class InitialState:
     velocity_east_mps: float = 0.0        # Earth-relative
     velocity_up_mps: float = 0.0
     elevation_deg: float | None = None    # None: along the air-relative velocity (90 if at rest)
+    # the velocity as engineers give it (instead of the components; lhvts.core.compile converts):
+    speed_mps: float | None = None        # Earth-relative speed, or
+    mach: float | None = None             # its Mach number in still air at altitude_m
+    flight_path_angle_deg: float | None = None   # Earth-relative, in the flight direction
+    alpha_deg: float | None = None        # axis this far above v_A (instead of elevation_deg)
     dynamics: str = "free"                # "turning" | "free" | "program"
     pitch_rate_dps: float = 0.0
     direction: str = "east"               # sense in which downrange and elevation are measured
@@ -178,4 +186,5 @@ class Mission:
     pitch_program: Table | None = None          # axes ("time_s",), axis elevation in deg
     dispersion: tuple[tuple[str, Distribution], ...] = ()
     source: str | None = None                   # path of the mission file, for messages
+    warnings: tuple[str, ...] = field(default=(), compare=False)   # from validation (summary)
     raw: dict[str, Any] | None = field(default=None, compare=False, repr=False)

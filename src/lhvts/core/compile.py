@@ -13,13 +13,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 
 from lhvts.core import layout as L
 from lhvts.core import registry as R
-from lhvts.core.atmosphere import MODEL_CODES
+from lhvts.core.atmosphere import MODEL_CODES, atmosphere_state
 from lhvts.core.earth import (GRAVITY_CODES, WGS84_A_M, WGS84_GM_M3PS2, WGS84_J2, WGS84_OMEGA_RADPS)
-from lhvts.core.tables import pack_1d, pack_1d_cum, pack_2d
+from lhvts.core.tables import interp_1d, pack_1d, pack_1d_cum, pack_2d
 from lhvts.errors import InputError
 from lhvts.spec import Action, Condition, Event, Mission, Table, Window
 
@@ -149,6 +151,45 @@ def _start(m: Mission, P, I, paths):
         P[slot] = 0.0
 
 
+def initial_speed_of_sound(env, altitude_m: float) -> float:
+    """Speed of sound of the mission's atmosphere at altitude_m (m/s; 0 where it has none), the
+    engine's ``atmosphere_state``."""
+    return float(atmosphere_state(MODEL_CODES[env.atmosphere], float(altitude_m), env.rho0_kgpm3,
+                                  env.scale_height_m)[3])
+
+
+def _initial_velocity(m: Mission, P, paths):
+    """The initial state's speed_mps or mach with flight_path_angle_deg, and alpha_deg, as the
+    engine's east/up components and axis elevation (their component paths are then not the
+    file's: a study varies the keys written, re-validated per flight)."""
+    st = m.initial_state
+    if st is None:
+        return
+    sign = P[L.P_DIRECTION]
+    if st.speed_mps is not None or st.mach is not None:
+        speed = st.speed_mps
+        if speed is None:            # Mach in still air at the initial altitude
+            speed = st.mach * initial_speed_of_sound(m.environment, st.altitude_m)
+        gamma = math.radians(st.flight_path_angle_deg)
+        P[L.P_START_VE_MPS] = sign * speed * math.cos(gamma)
+        P[L.P_START_VU_MPS] = speed * math.sin(gamma)
+        for key in ("velocity_east_mps", "velocity_up_mps"):
+            paths.pop(f"initial_state.{key}", None)
+    if st.alpha_deg is not None:     # the axis alpha_deg above v_A, in the flight direction
+        wind = 0.0
+        if m.environment.wind is not None:
+            wind = float(interp_1d(m.environment.wind.grid[0], m.environment.wind.values,
+                                   P[L.P_START_ALT_M]))
+        va_fwd = sign * (P[L.P_START_VE_MPS] - wind)
+        va_up = P[L.P_START_VU_MPS]
+        if math.hypot(va_fwd, va_up) == 0.0:
+            raise InputError("alpha_deg needs an air-relative velocity, but the vehicle is at rest "
+                             "in the air", file=m.source, key="initial_state.alpha_deg")
+        elev = math.degrees(math.atan2(va_up, va_fwd)) + st.alpha_deg
+        P[L.P_START_ELEV_DEG] = elev - 360.0 if elev > 180.0 else (elev + 360.0 if elev <= -180.0 else elev)
+        paths.pop("initial_state.elevation_deg", None)
+
+
 def _integrator_window(m: Mission, P, I):
     it = m.integrator
     I[L.I_METHOD] = L.METHOD_CODES[it.method]
@@ -159,13 +200,18 @@ def _integrator_window(m: Mission, P, I):
     I[L.I_HAS_WINDOW] = 1 if m.window is not None else 0
 
 
-def _motor(m: Mission, k, s, P, I, tables: _Tables):
+def _motor(m: Mission, k, s, P, I, tables: _Tables, paths):
     pb = L.stage_p(k)
     ib = L.stage_i(k)
     mo = s.motor
     mk = f"stage.{s.name}.motor"
     I[ib + L.IS_HAS_MOTOR] = 1
     I[ib + L.IS_VACUUM] = 1 if mo.thrust_is_vacuum else 0
+    # F = F_table scale + (p_ref - p) A_exit: p_ref = 0 for a vacuum table
+    if not mo.thrust_is_vacuum:
+        P[pb + L.PS_REF_PRESSURE_PA] = mo.reference_pressure_Pa
+        paths[R.P_STAGE.path("PS_REF_PRESSURE_PA", stage=s.name)] = pb + L.PS_REF_PRESSURE_PA
+    P[pb + L.PS_CASE_KG] = 0.0 if mo.motor_case_in_inert else mo.case_mass_kg
     if mo.thrust is not None:
         I[ib + L.IS_THRUST_TAB] = tables.add_packed(pack_1d_cum(mo.thrust.grid[0], mo.thrust.values))
         tt = np.asarray(mo.thrust.grid[0], float)
@@ -210,6 +256,8 @@ def _stages(m: Mission, P, I, tables: _Tables, paths):
         P[pb + L.PS_PROP_KG] = 0.0
         P[pb + L.PS_THRUST_SCALE] = 1.0
         P[pb + L.PS_EXIT_AREA_M2] = 0.0
+        P[pb + L.PS_REF_PRESSURE_PA] = 0.0
+        P[pb + L.PS_CASE_KG] = 0.0
         P[pb + L.PS_SREF_M2] = 0.0
         P[pb + L.PS_CD_SCALE] = 1.0
         P[pb + L.PS_CL_SCALE] = 1.0
@@ -219,7 +267,7 @@ def _stages(m: Mission, P, I, tables: _Tables, paths):
             I[ib + slot] = 0
         _fill(P, pb, R.P_STAGE, s, paths, stage=s.name)
         if s.motor is not None:
-            _motor(m, k, s, P, I, tables)
+            _motor(m, k, s, P, I, tables, paths)
         if s.aero is not None:
             _aero(k, s, I, tables)
 
@@ -288,6 +336,7 @@ def compile_mission(m: Mission) -> Compiled:
                 "initial_state": m.initial_state, "integrator": m.integrator,
                 "window": m.window or DEFAULT_WINDOW}
     _fill(P, 0, R.P_GLOBAL, _Sections(sections), paths)
+    _initial_velocity(m, P, paths)
     _stages(m, P, I, tables, paths)
     _events(m, events, n_user, {n: i for i, n in enumerate(names)}, P, I, paths)
     return Compiled(m, P, I, tables.array(), paths, tuple(names), tuple(events), n_user)

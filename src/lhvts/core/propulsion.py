@@ -1,21 +1,26 @@
 """Stage 2 of the right-hand side: propulsion and mass of the attached stack.
 
-Thrust is a table vs time since ignition (packed with its cumulative impulse) or constant; a
-vacuum table is corrected by -p A_exit. The mass is exact, from the burned impulse (no mass
-state): propellant burns in proportion to the table's impulse, or by m_dot = F / (Isp g0), or
-follows an explicit table of propellant left. The thrust-table points and the burn end are
-breakpoints the integrator lands on (``next_breakpoint``).
+Thrust is a table vs time since ignition (packed with its cumulative impulse), zero before its
+first and after its last point, or constant; it is corrected for the ambient pressure by
+(p_ref - p) A_exit (p_ref = 0 for a vacuum table, the table's reference pressure otherwise).
+The mass is exact, from the burned impulse (no mass state): propellant burns in proportion to
+the table's impulse, or by m_dot = F / (Isp g0), or follows an explicit table of propellant
+left. The burn ends at the table's last point or when the propellant is gone, whichever comes
+first (``burn_time``). The thrust-table points and the burn end are breakpoints the integrator
+lands on (``next_breakpoint``).
 """
 
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
 from lhvts.core.layout import (
-    I_N_STAGES, IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, IS_VACUUM, M_BOTTOM,
+    I_N_STAGES, IS_HAS_MOTOR, M_T_MID, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, IS_VACUUM, M_BOTTOM,
     MASS_ISP, MASS_TABLE, MS_BURN_END_T, MS_BURNING, MS_IGNITION_T, PS_CONST_THRUST_N,
-    PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE,
-    PS_EXIT_AREA_M2, stage_i, stage_m, stage_p,
+    PS_CASE_KG, PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE,
+    PS_EXIT_AREA_M2, PS_REF_PRESSURE_PA, stage_i, stage_m, stage_p,
 )
 from lhvts.core.tables import integral1c, interp1, next_breakpoint1
 
@@ -47,7 +52,7 @@ def propellant_left(k, t, P, I, T, M):
     off = I[ib + IS_THRUST_TAB]
     if off < 0:                                    # constant thrust: m_dot = F/(Isp g0)
         return max(prop - constant_mass_flow(P, pb) * tau, 0.0)
-    impulse = integral1c(T, off, tau)
+    impulse = integral1c(T, off, min(tau, T[off + int(T[off])]))   # no thrust after the table
     if mode == MASS_ISP:                           # m_dot = F/(Isp g0), F scaled
         burned = scale * impulse / (P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2])
     else:                                          # in proportion to impulse: the table burns prop
@@ -57,7 +62,9 @@ def propellant_left(k, t, P, I, T, M):
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def thrust_of(k, t, p_atm, P, I, T, M):
-    """Thrust of stage k's motor at time t (N): F = F_vac - p A_exit for a vacuum table."""
+    """Thrust of stage k's motor at time t (N): F = F_table scale + (p_ref - p) A_exit; a table's
+    thrust is zero on the intervals (by their mid time, as the burning flag) before its first
+    point, and after its last point the motor has burned out (``burn_time``)."""
     ib = stage_i(k)
     mb = stage_m(k)
     if I[ib + IS_HAS_MOTOR] == 0 or M[mb + MS_BURNING] == 0.0:
@@ -68,10 +75,11 @@ def thrust_of(k, t, p_atm, P, I, T, M):
     if off < 0:
         f = P[pb + PS_CONST_THRUST_N]
     else:
+        if M[M_T_MID] - M[mb + MS_IGNITION_T] < T[off + 1]:
+            return 0.0       # an interval before the first point (after the last: burned out)
         f = interp1(T, off, tau)
     f *= P[pb + PS_THRUST_SCALE]
-    if I[ib + IS_VACUUM] != 0:
-        f -= p_atm * P[pb + PS_EXIT_AREA_M2]
+    f += (P[pb + PS_REF_PRESSURE_PA] - p_atm) * P[pb + PS_EXIT_AREA_M2]
     return max(f, 0.0)
 
 
@@ -82,7 +90,8 @@ def stack_mass_thrust(t, p_atm, P, I, T, M):
     thrust = 0.0
     burning = False
     for k in range(int(M[M_BOTTOM]), I[I_N_STAGES]):
-        mass += P[stage_p(k) + PS_INERT_KG] + propellant_left(k, t, P, I, T, M)
+        pb = stage_p(k)
+        mass += P[pb + PS_INERT_KG] + P[pb + PS_CASE_KG] + propellant_left(k, t, P, I, T, M)
         if M[stage_m(k) + MS_BURNING] != 0.0:
             burning = True
             thrust += thrust_of(k, t, p_atm, P, I, T, M)
@@ -90,15 +99,72 @@ def stack_mass_thrust(t, p_atm, P, I, T, M):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
+def _impulse_time(T, off, impulse):
+    """Time (on the table's axis) at which the packed cumulative-impulse table ``off`` has
+    delivered ``impulse`` (N s), inf if not before its last point: the segment by a search on the stored
+    cumulative impulse, then the root of the trapezoid's quadratic on it."""
+    n = int(T[off])
+    xs = off + 1
+    ys = xs + n
+    cs = ys + n
+    if impulse <= 0.0:
+        return T[xs]
+    if T[cs + n - 1] <= impulse:                   # not before the table's end
+        return math.inf
+    lo = 0
+    hi = n - 1                                     # cum[lo] < impulse <= cum[hi]
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        if T[cs + mid] < impulse:
+            lo = mid
+        else:
+            hi = mid
+    xa = T[xs + lo]
+    h = T[xs + lo + 1] - xa
+    ya = T[ys + lo]
+    s = (T[ys + lo + 1] - ya) / h
+    r = impulse - T[cs + lo]                       # ya d + s d^2 / 2 = r on the segment
+    q = ya + math.sqrt(max(ya * ya + 2.0 * s * r, 0.0))
+    d = 2.0 * r / q if q > 0.0 else 0.0
+    return xa + min(max(d, 0.0), h)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _empty_time(T, off):
+    """First time at which the packed 1-D propellant-left table ``off`` reaches 0 (inf if never;
+    linear between points, held before the first)."""
+    n = int(T[off])
+    xs = off + 1
+    ys = xs + n
+    if T[ys] <= 0.0:
+        return 0.0
+    for i in range(n - 1):
+        yb = T[ys + i + 1]
+        if yb <= 0.0:
+            ya = T[ys + i]
+            return T[xs + i] + (T[xs + i + 1] - T[xs + i]) * ya / (ya - yb)
+    return math.inf
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def burn_time(k, P, I, T):
-    """Burn duration of stage k's motor (s): the thrust table's last point, or the propellant
-    over the constant mass flow."""
-    off = I[stage_i(k) + IS_THRUST_TAB]
+    """Burn duration of stage k's motor (s): the thrust table's last point, or the instant the
+    propellant is gone if that comes first (m_dot = F scale / (Isp g0), or an explicit table of
+    propellant left); a constant thrust burns the propellant over its mass flow."""
+    ib = stage_i(k)
+    pb = stage_p(k)
+    off = I[ib + IS_THRUST_TAB]
     if off < 0:
-        pb = stage_p(k)
         return P[pb + PS_PROP_KG] / constant_mass_flow(P, pb)
     n = int(T[off])
-    return T[off + n]            # last time breakpoint of the thrust table
+    t_end = T[off + n]           # last time breakpoint of the thrust table
+    mode = I[ib + IS_MASS_MODE]
+    if mode == MASS_ISP:         # exhausted when scale * impulse / (Isp g0) = propellant
+        need = P[pb + PS_PROP_KG] * P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2] / P[pb + PS_THRUST_SCALE]
+        t_end = min(t_end, _impulse_time(T, off, need))
+    elif mode == MASS_TABLE:
+        t_end = min(t_end, _empty_time(T, I[ib + IS_PROP_TAB]))
+    return t_end
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

@@ -150,11 +150,15 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
 
 P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
     ("PS_INERT_KG", "kg", "", "inert mass", "inert_mass_kg"),
+    ("PS_CASE_KG", "kg", "", "motor case mass of a RASP .eng header (total - propellant), added "
+     "to the inert mass unless motor_case_in_inert (derived)"),
     ("PS_PROP_KG", "kg", "", "propellant mass", "motor.propellant_mass_kg"),
     ("PS_THRUST_SCALE", "-", "", "multiplies thrust (and, with an Isp, the mass flow)",
      "motor.thrust_scale"),
-    ("PS_EXIT_AREA_M2", "m^2", "", "nozzle exit area (vacuum thrust tables)",
+    ("PS_EXIT_AREA_M2", "m^2", "", "nozzle exit area (thrust corrected by (p_ref - p) A_exit)",
      "motor.nozzle_exit_area_m2"),
+    ("PS_REF_PRESSURE_PA", "Pa", "", "ambient pressure of the thrust table, p_ref (0: vacuum "
+     "table; derived)", (), "motor.reference_pressure_Pa"),
     ("PS_ISP_S", "s", "", "specific impulse (NaN: burned in proportion to impulse)",
      "motor.isp_s"),
     ("PS_ISP_G0_MPS2", "m/s^2", "", "g0 of the Isp definition", "motor.isp_g0_mps2"),
@@ -200,7 +204,7 @@ I_GLOBAL = _b("I_", "I_NG", "I, global", [
 I_STAGE = _b("IS_", "IS_N", "I, per stage (base I_NG + k IS_N)", [
     ("IS_HAS_MOTOR", "0/1", "", "the stage has a motor"),
     ("IS_THRUST_TAB", "T offset", "", "thrust table (cumulative impulse), -1: constant thrust"),
-    ("IS_VACUUM", "0/1", "", "the thrust table is vacuum thrust (minus p A_exit)"),
+    ("IS_VACUUM", "0/1", "", "the thrust table is vacuum thrust (p_ref = 0)"),
     ("IS_MASS_MODE", "code", "", "MASS_IMPULSE, MASS_ISP or MASS_TABLE"),
     ("IS_PROP_TAB", "T offset", "", "propellant-remaining table, -1 if none"),
     ("IS_HAS_AERO", "0/1", "", "the stack from this stage up has aerodynamics"),
