@@ -78,6 +78,7 @@ def run_compiled(c: Compiled, record: bool = True, P=None) -> Trajectory:
     check_status(c, status, S)
     m = c.mission
     summ = summary_dict(m.name, S, c.stage_names, m.window is not None, engine_s, m.integrator.method)
+    summ["warnings"] = list(m.warnings) + summ["warnings"]      # the mission file's, then the flight's
     labels = [lab for lab, _ in c.events]
     return make_trajectory(m.name, rows, log_t, log_e, labels, summ)
 

@@ -114,7 +114,11 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "altitude_m": _num(_I, "altitude_m", ">=0"),
         "velocity_east_mps": _num(_I, "velocity_east_mps"),
         "velocity_up_mps": _num(_I, "velocity_up_mps"),
+        "speed_mps": _num(_I, "speed_mps", ">=0"),
+        "mach": _num(_I, "mach", ">=0"),
+        "flight_path_angle_deg": _num(_I, "flight_path_angle_deg", ">=-90", "<=90"),
         "elevation_deg": _num(_I, "elevation_deg", ">-180", "<=180"),
+        "alpha_deg": _num(_I, "alpha_deg", ">-90", "<90"),
         "dynamics": _choice(_I, "dynamics", "turning", "free", "program"),
         "pitch_rate_dps": _num(_I, "pitch_rate_dps"),
         "direction": _choice(_I, "direction", "east", "west"),
@@ -142,7 +146,10 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "thrust": _Key("table"),
         "constant_thrust_N": _Key("number", None, (">0",)),
         "thrust_is_vacuum": _Key("boolean", _dflt(_M, "thrust_is_vacuum")),
-        "nozzle_exit_area_m2": _num(_M, "nozzle_exit_area_m2", ">=0", needs=("thrust_is_vacuum", True)),
+        "nozzle_exit_area_m2": _num(_M, "nozzle_exit_area_m2", ">=0"),
+        "reference_pressure_Pa": _num(_M, "reference_pressure_Pa", ">=0",
+                                      needs=("thrust_is_vacuum", False)),
+        "motor_case_in_inert": _Key("boolean", _dflt(_M, "motor_case_in_inert")),
         "propellant_mass_kg": _Key("number", None, (">0",)),
         "isp_s": _num(_M, "isp_s", ">0"),
         "isp_g0_mps2": _num(_M, "isp_g0_mps2", ">0", needs=("isp_s", _PRESENT)),
@@ -282,6 +289,11 @@ class _Ctx:
     def __init__(self, label: str | None, base_dir: Path):
         self.label = label
         self.base_dir = base_dir
+        self.warnings: list[str] = []      # the mission's warnings (Mission.warnings)
+
+    def warn(self, message: str, key: str | None = None) -> None:
+        where = f"{self.label}: " if self.label else ""
+        self.warnings.append(f"{where}{key + ': ' if key else ''}{message}")
 
     def err(self, message: str, key: str | None = None) -> InputError:
         return InputError(message, file=self.label, key=key)
@@ -473,10 +485,19 @@ def _table_file(name: str, key: str, ctx) -> tuple[Path, str]:
     return path, text
 
 
+def _all_numbers(cells: list[str]) -> bool:
+    try:
+        [float(c) for c in cells]
+    except ValueError:
+        return False
+    return True
+
+
 def _read_csv(name: str, tk: _TableKind, key: str, ctx) -> dict[str, list]:
     """CSV with a header row naming the columns (the same keys as an inline table); '#' starts a
     comment line. A 2-D table is given in long form: columns mach, alpha_deg, value, one row per
-    grid point."""
+    grid point. A file of two numeric columns without a header row (RocketPy's drag curves) is
+    read as (first axis, value) of a 1-D table, with a warning that says so."""
     _, text = _table_file(name, key, ctx)
     header: list[str] | None = None
     columns: dict[str, list[float]] = {}
@@ -484,6 +505,12 @@ def _read_csv(name: str, tk: _TableKind, key: str, ctx) -> dict[str, list]:
         if not line.strip() or line.lstrip().startswith("#"):
             continue
         cells = [c.strip() for c in next(csv.reader([line]))]
+        if header is None and len(cells) == 2 and _all_numbers(cells):
+            axis = next(ax[0] for ax in tk.axes if len(ax) == 1)
+            header = [axis, tk.value_key]
+            columns = {c: [] for c in header}
+            ctx.warn(f"table file '{name}' has no header row: its two columns are read as "
+                     f"({axis}, {tk.value_key})", key)
         if header is None:
             header = cells
             if any(not c for c in header):
@@ -534,7 +561,7 @@ def _long_to_grid(columns, tk, name, key, ctx) -> dict[str, list]:
     return out
 
 
-def _read_eng(name: str, key: str, ctx) -> tuple[dict[str, list], float]:
+def _read_eng(name: str, key: str, ctx) -> tuple[dict[str, list], float, float]:
     """RASP .eng file: ';' comments, a header ``name diameter_mm length_mm delays propellant_kg
     total_kg maker``, then ``time thrust`` pairs. Only the first motor of the file is read; a
     curve that does not start at t = 0 gets a (0, 0) point (the RASP convention)."""
@@ -553,7 +580,7 @@ def _read_eng(name: str, key: str, ctx) -> tuple[dict[str, list], float]:
                               "diameter_mm length_mm delays propellant_kg total_kg maker'", key)
             try:
                 propellant_kg = float(parts[4])
-                float(parts[5])
+                total_kg = float(parts[5])
             except ValueError:
                 raise ctx.err(f"RASP file '{name}' line {lineno}: propellant and total mass in the "
                               "header must be numbers (kg)", key) from None
@@ -576,7 +603,7 @@ def _read_eng(name: str, key: str, ctx) -> tuple[dict[str, list], float]:
     if ts[0] > 0:
         ts.insert(0, 0.0)
         fs.insert(0, 0.0)
-    return {"time_s": ts, "thrust_N": fs}, propellant_kg
+    return {"time_s": ts, "thrust_N": fs}, propellant_kg, total_kg
 
 
 def _table(value, kind: str, key: str, ctx) -> spec.Table:
@@ -596,11 +623,12 @@ def _in_file(build: Callable[[], spec.Table], name: str) -> spec.Table:
         raise InputError(f"{exc.reason} (in table file '{name}')", file=exc.file, key=exc.key) from None
 
 
-def _thrust_table(value, key, ctx) -> tuple[spec.Table, float | None]:
+def _thrust_table(value, key, ctx) -> tuple[spec.Table, tuple[float, float] | None]:
+    """The thrust table, and (propellant_kg, total_kg) of a RASP .eng header."""
     tk = _TABLES["thrust"]
-    eng_propellant = None
+    eng = None
     if isinstance(value, str) and value.lower().endswith(".eng"):
-        cols, eng_propellant = _read_eng(value, key, ctx)
+        cols, *eng = _read_eng(value, key, ctx)
         table = _in_file(lambda: _table_from_columns(cols, tk, key, ctx), value)
     else:
         table = _table(value, "thrust", key, ctx)
@@ -608,7 +636,7 @@ def _thrust_table(value, key, ctx) -> tuple[spec.Table, float | None]:
         raise ctx.err("thrust times are since ignition and must start at >= 0", f"{key}.time_s")
     if not np.any(table.values > 0):
         raise ctx.err("thrust is zero everywhere", f"{key}.thrust_N")
-    return table, eng_propellant
+    return table, (tuple(eng) if eng is not None else None)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -626,9 +654,19 @@ def _motor(d, prefix, ctx) -> spec.Motor:
     if not has_table and not has_const:
         raise ctx.err("missing thrust: give a thrust table, a CSV or .eng file, or constant_thrust_N",
                       f"{prefix}.thrust")
-    thrust, eng_propellant = (None, None)
+    thrust, eng = (None, None)
     if has_table:
-        thrust, eng_propellant = _thrust_table(v["thrust"], f"{prefix}.thrust", ctx)
+        thrust, eng = _thrust_table(v["thrust"], f"{prefix}.thrust", ctx)
+    eng_propellant = eng[0] if eng is not None else None
+    case_kg = 0.0
+    if eng is not None:
+        case_kg = eng[1] - eng[0]
+        if not (math.isfinite(case_kg) and case_kg >= 0):
+            raise ctx.err(f"the RASP header of '{v['thrust']}' gives total mass {_fmt(eng[1])} kg, "
+                          f"less than its propellant {_fmt(eng[0])} kg", f"{prefix}.thrust")
+    elif "motor_case_in_inert" in d:
+        raise ctx.err("is used only with a RASP .eng thrust file (its header gives the case mass)",
+                      f"{prefix}.motor_case_in_inert")
     if has_const and v["isp_s"] is None:
         raise ctx.err("constant_thrust_N needs isp_s (the propellant burns at thrust / "
                       "(isp_s * isp_g0_mps2) until it is gone)", f"{prefix}.isp_s")
@@ -641,6 +679,12 @@ def _motor(d, prefix, ctx) -> spec.Motor:
         if np.any(np.diff(remaining.values) > 0):
             raise ctx.err("remaining propellant must not increase with time", f"{rkey}.mass_kg")
     propellant = v["propellant_mass_kg"]
+    if propellant is not None and eng_propellant is not None and eng_propellant > 0 \
+            and abs(propellant - eng_propellant) > 0.01 * eng_propellant:
+        ctx.warn(f"{_fmt(propellant)} kg differs from the propellant mass {_fmt(eng_propellant)} kg "
+                 f"in the RASP header of '{v['thrust']}' by more than 1 % "
+                 f"({100 * (propellant / eng_propellant - 1):+.1f} %); {_fmt(propellant)} kg is used",
+                 f"{prefix}.propellant_mass_kg")
     if propellant is None:
         if eng_propellant is not None:
             propellant = eng_propellant
@@ -660,8 +704,10 @@ def _motor(d, prefix, ctx) -> spec.Motor:
     return spec.Motor(
         propellant_mass_kg=propellant, thrust=thrust, constant_thrust_N=v["constant_thrust_N"],
         thrust_is_vacuum=v["thrust_is_vacuum"], nozzle_exit_area_m2=v["nozzle_exit_area_m2"],
+        reference_pressure_Pa=v["reference_pressure_Pa"],
         isp_s=v["isp_s"], isp_g0_mps2=v["isp_g0_mps2"], thrust_scale=v["thrust_scale"],
-        propellant_remaining=remaining)
+        propellant_remaining=remaining, case_mass_kg=case_kg,
+        motor_case_in_inert=v["motor_case_in_inert"])
 
 
 def _aero(d, prefix, ctx) -> spec.Aero:
@@ -898,6 +944,32 @@ def _dispersion(raw_disp, raw, ctx) -> tuple[tuple[str, spec.Distribution], ...]
 # ---------------------------------------------------------------------------------------------
 # Checks between keys (shared by files and by Missions built in Python)
 
+def _check_initial_velocity(st: spec.InitialState, given: set, env: spec.Environment, ctx) -> None:
+    """The velocity of [initial_state] in one form: velocity_east_mps / velocity_up_mps, or
+    speed_mps or mach with flight_path_angle_deg; the axis by elevation_deg or alpha_deg."""
+    p = "initial_state"
+    polar = [k for k in ("speed_mps", "mach") if k in given]
+    if len(polar) == 2:
+        raise ctx.err("give either speed_mps or mach, not both", f"{p}.mach")
+    comps = [k for k in ("velocity_east_mps", "velocity_up_mps") if k in given]
+    if polar and comps:
+        raise ctx.err(f"give the velocity either as {polar[0]} with flight_path_angle_deg or as "
+                      "velocity_east_mps / velocity_up_mps, not both", f"{p}.{comps[0]}")
+    if polar and "flight_path_angle_deg" not in given:
+        raise ctx.err(f"{polar[0]} needs flight_path_angle_deg (the Earth-relative flight path "
+                      "angle above the horizontal, in the flight direction)", f"{p}.flight_path_angle_deg")
+    if "flight_path_angle_deg" in given and not polar:
+        raise ctx.err("is used only together with speed_mps or mach", f"{p}.flight_path_angle_deg")
+    if "alpha_deg" in given and "elevation_deg" in given:
+        raise ctx.err("give either elevation_deg or alpha_deg (the axis above the air-relative "
+                      "velocity), not both", f"{p}.alpha_deg")
+    if "mach" in polar:
+        from lhvts.core.compile import initial_speed_of_sound
+        if not initial_speed_of_sound(env, st.altitude_m) > 0:
+            raise ctx.err(f"needs a speed of sound at altitude_m = {_fmt(st.altitude_m)} m, but the "
+                          f"atmosphere '{env.atmosphere}' has none there; give speed_mps", f"{p}.mach")
+
+
 MAX_STEPS_LIMIT = 2 ** 62      # integrator.max_steps must fit the engine's int64
 
 
@@ -1132,6 +1204,11 @@ def _check_spec(m: spec.Mission, ctx) -> None:
         _spec_section(m.launch, spec.Launch, _SCHEMA["launch"], "launch", ctx)
     else:
         _spec_section(m.initial_state, spec.InitialState, _SCHEMA["initial_state"], "initial_state", ctx)
+        st = m.initial_state
+        given = {k for k in ("speed_mps", "mach", "flight_path_angle_deg", "elevation_deg", "alpha_deg")
+                 if getattr(st, k) is not None}
+        given |= {k for k in ("velocity_east_mps", "velocity_up_mps") if getattr(st, k) != 0.0}
+        _check_initial_velocity(st, given, m.environment, ctx)
         if m.initial_state.dynamics == "program" and m.pitch_program is None:
             raise ctx.err("dynamics 'program' needs a pitch_program table", "initial_state.dynamics")
     _spec_section(m.integrator, spec.Integrator, _SCHEMA["integrator"], "integrator", ctx)
@@ -1189,6 +1266,7 @@ def _build(raw, ctx, source) -> spec.Mission:
     if "initial_state" in raw:
         initial_state = spec.InitialState(**_section(raw["initial_state"], _SCHEMA["initial_state"],
                                                      "initial_state", ctx))
+        _check_initial_velocity(initial_state, set(raw["initial_state"]), environment, ctx)
     else:
         launch = spec.Launch(**_section(raw.get("launch", {}), _SCHEMA["launch"], "launch", ctx))
 
@@ -1216,7 +1294,8 @@ def _build(raw, ctx, source) -> spec.Mission:
         name=name, description=m["description"], stages=stages, environment=environment,
         launch=launch, initial_state=initial_state, integrator=integrator, dynamics=dynamics,
         events=events, window=window, pitch_program=pitch_program, dispersion=dispersion,
-        source=str(source) if source is not None else None, raw=copy.deepcopy(dict(raw)))
+        source=str(source) if source is not None else None, raw=copy.deepcopy(dict(raw)),
+        warnings=tuple(ctx.warnings))
 
 
 # ---------------------------------------------------------------------------------------------
