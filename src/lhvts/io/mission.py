@@ -1097,6 +1097,8 @@ def _spec_stages(m: spec.Mission, ctx) -> dict[str, spec.Stage]:
             if mo.propellant_remaining is not None and mo.isp_s is not None:
                 raise ctx.err("give either isp_s or a propellant_remaining table, not both",
                               f"{mp}.propellant_remaining")
+            _scalar(_spec_value(mo.case_mass_kg), _Key("number", ranges=(">=0",)),
+                    f"{mp}.case_mass_kg", ctx)
         ae = st.aero
         if ae is not None:
             _spec_section(ae, spec.Aero, _SCHEMA["aero"], f"{prefix}.aero", ctx)
