@@ -78,6 +78,17 @@ KEYS: dict[tuple[str, str], str] = {
     ("initial_state", "altitude_m"): "Initial altitude.",
     ("initial_state", "velocity_east_mps"): "Initial Earth-relative east velocity.",
     ("initial_state", "velocity_up_mps"): "Initial Earth-relative up velocity.",
+    ("initial_state", "speed_mps"): "Initial Earth-relative speed, with `flight_path_angle_deg` "
+                                    "(instead of the velocity components).",
+    ("initial_state", "mach"): "Initial Mach number (Earth-relative speed over the atmosphere's "
+                               "speed of sound at `altitude_m`, still air), with "
+                               "`flight_path_angle_deg`; instead of `speed_mps` or the components.",
+    ("initial_state", "flight_path_angle_deg"): "Earth-relative flight path angle above the "
+                                                "horizon, in `direction` (with `speed_mps` or "
+                                                "`mach`).",
+    ("initial_state", "alpha_deg"): "The axis at this angle of attack above the air-relative "
+                                    "velocity (positive nose above it, in `direction`); instead "
+                                    "of `elevation_deg`.",
     ("initial_state", "elevation_deg"): "Initial axis elevation above the local horizon. "
                                         "Default: along the air-relative velocity (90 when it is "
                                         "zero).",
@@ -108,8 +119,14 @@ KEYS: dict[tuple[str, str], str] = {
     ("motor", "constant_thrust_N"): "Constant thrust until the propellant is gone (needs "
                                     "`isp_s`). Either this or `thrust`.",
     ("motor", "thrust_is_vacuum"): "The thrust given is vacuum thrust: F = F_vac - p * "
-                                   "`nozzle_exit_area_m2`.",
-    ("motor", "nozzle_exit_area_m2"): "Nozzle exit area of the pressure correction.",
+                                   "`nozzle_exit_area_m2`; else F = F_table + "
+                                   "(`reference_pressure_Pa` - p) * `nozzle_exit_area_m2`.",
+    ("motor", "nozzle_exit_area_m2"): "Nozzle exit area of the pressure correction (0: none).",
+    ("motor", "reference_pressure_Pa"): "Ambient pressure at which a non-vacuum thrust table was "
+                                        "measured (sea level by default).",
+    ("motor", "motor_case_in_inert"): "With a RASP `.eng` thrust: `inert_mass_kg` already holds "
+                                      "the motor case; otherwise the header's total minus "
+                                      "propellant mass is added to the inert mass.",
     ("motor", "propellant_mass_kg"): "Propellant mass. Required, unless a `.eng` header or a "
                                      "`propellant_remaining` table gives it.",
     ("motor", "isp_s"): "Specific impulse: mass flow = thrust / (isp_s * isp_g0_mps2). Without "
@@ -198,6 +215,9 @@ RULES: tuple[str, ...] = (
     "`\"none\"`.",
     "A motor has `thrust` (table, CSV or `.eng`) or `constant_thrust_N`, not both; "
     "`constant_thrust_N` needs `isp_s`; `isp_s` and `propellant_remaining` exclude each other.",
+    "`[initial_state]` gives the velocity as `velocity_east_mps`/`velocity_up_mps` or as "
+    "`speed_mps` or `mach` with `flight_path_angle_deg`, not both; the axis by `elevation_deg` "
+    "or `alpha_deg`, not both.",
     "Thrust times start at >= 0 and the thrust is not zero everywhere; `propellant_remaining` "
     "does not increase and starts at or below `propellant_mass_kg`.",
     "`window.altitude_min_m` < `window.altitude_max_m`.",
@@ -407,7 +427,11 @@ def _tables_page() -> list[str]:
         "(a header row naming the same columns, `#` starts a comment line; a 2-D table in long "
         "form, columns `mach,alpha_deg,value`, one row per grid point). A thrust curve may also "
         "be a RASP `.eng` file (the first motor of the file; its header's propellant mass is used "
-        "when `propellant_mass_kg` is not given). Breakpoints are finite and strictly "
+        "when `propellant_mass_kg` is not given, a warning when that differs by more than 1 %; "
+        "its case mass, total minus propellant, is added to the stage's inert mass unless "
+        "`motor_case_in_inert = true`). A CSV file of two numeric columns without a header row "
+        "is read as (first breakpoint column, value column), with a warning. A thrust table "
+        "gives no thrust before its first and after its last point. Breakpoints are finite and strictly "
         "increasing; interpolation is linear and clamped at the ends. A 2-D table's `value` is a "
         "list of rows, one per `mach` breakpoint, each with one value per `alpha_deg` "
         "breakpoint. Alpha tables given only for alpha >= 0 are mirrored (CD even, CL odd).",
