@@ -17,10 +17,10 @@ import math
 from numba import njit
 
 from lhvts.core.layout import (
-    I_N_STAGES, IS_HAS_MOTOR, M_T_MID, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, IS_VACUUM, M_BOTTOM,
-    MASS_ISP, MASS_TABLE, MS_BURN_END_T, MS_BURNING, MS_IGNITION_T, PS_CONST_THRUST_N,
-    PS_CASE_KG, PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE,
-    PS_EXIT_AREA_M2, PS_REF_PRESSURE_PA, stage_i, stage_m, stage_p,
+    I_N_STAGES, IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, M_BOTTOM, M_T_MID,
+    MASS_ISP, MASS_TABLE, MS_BURN_END_T, MS_BURNING, MS_IGNITION_T, PS_CASE_KG,
+    PS_CONST_THRUST_N, PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_TABLE_IMPULSE_NS,
+    PS_THRUST_SCALE, PS_EXIT_AREA_M2, PS_REF_PRESSURE_PA, stage_i, stage_m, stage_p,
 )
 from lhvts.core.tables import integral1c, interp1, next_breakpoint1
 
@@ -101,8 +101,8 @@ def stack_mass_thrust(t, p_atm, P, I, T, M):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def _impulse_time(T, off, impulse):
     """Time (on the table's axis) at which the packed cumulative-impulse table ``off`` has
-    delivered ``impulse`` (N s), inf if not before its last point: the segment by a search on the stored
-    cumulative impulse, then the root of the trapezoid's quadratic on it."""
+    delivered ``impulse`` (N s), inf if not before its last point: the segment by a search on
+    the stored cumulative impulse, then the root of the trapezoid's quadratic on it."""
     n = int(T[off])
     xs = off + 1
     ys = xs + n
