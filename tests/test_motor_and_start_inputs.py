@@ -13,6 +13,7 @@ import pytest
 from lhvts import cli
 from lhvts.core import layout as L
 from lhvts.core.compile import compile_mission
+from lhvts.errors import InputError
 from lhvts.flight import simulate
 from lhvts.io.mission import load_mission, mission_from_dict
 from lhvts.studies.batch import run_batch
@@ -61,7 +62,7 @@ def test_eng_header_total_below_propellant_is_an_error(tmp_path):
     (tmp_path / "bad.eng").write_text("X 54 400 0 2.0 1.0 Test\n0 10\n1 0\n")
     raw = {"initial_state": {"altitude_m": 0.0}, "environment": {"atmosphere": "none"},
            "stage": [{"name": "r", "inert_mass_kg": 1.0, "motor": {"thrust": "bad.eng"}}]}
-    with pytest.raises(Exception) as info:
+    with pytest.raises(InputError) as info:
         mission_from_dict(raw, source=str(tmp_path / "m.toml"))
     assert info.value.key == "stage.r.motor.thrust" and "less than its propellant" in info.value.reason
 
@@ -133,7 +134,7 @@ def test_mach_without_a_speed_of_sound_is_an_error():
     """Oracle: a vacuum has no speed of sound: Mach cannot give a speed."""
     raw = _state_raw(mach=2.0, flight_path_angle_deg=0.0)
     raw["environment"] = {"atmosphere": "none"}
-    with pytest.raises(Exception) as info:
+    with pytest.raises(InputError) as info:
         mission_from_dict(raw)
     assert info.value.key == "initial_state.mach" and "speed of sound" in info.value.reason
 
