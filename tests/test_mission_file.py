@@ -253,7 +253,7 @@ BAD_DICTS = [
     (["environment", "wind"], {"altitude_m": [0, 1], "east_mps": [1, math.inf]}, "environment.wind.east_mps", "finite"),
     (["integrator", "step_s"], 0.0, "integrator.step_s", "> 0"),
     (["integrator", "step_s"], 11.0, "integrator.step_s", "<= 10"),
-    (["integrator", "rtol"], 1.0, "integrator.rtol", "< 1"),
+    (["integrator", "rtol"], 1.0, "integrator.rtol", "<= 0.001"),
     (["integrator", "max_steps"], 10.5, "integrator.max_steps", "whole number"),
     (["integrator", "max_time_s"], 2e6, "integrator.max_time_s", "<= 1e+06"),
     (["dynamics", "turning_frame"], "body", "dynamics.turning_frame", "'air'"),

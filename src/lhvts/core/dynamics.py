@@ -60,11 +60,12 @@ def specific_force(thrust, drag, lift, mass, cth, sth, v_A_x, v_A_y, v_A):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def phase_rates(t, s, r_m, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, I, T, M, dy, aux):
+def phase_rates(t, s, r_m, up_x, up_y, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, I, T, M, dy,
+                aux):
     """d(v_I)/dt and d(theta)/dt by the dynamic model in force."""
     dyn = int(M[M_DYN])
     if dyn == DYN_RAMP:
-        ramp(s, a_x, a_y, u_E_x, u_E_y, cth, sth, P, M, dy, aux)
+        ramp(s, a_x, a_y, u_E_x, u_E_y, up_x, up_y, cth, sth, P, M, dy, aux)
     elif dyn == DYN_TURNING:
         turning(s, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, M, dy)
     elif dyn == DYN_PROGRAM:
@@ -92,7 +93,7 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     a_y = f_y - g * up_y
     dy[R_X] = s[V_X]
     dy[R_Y] = s[V_Y]
-    phase_rates(t, s, r_m, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, I, T, M, dy, aux)
+    phase_rates(t, s, r_m, up_x, up_y, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, I, T, M, dy, aux)
     store_air(s, up_x, up_y, alt_m, temp_K, pres_Pa, rho, sound_mps, v_A_x, v_A_y, v_A, mach,
               q_Pa, aux)
     aux[X_MASS_KG] = mass

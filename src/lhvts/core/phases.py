@@ -26,7 +26,7 @@ from numba import njit
 
 from lhvts.core.layout import (
     FRAME_INERTIAL, FRAME_TRIM, I_PROGRAM_TAB, M_FRAME, M_HELD, M_PITCH_RATE,
-    M_T_MID, P_DIRECTION, P_EARTH_OMEGA, R_X, R_Y, THETA, V_X, V_Y, X_RAIL_ACC,
+    M_T_MID, P_DIRECTION, P_EARTH_OMEGA, R_X, R_Y, THETA, V_X, V_Y, X_FREE_CLIMB, X_RAIL_ACC,
 )
 from lhvts.core.tables import slope1
 
@@ -36,7 +36,7 @@ V_AXIAL_MIN_MPS = 1e-3   # turning: below this axial speed the axis does not tur
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def ramp(s, a_x, a_y, u_E_x, u_E_y, cth, sth, P, M, dy, aux):
+def ramp(s, a_x, a_y, u_E_x, u_E_y, up_x, up_y, cth, sth, P, M, dy, aux):
     """On the rail: u_E = sdot e_x stays on the rail (which turns at omega), so
     du/dt = sddot e_x + sdot omega e_y and dv/dt = du/dt + omega x v_I."""
     omega = P[P_EARTH_OMEGA]
@@ -45,6 +45,7 @@ def ramp(s, a_x, a_y, u_E_x, u_E_y, cth, sth, P, M, dy, aux):
     sdot = u_E_x * cth + u_E_y * sth
     sdd = (a_x - cor_x) * cth + (a_y - cor_y) * sth
     aux[X_RAIL_ACC] = sdd
+    aux[X_FREE_CLIMB] = (a_x - cor_x) * up_x + (a_y - cor_y) * up_y
     if M[M_HELD] != 0.0 or (sdot <= 0.0 and sdd < 0.0):   # resting: no backward slide
         sdd = 0.0
     dy[V_X] = sdd * cth - sdot * omega * sth + cor_x

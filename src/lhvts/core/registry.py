@@ -271,6 +271,7 @@ AUX = _b("X_", "NX", "aux values of f(t, y)", [
     ("X_F_AXIAL", "m/s^2", "B", "specific non-gravitational force, axial"),
     ("X_F_NORMAL", "m/s^2", "B", "specific non-gravitational force, normal"),
     ("X_RAIL_ACC", "m/s^2", "B", "ramp: axial acceleration along the rail if free to move"),
+    ("X_FREE_CLIMB", "m/s^2", "E", "ramp: upward acceleration if released (a launch without rail)"),
     ("X_VA_X", "m/s", "I", "air-relative velocity, x"),
     ("X_VA_Y", "m/s", "I", "air-relative velocity, y"),
 ], extra=1)

@@ -43,6 +43,7 @@ from lhvts import spec
 from lhvts.errors import InputError
 from lhvts.core.tables import check_breakpoints, check_values
 
+RK4_STEP_MAX_S = 1.0      # the longest fixed step accepted (the adaptive first step may be longer)
 BUILTIN_DIR = Path(__file__).resolve().parent.parent / "builtin"
 DEFAULT_MISSION = "vsb30-v07"
 
@@ -126,9 +127,9 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
     "integrator": {
         "method": _choice(_N, "method", "rk4", "adaptive"),
         "step_s": _num(_N, "step_s", ">0", "<=10"),
-        "output_step_s": _num(_N, "output_step_s", ">0"),
+        "output_step_s": _num(_N, "output_step_s", ">0", "<=100"),
         "max_time_s": _num(_N, "max_time_s", ">0", "<=1e6"),
-        "rtol": _num(_N, "rtol", ">0", "<1"),
+        "rtol": _num(_N, "rtol", ">0", "<=0.001"),
         "atol": _num(_N, "atol", ">0"),
         "max_steps": _Key("integer", _dflt(_N, "max_steps"), (">0",)),
     },
@@ -977,6 +978,9 @@ def _check_integrator(integrator: spec.Integrator, ctx) -> None:
     if integrator.max_steps > MAX_STEPS_LIMIT:
         raise ctx.err(f"must be <= {MAX_STEPS_LIMIT:.4g} (got {integrator.max_steps:.4g})",
                       "integrator.max_steps")
+    if integrator.method == "rk4" and integrator.step_s > RK4_STEP_MAX_S:
+        raise ctx.err(f"must be <= {RK4_STEP_MAX_S:g} s for the rk4 method (got {integrator.step_s:g}; "
+                      "a fixed step that long steps over the flight's events)", "integrator.step_s")
     if integrator.method == "rk4" and integrator.max_time_s / integrator.step_s > integrator.max_steps:
         raise ctx.err(f"{integrator.step_s:g} s steps over max_time_s = {integrator.max_time_s:g} s "
                       f"would take {integrator.max_time_s / integrator.step_s:.3g} steps, more than "

@@ -21,13 +21,15 @@ from lhvts.core.layout import (
     COND_DYNAMIC_PRESSURE_ABOVE, COND_DYNAMIC_PRESSURE_BELOW, COND_IGNITION, COND_IMPACT,
     COND_LIFTOFF, COND_MACH_ABOVE, COND_MACH_BELOW, COND_RAIL_EXIT, COND_TIME, DYN_RAMP, EV_ARMED,
     EV_DONE, EV_PENDING, IE_COND, IE_STAGE, I_METHOD, I_N_EVENTS, I_START, METHOD_RK4, M_DYN,
-    M_HELD, M_LIFTED, PE_DELAY_S, PE_VALUE, P_RAIL_LENGTH_M, START_RAIL, X_ALT_M, X_MACH, X_Q_PA,
-    X_RAIL_ACC, X_RAIL_S_M, X_VA_MPS, X_VR_MPS, Y_RAIL_T, Y_RAIL_V, event_i, event_p,
+    M_HELD, M_LIFTED, PE_DELAY_S, PE_VALUE, P_RAIL_LENGTH_M, START_RAIL, WARN_RAIL, X_ALT_M,
+    X_FREE_CLIMB, X_MACH, X_Q_PA, X_RAIL_ACC, X_RAIL_S_M, X_VA_MPS, X_VR_MPS, Y_RAIL_T, Y_RAIL_V,
+    Y_WARN, event_i, event_p,
 )
 
 ROOT_TOL = 1e-10         # state-event location tolerance (s)
 EVENT_ARM = 1e-9         # an event function must be this far from 0 before a crossing counts
 MAX_ROOT_ITER = 200
+RAIL_SPEED_MIN_MPS = 15.0  # a rail exit slower than this is a plausibility warning
 NAN = math.nan
 
 
@@ -37,7 +39,7 @@ def event_g(kind, value, t, y, aux, P):
     if kind == COND_RAIL_EXIT:
         return aux[X_RAIL_S_M] - P[P_RAIL_LENGTH_M]
     if kind == COND_LIFTOFF:
-        return aux[X_RAIL_ACC]
+        return release_acceleration(aux, P)
     if kind == COND_APOGEE:
         return aux[X_VR_MPS]
     if kind == COND_IMPACT:
@@ -49,6 +51,15 @@ def event_g(kind, value, t, y, aux, P):
     if kind == COND_DYNAMIC_PRESSURE_BELOW or kind == COND_DYNAMIC_PRESSURE_ABOVE:
         return aux[X_Q_PA] - value
     return 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def release_acceleration(aux, P):
+    """> 0 when the vehicle resting on its launcher starts to move: along the rail when the
+    axial force exceeds the axial weight; without a rail (length 0), when it would climb."""
+    if P[P_RAIL_LENGTH_M] > 0.0:
+        return aux[X_RAIL_ACC]
+    return min(aux[X_RAIL_ACC], aux[X_FREE_CLIMB])
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -97,6 +108,8 @@ def lift_off(t, aux, P, I, M, S, ev_state, ev_t):
             if not (S[Y_RAIL_T] == S[Y_RAIL_T]):
                 S[Y_RAIL_T] = t
                 S[Y_RAIL_V] = aux[X_VA_MPS]
+                if aux[X_VA_MPS] < RAIL_SPEED_MIN_MPS:
+                    S[Y_WARN] = int(S[Y_WARN]) | WARN_RAIL
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

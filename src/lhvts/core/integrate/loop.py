@@ -34,7 +34,8 @@ from lhvts.core.dynamics import evaluate
 from lhvts.core.earth import downrange_m, wrap_angle
 from lhvts.core.integrate.actions import do_actions, set_axis_elevation
 from lhvts.core.integrate.events import (
-    ROOT_TOL, arm_events, detect, event_g, is_state_event, lift_off, locate,
+    RAIL_SPEED_MIN_MPS,
+    ROOT_TOL, arm_events, detect, event_g, is_state_event, lift_off, locate, release_acceleration,
 )
 from lhvts.core.integrate.extrema import (
     candidate, close_window, finish_extrema, monitors, open_window, restart_descent,
@@ -53,9 +54,10 @@ from lhvts.core.layout import (
     P_START_ALT_M, P_START_ELEV_DEG, P_START_PITCH_DPS, P_START_VE_MPS, P_START_VU_MPS, P_STEP_S,
     R_X, R_Y, START_RAIL, ST_HISTORY_FULL, ST_MASS, ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_RAIL,
     ST_RAIL_TIME, ST_SPEED, ST_STEP, THETA, V_X, V_Y, WARN_CUT_OFF, WARN_RAIL, W_IN_RUN, X_ALT_M,
-    X_MACH, X_MASS_KG, X_Q_PA, X_RAIL_ACC, X_VA_MPS, X_VR_MPS, Y_APO_ALT, Y_APO_DR, Y_APO_T,
-    Y_FAIL_CODE, Y_FAIL_PHASE, Y_FAIL_T, Y_F_ALT, Y_F_DR, Y_F_MASS, Y_F_T, Y_F_VE, Y_F_VU,
-    Y_IMP_DR, Y_IMP_T, Y_RAIL_T, Y_RAIL_V, Y_RHS, Y_STEPS, Y_WARN, Y_W_MACH_AT, event_i, event_p, stage_m,
+    X_MACH, X_MASS_KG, X_Q_PA, X_VA_MPS, X_VR_MPS, Y_APO_ALT, Y_APO_DR, Y_APO_T, Y_FAIL_CODE,
+    Y_FAIL_PHASE, Y_FAIL_T, Y_F_ALT, Y_F_DR, Y_F_MASS, Y_F_T, Y_F_VE, Y_F_VU, Y_IMP_DR, Y_IMP_T,
+    Y_RAIL_T, Y_RAIL_V, Y_RHS, Y_STEPS, Y_WARN, Y_W_MACH_AT, event_i, event_p,
+    stage_m,
 )
 from lhvts.core.propulsion import next_breakpoint as propulsion_breakpoint
 from lhvts.core.propulsion import set_burning_flags
@@ -63,7 +65,6 @@ from lhvts.core.tables import interp1, next_breakpoint1
 
 RAD = math.pi / 180.0
 NAN = math.nan
-RAIL_SPEED_MIN_MPS = 15.0  # a rail exit slower than this is a plausibility warning
 HISTORY_ROWS_MAX = 2_000_000  # initial capacity cap of the history (it grows if needed)
 LOG_EXTRA = 64           # room in the event log beyond one entry per event (repeated apogees)
 STEP_GROWTH_MAX = 5.0    # adaptive step control: bounds of the step-size factor, safety factor
@@ -161,7 +162,7 @@ def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t):
     M[M_T_MID] = tm
     set_burning_flags(tm, I, M)
     evaluate(t, y, P, I, T, M, turning_split(I, M), k1, aux)
-    if M[M_HELD] != 0.0 and aux[X_RAIL_ACC] > 0.0:     # thrust exceeds the axial weight now
+    if M[M_HELD] != 0.0 and release_acceleration(aux, P) > 0.0:   # thrust lifts it now
         lift_off(t, aux, P, I, M, S, ev_state, ev_t)
 
 
@@ -190,20 +191,29 @@ def end_status(t, status, aux, P, I, M, ev_state, nsteps):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def on_ground(t, aux, P, I, M, S, ev_state, ev_t):
-    """A flight off its launcher at or below the ground, not climbing, ends there: its impact
-    events become pending at once (a start at altitude 0 going down or at rest, a fall that the
-    crossing search cannot see). Returns whether it did."""
+def on_ground(t, y, k1, aux, P, I, M, S, ev_state, ev_t):
+    """A flight off its launcher at or below the ground, going down or at rest without an upward
+    acceleration, ends there: its impact events become pending at once (a start at altitude 0
+    going down or at rest, a fall that the crossing search cannot see). Returns whether it did."""
     if M[M_LIFTED] == 0.0 or int(M[M_DYN]) == DYN_RAMP:
         return False
-    if not (aux[X_ALT_M] <= 0.0 and aux[X_VR_MPS] <= 0.0):
+    if not (aux[X_ALT_M] <= 0.0 and aux[X_VR_MPS] <= V_REST_MPS):
         return False
+    if aux[X_VR_MPS] >= -V_REST_MPS:              # at rest: does it start to climb?
+        r2 = y[R_X] * y[R_X] + y[R_Y] * y[R_Y]
+        v2 = y[V_X] * y[V_X] + y[V_Y] * y[V_Y]
+        radial_acc = ((k1[V_X] * y[R_X] + k1[V_Y] * y[R_Y]) + v2 - aux[X_VR_MPS] ** 2) / math.sqrt(r2)
+        if radial_acc > 0.0:
+            return False
     hit = False
     for e in range(I[I_N_EVENTS]):
         if ev_state[e] == EV_ARMED and I[event_i(I, e) + IE_COND] == COND_IMPACT:
             ev_state[e] = EV_PENDING
             ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
             hit = True
+    if hit and not (S[Y_IMP_T] == S[Y_IMP_T]):
+        S[Y_IMP_T] = t
+        S[Y_IMP_DR] = downrange_m(y[R_X], y[R_Y], t, P, M)
     return hit
 
 
@@ -619,7 +629,7 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
                 return ST_HISTORY_FULL, 0, 0
         first = False
         # 4. the end
-        if status == ST_OK and on_ground(t, aux, P, I, M, S, ev_state, ev_t):
+        if status == ST_OK and on_ground(t, y, k1, aux, P, I, M, S, ev_state, ev_t):
             fired_any = True
             continue
         stop, status = end_status(t, status, aux, P, I, M, ev_state, nsteps)
