@@ -10,6 +10,7 @@ re-compiling the mission for that flight (slower, same result).
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -121,23 +122,89 @@ def parameter_matrix(c: Compiled, values: dict[str, np.ndarray], n: int | None =
     return Pm
 
 
-def ensure_batch_compiled() -> None:
-    from numba import types
+BATCH_SIGNATURE = None     # fly_batch's argument types (set on first use: importing numba)
+KERNEL_ENV = "LHVTS_BATCH_KERNEL"   # "auto" (default), "jit" or "aot": which kernel flies batches
+_KERNEL_CHOICE: list = []
 
+
+def _batch_signature():
+    global BATCH_SIGNATURE
+    if BATCH_SIGNATURE is None:
+        from numba import types
+        BATCH_SIGNATURE = (types.float64[:, ::1], types.int64[::1], types.float64[::1])
+    return BATCH_SIGNATURE
+
+
+def jit_batch_cached() -> bool:
+    """True when the parallel JIT kernel is compiled in this process or numba's cache holds it
+    for the installed engine source (then getting it is a load, not a compile). Reads numba's
+    cache index (the key numba itself would look up); if that fails, False."""
     from lhvts.core.integrate import fly_batch
-    if not fly_batch.signatures:
-        fly_batch.compile((types.float64[:, ::1], types.int64[::1], types.float64[::1]))
+    if fly_batch.signatures:
+        return True
+    try:
+        cache = fly_batch._cache
+        key = cache._index_key(_batch_signature(), fly_batch.targetctx.codegen())
+        return key in cache._cache_file._load_index()
+    except Exception:       # another numba's internals: treat the cache as cold
+        return False
+
+
+def batch_kernel() -> str:
+    """Which kernel flies the studies' batches in this process: ``"jit"`` (the parallel
+    ``fly_batch``, numba threads) when it is compiled or in numba's cache, or when there is no
+    matching ahead-of-time kernel; else ``"aot"`` (``lhvts._kernel.fly`` in worker processes,
+    ``studies.aotpool``), so that a cold cache costs no compilation. Both give bit-identical
+    summaries. ``LHVTS_BATCH_KERNEL=jit|aot`` forces one (``aot`` falls back to the JIT when no
+    matching AOT kernel is installed)."""
+    mode = os.environ.get(KERNEL_ENV, "auto").strip().lower() or "auto"
+    if mode not in ("auto", "jit", "aot"):
+        raise InputError(f"must be auto, jit or aot, got {mode!r}", key=KERNEL_ENV)
+    from lhvts.core.integrate import fly_batch
+    if mode == "jit" or (mode == "auto" and fly_batch.signatures):
+        return "jit"
+    from lhvts._aot import aot_fly
+    if aot_fly() is None:
+        return "jit"
+    if mode == "aot":
+        return "aot"
+    if not _KERNEL_CHOICE:      # decided once a process: the cache does not warm up by itself
+        _KERNEL_CHOICE.append("jit" if jit_batch_cached() else "aot")
+    return _KERNEL_CHOICE[0]
+
+
+def ensure_batch_compiled(jit: bool = False) -> str:
+    """Make the batch kernel ready before it is timed: load (or, without an AOT kernel,
+    compile) the parallel JIT kernel when :func:`batch_kernel` picks it; nothing for the AOT
+    kernel. ``jit=True`` compiles (or loads) the JIT kernel whatever the cache (benchmarks,
+    warming the cache). Returns the kernel in use."""
+    from lhvts.core.integrate import fly_batch
+    kind = "jit" if jit else batch_kernel()
+    if kind == "jit" and not fly_batch.signatures:
+        fly_batch.compile(_batch_signature())
+        _KERNEL_CHOICE[:] = ["jit"]
+    return kind
 
 
 def run_matrix(c: Compiled, Pm: np.ndarray, threads: int | None = None) -> BatchResult:
-    """Fly every row of Pm with the parallel kernel (numba threads; default: all cores)."""
+    """Fly every row of Pm with the batch kernel (:func:`batch_kernel`: numba threads, or AOT
+    worker processes; default: all cores)."""
     import numba
 
+    nmax = numba.config.NUMBA_NUM_THREADS
+    k = nmax if threads is None else max(1, min(int(threads), nmax))
+    Pm = np.ascontiguousarray(Pm, dtype=float)
+    if ensure_batch_compiled() == "aot":
+        from lhvts.studies import aotpool
+        if Pm.shape[0] == 0:
+            return BatchResult(np.empty(0, dtype=np.int64),
+                               np.empty((0, L.NY_G + len(c.stage_names) * L.B_N)), c)
+        status, S = aotpool.fly_parallel(Pm, c.I, c.T, k)
+        return BatchResult(status, S, c)
     from lhvts.core.integrate import fly_batch
-    ensure_batch_compiled()
     if threads is not None:
-        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
-    status, S = fly_batch(np.ascontiguousarray(Pm), c.I, c.T)
+        numba.set_num_threads(k)
+    status, S = fly_batch(Pm, c.I, c.T)
     return BatchResult(status, S, c)
 
 
@@ -173,7 +240,8 @@ def _fly(c: Compiled, values: dict[str, np.ndarray], n: int, threads) -> tuple[n
     if not slow:
         r = run_matrix(c, parameter_matrix(c, fast, n), threads)
         return r.status, r.S
-    from lhvts.core.integrate import fly
+    from lhvts.flight import ensure_compiled
+    fly = ensure_compiled()     # the AOT kernel when it matches the engine: no compile
     status = np.empty(n, dtype=np.int64)
     S = np.empty((n, L.NY_G + len(c.stage_names) * L.B_N))
     for i in range(n):

@@ -69,10 +69,15 @@ def _warm(token: str, payload) -> str:
     """Load (or compile) the batch kernel and the mission in this worker process."""
     from lhvts.studies.batch import ensure_batch_compiled
     with _KERNEL_LOCK:
-        ensure_batch_compiled()
+        kind = ensure_batch_compiled()
         _compiled(token, payload)
+    if kind == "aot":       # the ahead-of-time kernel (a cold numba cache): no numba threads
+        return "aot kernel"
     import numba
-    return numba.threading_layer() if hasattr(numba, "threading_layer") else ""
+    try:
+        return numba.threading_layer() if hasattr(numba, "threading_layer") else ""
+    except ValueError:      # not started yet
+        return ""
 
 
 def _chunk_task(token: str, payload, seed: int, start: int, n: int):
