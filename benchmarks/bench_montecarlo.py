@@ -35,7 +35,7 @@ def main(argv=None) -> int:
     from lhvts.studies.montecarlo import prepare, run_montecarlo
 
     t = time.perf_counter()
-    ensure_batch_compiled()
+    ensure_batch_compiled(jit=True)
     print(f"kernel ready in {time.perf_counter() - t:.2f} s (numba cache load or compile)")
     m = prepare(args.mission, (), args.method)
     run_montecarlo(m, 200, args.seed, progress=False)          # warm: first parallel launch

@@ -13,7 +13,8 @@ References are measured in the same run (timings on a shared machine are noisy; 
 baseline taken at the same time are the robust numbers):
 - the pure-Python reference flight of the same model (benchmarks/pyref.py), per RHS call;
 - for the adaptive flight, the RK4 flight; for whole processes, ``python -c "import numba"``;
-- for the cold first run, the second run on the same (then warm) cache;
+- for the cold first run, the second run on the same (then warm) cache; for the first study
+  after install (empty numba cache: the AOT batch path), the same sweep on the warm cache;
 - for Monte Carlo, N adaptive single flights divided over the cores; for size-payload, one RK4
   flight.
 The machine is assumed warm (numba cache of the installed engine); the benchmark warms it first
@@ -249,6 +250,47 @@ def bench_cold(R, tmp) -> dict:
             "compile_parts_s": parts}
 
 
+# (d2) the first study after install: the batch kernel not in numba's cache
+def bench_first_study(R, tmp) -> dict:
+    """A small `lhvts sweep` in a fresh process with an empty numba cache (a new install: the
+    studies fly the AOT kernel in worker processes), against the same sweep on the warm cache
+    (the JIT prange kernel loaded from the cache); and what it was before the AOT batch path
+    (LHVTS_BATCH_KERNEL=jit: the cold process compiles fly_batch)."""
+    def cmd(name):
+        return lhvts_cmd() + ["sweep", MISSION, "--param", "launch.elevation_deg", "--values",
+                              "84:86:0.25", "--set", "integrator.method=adaptive", "--json",
+                              "--no-plots", "--out", str(tmp / name)]
+
+    def fresh_env(**extra):
+        return dict(os.environ, NUMBA_CACHE_DIR=tempfile.mkdtemp(prefix="numba-first-", dir=tmp),
+                    **extra)
+
+    wall(cmd("warm"))
+    warm_runs = [wall(cmd("warm"))[0] for _ in range(R["process"])]
+    cold_runs, engine = [], []
+    for _ in range(R["process"]):
+        w, p = wall(cmd("cold"), env=fresh_env())
+        cold_runs.append(w)
+        engine.append(json.loads(p.stdout)["engine_s"])
+    _, pw = wall(cmd("warm"))
+    same = json.loads(pw.stdout)["results"] == json.loads(p.stdout)["results"]
+    jit_cold, _ = wall(cmd("jit-cold"), env=fresh_env(LHVTS_BATCH_KERNEL="jit"))
+    # throughput of the two kernels on a warm cache: is the JIT prange one worth keeping?
+    n = R["mc_n"] // 10
+    mc = lhvts_cmd() + ["montecarlo", MISSION, "-n", str(n), "--seed", "1", "--json", "--no-plots"]
+    thr = {}
+    for kind in ("jit", "aot"):
+        env = dict(os.environ, LHVTS_BATCH_KERNEL=kind)
+        wall(mc + ["--out", str(tmp / f"mc-{kind}")], env=env)
+        ts = [json.loads(wall(mc + ["--out", str(tmp / f"mc-{kind}")], env=env)[1].stdout)
+              ["execution"]["flight_s"] for _ in range(2)]
+        thr[kind] = min(ts)
+    return {"mc_n": n, "mc_flight_s_jit": thr["jit"], "mc_flight_s_aot": thr["aot"],"warm_s": med(warm_runs), "cold_s": med(cold_runs), "warm_runs_s": warm_runs,
+            "cold_runs_s": cold_runs, "cold_engine_s": med(engine),
+            "wait_s": med(cold_runs) - med(warm_runs), "jit_cold_s": jit_cold,
+            "jit_wait_s": jit_cold - med(warm_runs), "identical_results": same}
+
+
 # (e) Monte Carlo
 _RSS = r"""
 import json, resource, subprocess, sys, time
@@ -366,6 +408,7 @@ def bench_scaling(R) -> dict:
 
 def target_rows(res: dict, quick: bool) -> list[dict]:
     a, b, c, d, e, f = (res.get(k) for k in ("rk4", "adaptive", "process", "cold", "montecarlo", "size"))
+    g = res.get("first_study")
     rows = []
 
     def add(what, measured, unit, limit, ok, reference="", ref_value=None, ratio=None, note=""):
@@ -406,6 +449,15 @@ def target_rows(res: dict, quick: bool) -> list[dict]:
         add("  JIT only (LHVTS_NO_AOT=1): cold", d["jit_cold_s"], "s", "(info)", True,
             "2nd run, same cache [s]", d["jit_second_s"], d["jit_cold_s"] / d["jit_second_s"],
             f"{d['cache_index_files']} cache index files; cache reused: {reused}")
+    if g:
+        add("first study after install (`lhvts sweep`, 9 flights, empty numba cache): wait",
+            g["wait_s"], "s", "< 2 s", g["wait_s"] < 2.0, "same sweep, warm cache [s]",
+            g["warm_s"], g["cold_s"] / g["warm_s"],
+            f"cold {g['cold_s']:.2f} s (engine {g['cold_engine_s']:.2f} s, AOT workers); before "
+            f"(JIT compile): {g['jit_cold_s']:.1f} s; same results: {g['identical_results']}")
+        add(f"  warm Monte Carlo n={g['mc_n']}: AOT workers vs JIT prange", g["mc_flight_s_aot"],
+            "s", "(info)", True, "JIT prange kernel [s]", g["mc_flight_s_jit"],
+            g["mc_flight_s_aot"] / g["mc_flight_s_jit"], "flight time; the JIT one is kept when cached")
     if e:
         lbl = "`lhvts montecarlo -n 100000`" + (f" (n={e['n']} x{100_000 // e['n']}, EXTRAPOLATED)"
                                                   if e["extrapolated"] else "")
@@ -500,7 +552,7 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="a fast subset (fewer repeats, MC at 10^4)")
     ap.add_argument("--json", default=str(HERE / "results.json"), help="where to write the results")
     ap.add_argument("--skip", default="", help="comma-separated sections to skip: "
-                    "rk4,adaptive,process,cold,montecarlo,size,scaling,anatomy")
+                    "rk4,adaptive,process,cold,first_study,montecarlo,size,scaling,anatomy")
     args = ap.parse_args(argv)
     R = REPEATS["quick" if args.quick else "full"]
     skip = {s.strip() for s in args.skip.split(",") if s.strip()}
@@ -517,7 +569,7 @@ def main(argv=None) -> int:
     from lhvts.studies.batch import ensure_batch_compiled
     t0 = time.perf_counter()
     ensure_compiled()
-    ensure_batch_compiled()
+    ensure_batch_compiled(jit=True)      # the JIT batch kernel in the cache: the warm machine
     res["warmup_compile_or_load_s"] = time.perf_counter() - t0
     print(f"kernels ready in {res['warmup_compile_or_load_s']:.1f} s (numba cache load, or a compile "
           f"if the engine changed); load average {os.getloadavg()[0]:.2f}", flush=True)
@@ -542,6 +594,7 @@ def main(argv=None) -> int:
         ad_s = res["adaptive"]["engine_s"] if res.get("adaptive") else 1e-3
         section("process", bench_process, R, tmp)
         section("cold", bench_cold, R, tmp)
+        section("first_study", bench_first_study, R, tmp)
         section("montecarlo", bench_montecarlo, R, tmp, ad_s)
         section("size", bench_size, R, tmp)
         section("scaling", bench_scaling, R)
