@@ -3,14 +3,17 @@
 Figures only: nothing in the core imports this module, and matplotlib is imported inside the
 functions (object-oriented API on the Agg canvas: no pyplot, no global backend switch), so
 ``lhvts`` starts without it. Several trajectories are overlaid on the same axes, one colour
-each, with the mission names in the legend.
+each, with the mission names in the legend. The time plots mark the events (ignitions,
+burnouts, jettisons, the deployment of the last stage, switches of the dynamic model) with
+vertical lines and short labels.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -29,9 +32,9 @@ FIGURES = {
     "velocity_time.png": "inertial and air-relative speed vs time (Figs. 4b, 5b)",
     "dynamic_pressure_time.png": "dynamic pressure vs time (Figs. 4c, 5d)",
     "mach_time.png": "Mach vs time (Figs. 4d, 5c)",
-    "alpha_ascent.png": "angle of attack vs time on ascent (Fig. 6a)",
-    "alpha_reentry.png": "angle of attack vs time on re-entry (Fig. 6b)",
-    "mach_altitude.png": "Mach vs altitude with the activation window (Fig. 7)",
+    "alpha_ascent.png": "angle of attack vs time on ascent (Fig. 6a; only when a stage has lift)",
+    "alpha_reentry.png": "angle of attack vs time on re-entry (Fig. 6b; only when a stage has lift)",
+    "mach_altitude.png": "altitude vs Mach with the activation window (Fig. 7)",
 }
 
 
@@ -75,15 +78,24 @@ def _title(what: str, names: Sequence[str]) -> str:
 
 
 class _Fig:
-    """One figure on an Agg canvas: make it, draw on ``ax``, then :meth:`save`."""
+    """One figure on an Agg canvas: make it, draw on ``ax`` (and ``side``, a panel to the right
+    when ``side=True``), then :meth:`save`."""
 
-    def __init__(self, title: str, xlabel: str, ylabel: str):
+    def __init__(self, title: str, xlabel: str, ylabel: str, side: bool = False,
+                 legend_loc: str = "best"):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
-        self.fig = Figure(figsize=FIGSIZE, dpi=DPI)
+        self.legend_loc = legend_loc
+        self.fig = Figure(figsize=(FIGSIZE[0] * 1.45, FIGSIZE[1]) if side else FIGSIZE, dpi=DPI)
         FigureCanvasAgg(self.fig)
-        self.ax = self.fig.add_subplot(1, 1, 1)
+        if side:
+            gs = self.fig.add_gridspec(1, 2, width_ratios=(2.3, 1.0))
+            self.ax = self.fig.add_subplot(gs[0, 0])
+            self.side = self.fig.add_subplot(gs[0, 1])
+        else:
+            self.ax = self.fig.add_subplot(1, 1, 1)
+            self.side = None
         self.ax.set_title(title, fontsize=10.5)
         self.ax.set_xlabel(xlabel)
         self.ax.set_ylabel(ylabel)
@@ -92,24 +104,156 @@ class _Fig:
     def note(self, text: str) -> None:
         self.fig.text(0.01, 0.005, text, fontsize=7.5, color="0.35", ha="left", va="bottom")
 
-    def save(self, path: Path, legend: bool = True, legend_loc: str = "best") -> Path:
+    def finish(self, legend: bool = True) -> None:
         if legend:
             handles, _ = self.ax.get_legend_handles_labels()
             if handles:
-                self.ax.legend(loc=legend_loc, fontsize=8, framealpha=0.85)
+                self.ax.legend(loc=self.legend_loc, fontsize=8, framealpha=0.85)
         self.fig.tight_layout(rect=(0, 0.03, 1, 1))
+
+    def save(self, path: Path) -> Path:
         with atomic_open(path, "wb") as f:
             self.fig.savefig(f, format="png", dpi=DPI)
         return path
 
 
 # ---------------------------------------------------------------------------------------------
+# Events on the time plots
+
+_DYNAMICS = {"turning": "turn", "free": "free flight", "program": "pitch program", "ramp": "ramp"}
+MERGE_S = 0.05      # events closer than this share one line
+
+
+def event_marks(traj, mission=None) -> list[tuple[float, str]]:
+    """(time, short label) of the flight's ignitions, burnouts, jettisons, the deployment of
+    the last stage (the jettison that leaves it alone) and the switches of the dynamic model,
+    from the event log (``traj.events``; the mission file's ``do`` names what its own events
+    did) and the summary's burnouts. Events at the same time share one label."""
+    s = traj.summary()
+    burnouts = s.get("burnouts") or {}
+    stages = [st.name for st in mission.stages] if mission is not None else list(burnouts)
+    raw = (mission.raw or {}).get("event") if mission is not None and mission.raw else None
+    raw = raw if isinstance(raw, list) else []
+    marks: list[tuple[float, str]] = []
+    for e in traj.events:
+        t = _v(e, "time_s")
+        name = str(e.get("event", ""))
+        if t is None:
+            continue
+        if name.startswith("default:") and "ignites" in name:
+            marks.append((t, f"{stages[0]} ignition" if stages else "ignition"))
+            continue
+        m = re.fullmatch(r"event\[(\d+)\]", name)
+        if not m or int(m.group(1)) >= len(raw) or not isinstance(raw[int(m.group(1))], dict):
+            continue
+        do = raw[int(m.group(1))].get("do") or []
+        for action in ([do] if isinstance(do, str) else do):
+            kind, _, arg = str(action).partition(":")
+            if kind == "ignite":
+                marks.append((t, f"{arg} ignition"))
+            elif kind == "jettison":
+                if len(stages) >= 2 and arg == stages[-2]:
+                    marks.append((t, f"{arg} jettison: {stages[-1]} deployed"))
+                else:
+                    marks.append((t, f"{arg} jettison"))
+            elif kind == "dynamics":
+                marks.append((t, _DYNAMICS.get(arg, arg)))
+    for nm, b in burnouts.items():
+        t = _v(b, "time_s")
+        if t is not None:
+            marks.append((t, f"{nm} burnout"))
+    marks.sort(key=lambda x: x[0])
+    out: list[tuple[float, list[str]]] = []
+    for t, lab in marks:
+        if out and t - out[-1][0] <= MERGE_S:
+            if lab not in out[-1][1]:
+                out[-1][1].append(lab)
+        else:
+            out.append((t, [lab]))
+    return [(t, " + ".join(_shorten(sorted(labs, key=_order)))) for t, labs in out]
+
+
+def _order(label: str) -> int:
+    """Burnout before jettison before deployment before the change of dynamics."""
+    for i, word in enumerate(("burnout", "ignition", "jettison")):
+        if word in label:
+            return i
+    return 3
+
+
+def _shorten(labels: list[str]) -> list[str]:
+    """"S31 burnout", "S31 jettison" -> "S31 burnout", "jettison" (one stage name per line)."""
+    out, seen = [], set()
+    for lab in labels:
+        head, _, rest = lab.partition(" ")
+        if head in seen and rest:
+            out.append(rest)
+        else:
+            out.append(lab)
+            seen.add(head)
+    return out
+
+
+def _mark_events(f: "_Fig", marks_per_traj: Sequence[list], n: int) -> None:
+    """Vertical lines at the events with their short labels along the top of the axes, nudged
+    apart where they would overlap (the line stays at the event's time)."""
+    ax = f.ax
+    x0, x1 = ax.get_xlim()
+    width_pt = f.fig.get_figwidth() * 72.0 * ax.get_position().width
+    drawn = set()
+    items = []
+    for k, marks in enumerate(marks_per_traj):
+        for t, lab in marks:
+            if not (x0 <= t <= x1) or (round(t, 3), lab) in drawn:
+                continue
+            drawn.add((round(t, 3), lab))
+            items.append((t, lab, "0.35" if n <= 1 else f"C{k}"))
+    items.sort(key=lambda x: x[0])
+    last = -math.inf
+    for t, lab, color in items:
+        ax.axvline(t, color=color, lw=0.7, ls=(0, (4, 3)), alpha=0.8, zorder=1)
+        pos = (t - x0) / (x1 - x0) * width_pt
+        at = max(pos, last + 8.5)
+        last = at
+        ax.annotate(lab, xy=(t, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(at - pos + 1.5, -3), textcoords="offset points", rotation=90,
+                    ha="left", va="top", fontsize=6.5, color=color, zorder=5,
+                    bbox=dict(boxstyle="square,pad=0.05", fc="white", ec="none", alpha=0.7))
+
+
+def _can_lift(traj, mission=None) -> bool:
+    """True when alpha can act on the flight: some stage has a CL table or a CL slope (the
+    mission), else (no mission at hand) some sample has lift."""
+    if mission is not None:
+        for st in mission.stages:
+            a = st.aero
+            if a is not None and (a.cl is not None or float(a.cl_alpha_per_rad or 0.0) != 0.0):
+                return True
+        return False
+    lift = np.nan_to_num(np.asarray(traj.columns["lift_N"], float))
+    return bool(np.any(lift != 0.0))
+
+
+def _finite_count(y) -> int:
+    return int(np.count_nonzero(np.isfinite(np.asarray(y, float))))
+
+
+# ---------------------------------------------------------------------------------------------
 # The figures
 
-def figures(trajs: Sequence, out_dir, window=None, labels: Sequence[str] | None = None) -> list[Path]:
+def figures(trajs: Sequence, out_dir, window=None, labels: Sequence[str] | None = None,
+            missions: Sequence | None = None, notes: list | None = None,
+            inspect: Callable | None = None) -> list[Path]:
     """Write the figure set (:data:`FIGURES`) for ``trajs`` (one or more Trajectory objects,
     overlaid) into ``out_dir``; ``window`` (the mission's [window]: spec.Window or a mapping)
-    shades the activation window; ``labels`` name the curves (default: the mission names).
+    shades the activation window; ``labels`` name the curves (default: the mission names);
+    ``missions`` (the Mission of each trajectory) name the events on the time plots and tell
+    whether alpha can act (a CL table or slope).
+
+    A figure that would show nothing is not written: no alpha figures when no stage of any
+    mission has lift (alpha has no effect), no ascent alpha for a flight without an ascent in
+    the air (a glide from an initial state); each omission appends one sentence to ``notes``.
+    ``inspect(name, figure)`` is called with every matplotlib Figure before it is saved.
     Returns the paths written."""
     trajs = list(trajs)
     if not trajs:
@@ -117,16 +261,41 @@ def figures(trajs: Sequence, out_dir, window=None, labels: Sequence[str] | None 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     names = [_label(t, labels, k) for k, t in enumerate(trajs)]
+    missions = list(missions) if missions is not None else [None] * len(trajs)
+    missions += [None] * (len(trajs) - len(missions))
     win = _window_dict(window)
-    paths = [
-        _altitude_downrange(trajs, names, out / "altitude_downrange.png"),
-        _velocity_time(trajs, names, out / "velocity_time.png"),
-        _dynamic_pressure_time(trajs, names, out / "dynamic_pressure_time.png"),
-        _mach_time(trajs, names, win, out / "mach_time.png"),
-        _alpha(trajs, names, out / "alpha_ascent.png", ascent=True),
-        _alpha(trajs, names, out / "alpha_reentry.png", ascent=False),
-        _mach_altitude(trajs, names, win, out / "mach_altitude.png"),
+    marks = [event_marks(t, m) for t, m in zip(trajs, missions)]
+    notes = notes if notes is not None else []
+    made = [
+        ("altitude_downrange.png", _altitude_downrange(trajs, names)),
+        ("velocity_time.png", _velocity_time(trajs, names, marks)),
+        ("dynamic_pressure_time.png", _dynamic_pressure_time(trajs, names, marks)),
+        ("mach_time.png", _mach_time(trajs, names, win, marks)),
     ]
+    if any(_can_lift(t, m) for t, m in zip(trajs, missions)):
+        for name, ascent in (("alpha_ascent.png", True), ("alpha_reentry.png", False)):
+            f = _alpha(trajs, names, ascent, marks)
+            if f is None:
+                notes.append(f"no {name}: no flight has {'an ascent' if ascent else 'a re-entry'} "
+                             f"with q > {Q_MIN_ALPHA_PA:g} Pa")
+            made.append((name, f))
+    else:
+        which = ", ".join(dict.fromkeys(names))
+        notes.append(f"no angle-of-attack figures: no stage of {which} has lift (no CL table, "
+                     "CL slope 0), so alpha has no effect on the flight")
+    f = _mach_altitude(trajs, names, win)
+    if f is None:
+        notes.append("no mach_altitude.png: no Mach number below "
+                     f"{MACH_ALT_TOP_KM:g} km (no atmosphere)")
+    made.append(("mach_altitude.png", f))
+    paths = []
+    for name, f in made:
+        if f is None:
+            continue
+        f.finish()
+        if inspect is not None:
+            inspect(name, f.fig)
+        paths.append(f.save(out / name))
     return paths
 
 
@@ -143,9 +312,10 @@ def _v(d, key):
     return None if x is None or not math.isfinite(float(x)) else float(x)
 
 
-def _altitude_downrange(trajs, names, path) -> Path:
+def _altitude_downrange(trajs, names):
     n = len(trajs)
-    f = _Fig(_title("Altitude vs downrange", names), "downrange [km]", "altitude [km]")
+    f = _Fig(_title("Altitude vs downrange", names), "downrange [km]", "altitude [km]",
+             side=n > 1, legend_loc="upper left")
     for k, (t, name) in enumerate(zip(trajs, names)):
         c = t.columns
         x = np.asarray(c["downrange_m"]) / 1e3
@@ -169,13 +339,14 @@ def _altitude_downrange(trajs, names, path) -> Path:
     lo, hi = f.ax.get_ylim()
     f.ax.set_ylim(0.0, hi * (1.1 + 0.05 * n))    # room for the legend above the arc
     if n > 1:
-        _reentry_inset(f, trajs, n)
-    return f.save(path, legend_loc="upper left")
+        _reentry_zoom(f, trajs, n)
+    return f
 
 
-def _reentry_inset(f, trajs, n, top_km: float = 40.0) -> None:
+def _reentry_zoom(f, trajs, n, top_km: float = 40.0) -> None:
     """Overlays: a zoom on the end of the flights below ``top_km``, where lifting re-entries
-    and ballistic ones part (inside the arc, where no curve passes)."""
+    and ballistic ones part, in its own panel beside the main axes (it hides no curve)."""
+    ax = f.side
     x0, x1 = math.inf, -math.inf
     for t in trajs:
         c = t.columns
@@ -186,23 +357,27 @@ def _reentry_inset(f, trajs, n, top_km: float = 40.0) -> None:
             dr = np.asarray(c["downrange_m"], float)[sel] / 1e3
             x0, x1 = min(x0, float(np.nanmin(dr))), max(x1, float(np.nanmax(dr)))
     if not (math.isfinite(x0) and math.isfinite(x1)) or x1 - x0 < 1e-6:
+        f.fig.delaxes(ax)
+        f.side = None
         return
-    ins = f.ax.inset_axes([0.33, 0.07, 0.36, 0.42])
     for k, t in enumerate(trajs):
         c = t.columns
-        ins.plot(np.asarray(c["downrange_m"]) / 1e3, np.asarray(c["altitude_m"]) / 1e3,
-                 color=f"C{k}", lw=_lw(k, n, 1.4))
+        ax.plot(np.asarray(c["downrange_m"]) / 1e3, np.asarray(c["altitude_m"]) / 1e3,
+                color=f"C{k}", lw=_lw(k, n, 1.4))
     pad = 0.05 * (x1 - x0)
-    ins.set_xlim(x0 - pad, x1 + pad)
-    ins.set_ylim(0.0, top_km)
-    ins.grid(True, alpha=0.35)
-    ins.tick_params(labelsize=7)
-    ins.set_title(f"re-entry below {top_km:g} km", fontsize=7.5)
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(0.0, top_km)
+    ax.grid(True, alpha=0.35)
+    ax.tick_params(labelsize=8)
+    ax.set_title(f"re-entry below {top_km:g} km (zoom)", fontsize=9)
+    ax.set_xlabel("downrange [km]")
+    ax.set_ylabel("altitude [km]")
 
 
-def _velocity_time(trajs, names, path) -> Path:
+def _velocity_time(trajs, names, marks):
     n = len(trajs)
-    f = _Fig(_title("Total velocity vs time", names), "time [s]", "speed [m/s]")
+    f = _Fig(_title("Total velocity vs time", names), "time [s]", "speed [m/s]",
+             legend_loc="upper center")
     for k, (t, name) in enumerate(zip(trajs, names)):
         c = t.columns
         f.ax.plot(c["time_s"], c["speed_inertial_mps"], color=f"C{k}", lw=_lw(k, n),
@@ -212,12 +387,16 @@ def _velocity_time(trajs, names, path) -> Path:
     f.ax.set_xlim(left=0.0)
     f.ax.set_ylim(bottom=0.0)
     f.ax.margins(y=0.15)
-    return f.save(path, legend_loc="upper center")
+    lo, hi = f.ax.get_ylim()
+    f.ax.set_ylim(lo, hi * 1.25)    # room for the event labels along the top
+    _mark_events(f, marks, n)
+    return f
 
 
-def _dynamic_pressure_time(trajs, names, path) -> Path:
+def _dynamic_pressure_time(trajs, names, marks):
     n = len(trajs)
-    f = _Fig(_title("Dynamic pressure vs time", names), "time [s]", "dynamic pressure [kPa]")
+    f = _Fig(_title("Dynamic pressure vs time", names), "time [s]", "dynamic pressure [kPa]",
+             legend_loc="center left")
     for k, (t, name) in enumerate(zip(trajs, names)):
         c = t.columns
         s = t.summary()
@@ -235,12 +414,16 @@ def _dynamic_pressure_time(trajs, names, path) -> Path:
     f.ax.set_xlim(left=0.0)
     f.ax.set_ylim(bottom=0.0)
     f.ax.margins(y=0.1)
-    return f.save(path, legend_loc="upper left")
+    lo, hi = f.ax.get_ylim()
+    f.ax.set_ylim(lo, hi * 1.25)
+    _mark_events(f, marks, n)
+    return f
 
 
-def _mach_time(trajs, names, win, path) -> Path:
+def _mach_time(trajs, names, win, marks):
     n = len(trajs)
-    f = _Fig(_title("Mach number vs time", names), "time [s]", "Mach number [-]")
+    f = _Fig(_title("Mach number vs time", names), "time [s]", "Mach number [-]",
+             legend_loc="center")
     for k, (t, name) in enumerate(zip(trajs, names)):
         c = t.columns
         q = np.nan_to_num(np.asarray(c["dynamic_pressure_Pa"], float))
@@ -261,12 +444,17 @@ def _mach_time(trajs, names, win, path) -> Path:
     f.ax.set_xlim(left=0.0)
     f.ax.set_ylim(bottom=0.0)
     f.ax.margins(y=0.12)
+    lo, hi = f.ax.get_ylim()
+    f.ax.set_ylim(lo, hi * 1.25)
+    _mark_events(f, marks, n)
     f.note(f"dotted: q < {Q_MIN_ALPHA_PA:g} Pa (above the sensible atmosphere; "
            "Mach from the standard's molecular-scale temperature)")
-    return f.save(path, legend_loc="center")
+    return f
 
 
-def _alpha(trajs, names, path, ascent: bool) -> Path:
+def _alpha(trajs, names, ascent: bool, marks):
+    """The angle of attack on ascent or on re-entry where q > Q_MIN_ALPHA_PA; None when no
+    flight has samples there (a glide from an initial state has no ascent)."""
     n = len(trajs)
     what = "ascent" if ascent else "re-entry"
     where = (f"from rail exit up to {ALPHA_ASCENT_TOP_M / 1e3:g} km" if ascent
@@ -284,13 +472,14 @@ def _alpha(trajs, names, path, ascent: bool) -> Path:
         idx = np.arange(time.size)
         s = t.summary()
         if ascent:
-            mask = (idx <= ia) & (alt <= ALPHA_ASCENT_TOP_M)
             t_rail = _v(s.get("rail_exit"), "time_s")
-            mask &= (time >= t_rail) if t_rail is not None else (ph != "ramp")
+            if t_rail is None:      # no rail: a glide from an initial state has no ascent
+                continue
+            mask = (idx <= ia) & (alt <= ALPHA_ASCENT_TOP_M) & (time >= t_rail)
         else:
             mask = (idx > ia) & (alt <= ALPHA_REENTRY_TOP_M)
         mask &= q > Q_MIN_ALPHA_PA
-        if not mask.any():
+        if np.count_nonzero(mask) < 2:
             continue
         a = _masked(c["alpha_deg"], mask)
         lift = np.nan_to_num(np.asarray(c["lift_N"], float))
@@ -305,6 +494,8 @@ def _alpha(trajs, names, path, ascent: bool) -> Path:
                 f.ax.plot([time[i0]], [c["alpha_deg"][i0]], marker="o", ms=4, color=f"C{k}",
                           ls="none")
         curves.append((k, label, time, a, lifting))
+    if not curves:
+        return None
     # the y range follows the lifting curves; a drag-only one far off it (an axis held
     # inertially re-enters tail-first, ~160 deg) would flatten them, so it says so instead
     lifting_vals = np.concatenate([a[np.isfinite(a)] for _, _, _, a, li in curves if li] or [np.empty(0)])
@@ -313,16 +504,16 @@ def _alpha(trajs, names, path, ascent: bool) -> Path:
         lo, hi = float(lifting_vals.min()), float(lifting_vals.max())
         span = max(hi - lo, 2.0)
         ylim = (min(lo, 0.0) - 0.15 * span, max(hi, 0.0) + 0.15 * span)
+    t_lo, t_hi = math.inf, -math.inf
     for k, label, time, a, lifting in curves:
         fin = a[np.isfinite(a)]
+        sel = time[np.isfinite(a)]
+        t_lo, t_hi = min(t_lo, float(sel.min())), max(t_hi, float(sel.max()))
         if ylim is not None and not lifting and fin.size and (
                 fin.min() > ylim[1] + 0.5 * (ylim[1] - ylim[0])
                 or fin.max() < ylim[0] - 0.5 * (ylim[1] - ylim[0])):
             label += f"\noff scale: {fin.min():.0f} to {fin.max():.0f}\u00b0"
         f.ax.plot(time, a, color=f"C{k}", lw=_lw(k, n), label=label)
-    if not curves:
-        f.ax.text(0.5, 0.5, f"no flight with q > {Q_MIN_ALPHA_PA:g} Pa in this phase",
-                  transform=f.ax.transAxes, ha="center", va="center", color="0.4")
     f.ax.axhline(0.0, color="0.5", lw=0.8)
     f.ax.margins(y=0.12)
     if ylim is not None and any(not li for *_, li in curves):
@@ -330,21 +521,31 @@ def _alpha(trajs, names, path, ascent: bool) -> Path:
     lo, hi = f.ax.get_ylim()
     if hi - lo < 2.0:  # at least 2 deg tall: numerical hundredths must not look like a manoeuvre
         mid = 0.5 * (lo + hi)
-        f.ax.set_ylim(mid - 1.0, mid + 1.0)
+        lo, hi = mid - 1.0, mid + 1.0
+    f.ax.set_ylim(lo, hi + 0.3 * (hi - lo))     # room for the event labels
+    pad = 0.03 * max(t_hi - t_lo, 1.0)
+    f.ax.set_xlim(t_lo - pad, t_hi + pad)
+    _mark_events(f, marks, n)
     f.note(f"air-relative alpha (> 0: nose above the air-relative velocity); {where}")
-    return f.save(path)
+    return f
 
 
-def _mach_altitude(trajs, names, win, path) -> Path:
+def _mach_altitude(trajs, names, win):
+    """Mach number (horizontal) vs altitude (vertical), descent solid, ascent dashed; None when
+    no flight has a Mach number below MACH_ALT_TOP_KM."""
     n = len(trajs)
-    f = _Fig(_title("Mach number vs altitude", names), "altitude [km]", "Mach number [-]")
+    f = _Fig(_title("Altitude vs Mach number", names), "Mach number [-]", "altitude [km]",
+             legend_loc="upper left")
+    drawn = 0
     for k, (t, name) in enumerate(zip(trajs, names)):
         c = t.columns
         alt = np.asarray(c["altitude_m"], float) / 1e3
+        mach = np.asarray(c["mach"], float)
         ia = _apogee_index(c)
         idx = np.arange(alt.size)
         low = alt <= MACH_ALT_TOP_KM
         s = t.summary()
+        has_ascent = _v(s.get("rail_exit"), "time_s") is not None
         lab_d, lab_a = f"{name}: descent", f"{name}: ascent"
         for key, which in (("max_mach_descent", "d"), ("max_mach_ascent", "a")):
             m = s.get(key) or {}
@@ -353,25 +554,32 @@ def _mach_altitude(trajs, names, win, path) -> Path:
                 continue
             if which == "d":
                 lab_d += f" (max Mach {vm:.2f} at {am / 1e3:.1f} km)"
-                f.ax.plot([am / 1e3], [vm], marker="o", ms=4, color=f"C{k}", ls="none", zorder=4)
+                f.ax.plot([vm], [am / 1e3], marker="o", ms=4, color=f"C{k}", ls="none", zorder=4)
             else:
                 lab_a += f" (max Mach {vm:.2f} at {am / 1e3:.1f} km)"
-        f.ax.plot(alt, _masked(c["mach"], low & (idx >= ia)), color=f"C{k}", lw=_lw(k, n, 1.8),
-                  label=lab_d)
-        f.ax.plot(alt, _masked(c["mach"], low & (idx <= ia)), color=f"C{k}", lw=_lw(k, n, 1.1),
-                  ls="--", label=lab_a, zorder=3, alpha=0.9)
-    f.ax.set_xlim(0.0, MACH_ALT_TOP_KM)
-    f.ax.set_ylim(bottom=0.0)
-    f.ax.margins(y=0.12)
+        down = _masked(mach, low & (idx >= ia))
+        up = _masked(mach, low & (idx <= ia))
+        if _finite_count(down) >= 2:
+            f.ax.plot(down, alt, color=f"C{k}", lw=_lw(k, n, 1.8), label=lab_d)
+            drawn += 1
+        if has_ascent and _finite_count(up) >= 2:
+            f.ax.plot(up, alt, color=f"C{k}", lw=_lw(k, n, 1.1), ls="--", label=lab_a, zorder=3,
+                      alpha=0.9)
+            drawn += 1
+    if not drawn:
+        return None
+    f.ax.set_ylim(0.0, MACH_ALT_TOP_KM)
+    f.ax.set_xlim(left=0.0)
+    f.ax.margins(x=0.08)
     if win is not None:
         lo = win["altitude_min_m"] / 1e3
         hi = min(win["altitude_max_m"] / 1e3, MACH_ALT_TOP_KM)
-        top = max(f.ax.get_ylim()[1], 1.1 * win["mach_min"])   # the band shows above mach_min
-        if win["mach_min"] < top:
-            f.ax.fill_between([lo, hi], [win["mach_min"]] * 2, [top] * 2, color="tab:green",
-                              alpha=0.15, lw=0,
-                              label=f"activation window: Mach \u2265 {win['mach_min']:g}, "
-                                    f"{lo:g}-{hi:g} km")
-            f.ax.set_ylim(top=top)
-        f.ax.axhline(win["mach_min"], color="tab:green", lw=0.8, ls=":")
-    return f.save(path, legend_loc="lower center")
+        right = max(f.ax.get_xlim()[1], 1.1 * win["mach_min"])   # the band shows beyond mach_min
+        if win["mach_min"] < right:
+            f.ax.fill_betweenx([lo, hi], [win["mach_min"]] * 2, [right] * 2, color="tab:green",
+                               alpha=0.15, lw=0,
+                               label=f"activation window: Mach \u2265 {win['mach_min']:g}, "
+                                     f"{lo:g}-{hi:g} km")
+            f.ax.set_xlim(right=right)
+        f.ax.axvline(win["mach_min"], color="tab:green", lw=0.8, ls=":")
+    return f

@@ -106,9 +106,11 @@ def main(args) -> int:
         if other is not None:
             cmp_dir = out_dir / f"compare-{folder_name(other[0].name)}"
             written += _write_run(other[1], other[0], cmp_dir, fmt)
+        notes: list[str] = []
         if plots:
             from lhvts import plots as P
-            written += P.figures([traj], out_dir, window=mission.window)
+            written += P.figures([traj], out_dir, window=mission.window, missions=[mission],
+                                 notes=notes)
             if other is not None:
                 label_a = mission.name
                 if overrides:
@@ -118,11 +120,15 @@ def main(args) -> int:
                     label_a, label_b = label_a + " (A)", label_b + " (B)"
                 written += P.figures([traj, other[1]], cmp_dir,
                                      window=mission.window or other[0].window,
-                                     labels=[label_a, label_b])
+                                     labels=[label_a, label_b], missions=[mission, other[0]],
+                                     notes=notes)
 
     summary = traj.summary()
     for text in summary.get("warnings", []):
         sys.stderr.write(f"lhvts: warning: {mission.name}: {text}\n")
+    if as_json:     # stdout carries the JSON object only
+        for text in dict.fromkeys(notes):
+            sys.stderr.write(f"lhvts: note: {text}\n")
     if as_json:
         if other is not None:
             summary["compare"] = other[1].summary()
@@ -135,6 +141,8 @@ def main(args) -> int:
         print()
         print(output.summary_table(other[1].summary()))
     print()
+    for text in dict.fromkeys(notes):
+        print(f"note: {text}")
     print(f"wrote {len(written)} files to {out_dir}/")
     for p in written:
         try:
