@@ -55,6 +55,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mach", type=float, default=6.8)
     p.add_argument("--altitude-m", type=float, default=30000.0)
     p.add_argument("--json", action="store_true")
+    p.add_argument("--out", metavar="DIR", help="folder for size_payload.csv and size_payload.png "
+                   "(default: ./lhvts-out/<mission>/)")
+    p.add_argument("--no-plots", action="store_true")
 
     p = sub.add_parser("sweep", help="one run per value of a parameter")
     _add_mission(p)

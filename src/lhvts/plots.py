@@ -583,3 +583,72 @@ def _mach_altitude(trajs, names, win):
             f.ax.set_xlim(right=right)
         f.ax.axvline(win["mach_min"], color="tab:green", lw=0.8, ls=":")
     return f
+
+
+# ---------------------------------------------------------------------------------------------
+# Payload sizing
+
+def sizing_figure(result: Mapping, rows: Sequence[Mapping], path, mission_name: str,
+                  inspect: Callable | None = None) -> Path:
+    """``lhvts size-payload``'s figure: the Mach number when descending through the altitude
+    against the payload mass, every flight of the search (``rows``: payload_kg,
+    mach_at_altitude, integrator), the target Mach and the answer marked; beside it a zoom on
+    the final bracket."""
+    alt_km = float(result["altitude_m"]) / 1e3
+    target = float(result["mach"])
+    ans = float(result["max_payload_kg"])
+    f = _Fig(f"Mach number descending through {alt_km:g} km vs payload \u2014 {mission_name}",
+             "payload mass [kg]", f"Mach number at {alt_km:g} km on re-entry [-]", side=True,
+             legend_loc="upper right")
+    kinds = list(dict.fromkeys(str(r["integrator"]) for r in rows))
+    style = {k: (f"C{i}", "o" if "scout" not in k else ".") for i, k in enumerate(kinds)}
+    for ax, zoom in ((f.ax, False), (f.side, True)):
+        for kind in kinds:
+            pts = sorted((float(r["payload_kg"]), r["mach_at_altitude"]) for r in rows
+                         if str(r["integrator"]) == kind)
+            m = np.array([p[0] for p in pts])
+            y = np.array([np.nan if p[1] is None else float(p[1]) for p in pts])
+            color, marker = style[kind]
+            fin = np.isfinite(y)
+            ax.plot(m[fin], y[fin], color=color, marker=marker, ms=4 if marker == "o" else 5,
+                    lw=0.9, alpha=0.85,
+                    label=None if zoom else f"{kind} flights ({int(fin.sum())})")
+            if (~fin).any() and not zoom:
+                ax.plot(m[~fin], np.zeros(int((~fin).sum())), color=color, marker="x", ls="none",
+                        clip_on=False,
+                        label=f"{kind}: does not descend through {alt_km:g} km "
+                              f"({int((~fin).sum())})")
+        ax.axhline(target, color="0.3", lw=0.9, ls="--",
+                   label=None if zoom else f"target Mach {target:g}")
+        ax.axvline(ans, color="tab:red", lw=1.0,
+                   label=None if zoom else f"max payload {ans:.2f} kg "
+                                           f"(Mach {float(result['mach_at_altitude']):.4f})")
+        ax.plot([ans], [float(result["mach_at_altitude"])], marker="*", ms=13, color="tab:red",
+                mfc="none", ls="none", zorder=5)
+    a, b = result["bracket_kg"]
+    own = str(result.get("integrator", ""))
+    near = [r for r in rows if r["mach_at_altitude"] is not None
+            and abs(float(r["payload_kg"]) - ans) <= max(20.0 * (b - a), 2.0)]
+    if sum(str(r["integrator"]) == own for r in near) >= 2:    # zoom on the answer's own flights
+        near = [r for r in near if str(r["integrator"]) == own]
+    if near:
+        ms = [float(r["payload_kg"]) for r in near]
+        ys = [float(r["mach_at_altitude"]) for r in near] + [target]
+        pad_x = max(0.1 * (max(ms) - min(ms)), 0.05)
+        pad_y = max(0.1 * (max(ys) - min(ys)), 1e-4)
+        f.side.set_xlim(min(ms) - pad_x, max(ms) + pad_x)
+        f.side.set_ylim(min(ys) - pad_y, max(ys) + pad_y)
+    f.side.set_title("zoom on the answer", fontsize=9)
+    f.side.set_xlabel("payload mass [kg]")
+    f.side.grid(True, alpha=0.35)
+    f.side.tick_params(labelsize=7.5)
+    f.side.ticklabel_format(useOffset=False)
+    from matplotlib.ticker import MaxNLocator
+    f.side.xaxis.set_major_locator(MaxNLocator(4))
+    f.ax.set_ylim(bottom=0.0)
+    f.note(f"the heaviest payload whose Mach number when descending through {alt_km:g} km is "
+           f"\u2265 {target:g}; bracket {a:.2f}-{b:.2f} kg")
+    f.finish()
+    if inspect is not None:
+        inspect(Path(path).name, f.fig)
+    return f.save(Path(path))
