@@ -117,6 +117,29 @@ class _Fig:
         return path
 
 
+_UNITS = (("_mps2", "m/s²"), ("_mps", "m/s"), ("_dps", "deg/s"), ("_deg", "deg"),
+          ("_m2", "m²"), ("_kgpm3", "kg/m³"), ("_kg", "kg"), ("_Pa", "Pa"), ("_N", "N"),
+          ("_K", "K"), ("_s", "s"), ("_m", "m"))
+
+
+def path_label(path: str) -> str:
+    """A parameter path or a summary key as an axis label: ``launch.elevation_deg`` ->
+    ``launch elevation [deg]``, ``stage.S31.motor.thrust_scale`` -> ``S31 motor thrust scale``,
+    ``max_dynamic_pressure_descent.value_Pa`` -> ``max dynamic pressure descent value [Pa]``."""
+    parts = [p for p in str(path).split(".") if p]
+    if len(parts) >= 2 and parts[0] == "stage":
+        parts = parts[1:]
+    unit = ""
+    if parts:
+        last = parts[-1]
+        for suffix, u in _UNITS:
+            if last.endswith(suffix) and len(last) > len(suffix):
+                parts[-1], unit = last[: -len(suffix)], u
+                break
+    words = " ".join(p.replace("_", " ") for p in parts)
+    return f"{words} [{unit}]" if unit else words
+
+
 # ---------------------------------------------------------------------------------------------
 # Events on the time plots
 

@@ -71,6 +71,7 @@ def _histogram(plt, v, nominal, label, scale, title, path):
 
 def write_figures(result, stats: dict, folder: Path) -> list[Path]:
     """Write the study's figures into ``folder``; returns their paths."""
+    from lhvts.plots import path_label
     plt = _plt()
     folder = Path(folder)
     ok = result.ok
@@ -142,9 +143,10 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
             ax.scatter(X[fin, j], y[fin], s=size, alpha=alpha, color="#4c78a8", linewidths=0,
                        rasterized=True)
             r = by_name[p]
-            ax.set_title(f"{p}\nPearson r = {r['pearson']:.3f}, SRC = {r['src']:.3f}"
-                         if r["pearson"] is not None and r["src"] is not None else p, fontsize=9)
-            ax.set_xlabel(p)
+            name = path_label(p)
+            ax.set_title(f"{name}\nPearson r = {r['pearson']:.3f}, SRC = {r['src']:.3f}"
+                         if r["pearson"] is not None and r["src"] is not None else name, fontsize=9)
+            ax.set_xlabel(name)
             ax.set_ylabel("impact downrange [km]")
             ax.grid(alpha=0.3)
             ax.ticklabel_format(useOffset=False)
@@ -166,8 +168,8 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
     for k, o in enumerate(outs):
         rk = {r["parameter"]: r for r in stats["sensitivity"][o]["ranking"]}
         vals = [rk[p]["src"] if rk[p]["src"] is not None else 0.0 for p in params]
-        ax.barh(ypos + (k - (len(outs) - 1) / 2) * h, vals, height=h, color=colors[k % 3], label=o)
-    ax.set_yticks(ypos, params)
+        ax.barh(ypos + (k - (len(outs) - 1) / 2) * h, vals, height=h, color=colors[k % 3], label=path_label(o))
+    ax.set_yticks(ypos, [path_label(p) for p in params])
     ax.invert_yaxis()
     ax.axvline(0, color="black", lw=0.8)
     ax.set_xlabel("standardized regression coefficient")

@@ -172,8 +172,9 @@ def plot_sweep(result: dict, path) -> None:
                 ax.axvline(xv, color="red", alpha=0.3, linewidth=0.8)
         axes[0].text(0.01, 0.95, "red: failed flights", transform=axes[0].transAxes,
                      va="top", color="red", fontsize=8)
-    axes[-1].set_xlabel(result["param"])
-    axes[0].set_title(f"{result['mission']}: sweep of {result['param']}")
+    from lhvts.plots import path_label
+    axes[-1].set_xlabel(path_label(result["param"]))
+    axes[0].set_title(f"{result['mission']}: sweep of {path_label(result['param'])}")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
