@@ -103,7 +103,7 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
                 nom = result.nominal(key)
                 if np.isfinite(nom):
                     ax.axvline(nom / 1e3, color="black", ls="--", lw=1.2, label=f"nominal {nom / 1e3:.4g} km")
-                for lim, name in ((alt_hi, "altitude_max_m"), (alt_lo, "altitude_min_m")):
+                for lim, name in ((alt_hi, "window top limit"), (alt_lo, "window bottom limit")):
                     if np.isfinite(lim) and v.min() - 0.5 <= lim / 1e3 <= v.max() + 0.5:
                         ax.axvline(lim / 1e3, color="grey", ls=":", lw=1.2, label=f"{name} {lim / 1e3:g} km")
                 ax.legend(fontsize=8, loc="upper left")
@@ -174,7 +174,7 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
     ax.axvline(0, color="black", lw=0.8)
     ax.set_xlabel("standardized regression coefficient")
     ax.set_title(f"Sensitivity - {tail}", fontsize=10)
-    ax.legend(fontsize=8, loc="best")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))   # beside the bars
     ax.grid(axis="x", alpha=0.3)
     out.append(_save(fig, folder / "sensitivity.png"))
     plt.close(fig)
