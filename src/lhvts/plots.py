@@ -223,14 +223,20 @@ def _mark_events(f: "_Fig", marks_per_traj: Sequence[list], n: int) -> None:
     ax = f.ax
     x0, x1 = ax.get_xlim()
     width_pt = f.fig.get_figwidth() * 72.0 * ax.get_position().width
+    count: dict = {}
+    for marks in marks_per_traj:
+        for t, lab in set(marks):
+            count[(round(t, 3), lab)] = count.get((round(t, 3), lab), 0) + 1
     drawn = set()
     items = []
     for k, marks in enumerate(marks_per_traj):
         for t, lab in marks:
-            if not (x0 <= t <= x1) or (round(t, 3), lab) in drawn:
+            key = (round(t, 3), lab)
+            if not (x0 <= t <= x1) or key in drawn:
                 continue
-            drawn.add((round(t, 3), lab))
-            items.append((t, lab, "0.35" if n <= 1 else f"C{k}"))
+            drawn.add(key)
+            shared = n <= 1 or count[key] == len(marks_per_traj)    # grey: every flight has it
+            items.append((t, lab, "0.35" if shared else f"C{k}"))
     items.sort(key=lambda x: x[0])
     last = -math.inf
     for t, lab, color in items:
@@ -419,7 +425,7 @@ def _velocity_time(trajs, names, marks):
 def _dynamic_pressure_time(trajs, names, marks):
     n = len(trajs)
     f = _Fig(_title("Dynamic pressure vs time", names), "time [s]", "dynamic pressure [kPa]",
-             legend_loc="center left")
+             legend_loc="center")
     for k, (t, name) in enumerate(zip(trajs, names)):
         c = t.columns
         s = t.summary()

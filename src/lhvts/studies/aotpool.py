@@ -25,6 +25,7 @@ CHUNKS_PER_WORKER = 4       # chunks per worker: flights differ in cost, small c
 
 _pool = None
 _pool_workers = 0
+_atexit: list = []
 
 
 def fly_rows(Pm: np.ndarray, I: np.ndarray, T: np.ndarray):
@@ -62,6 +63,10 @@ def _get_pool(workers: int):
         _pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker,
                                     mp_context=multiprocessing.get_context("spawn"))
         _pool_workers = workers
+        if not _atexit:     # stopped before the interpreter tears its modules down
+            import atexit
+            atexit.register(shutdown_quietly, True)
+            _atexit.append(True)
     return _pool
 
 
@@ -102,11 +107,11 @@ def fly_parallel(Pm: np.ndarray, I: np.ndarray, T: np.ndarray, workers: int):
             np.concatenate([p[1] for p in parts], axis=0))
 
 
-def shutdown_quietly() -> None:
+def shutdown_quietly(wait: bool = False) -> None:
     global _pool, _pool_workers
     if _pool is not None:
         try:
-            _pool.shutdown(wait=False, cancel_futures=True)
+            _pool.shutdown(wait=wait, cancel_futures=True)
         except Exception:
             pass
     _pool, _pool_workers = None, 0
