@@ -260,3 +260,24 @@ def test_size_payload_out_on_a_file_exits_2_before_flying(tmp_path):
     assert r.returncode == 2
     assert "--out" in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+
+
+_IMPORTS = r"""
+import contextlib, io, sys
+import lhvts.cli
+with contextlib.redirect_stdout(io.StringIO()):
+    rc = lhvts.cli.main(sys.argv[2:] + ["--out", sys.argv[1]])
+print(rc, "matplotlib" in sys.modules)
+"""
+
+
+@pytest.mark.parametrize("argv, loaded", [
+    (["run", "vsb30-v07", "--no-plots", "--json"], False),
+    (["size-payload", "vsb30-v07", "--set", "integrator.method=adaptive", "--no-plots"], False),
+    (["run", "vsb30-v07", "--json"], True),          # the control: figures do load it
+])
+def test_matplotlib_is_imported_only_for_figures(tmp_path, argv, loaded):
+    p = subprocess.run([sys.executable, "-c", _IMPORTS, str(tmp_path / "o"), *argv],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split()[-2:] == ["0", str(loaded)]
