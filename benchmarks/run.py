@@ -325,7 +325,8 @@ def bench_montecarlo(R, tmp, ad_s) -> dict:
 
 # (f) size-payload
 def bench_size(R, tmp) -> dict:
-    cmd = lhvts_cmd() + ["size-payload", MISSION, "--mach", "6.8", "--altitude-m", "30000", "--json"]
+    cmd = lhvts_cmd() + ["size-payload", MISSION, "--mach", "6.8", "--altitude-m", "30000", "--json",
+                         "--no-plots", "--out", str(tmp / "size")]
     wall(cmd)
     eng, walls, last = [], [], None
     for _ in range(R["size"]):
