@@ -47,8 +47,9 @@ def test_aot_worker_batch_is_bit_identical_to_the_jit_batch(name):
     assert np.isfinite(S_j[:, 0]).all() and np.unique(S_j[:, 0]).size > 1   # not a trivial batch
 
 
-def test_a_compiled_jit_kernel_is_the_one_used():
+def test_a_compiled_jit_kernel_is_the_one_used(monkeypatch):
     """Once fly_batch is compiled in the process (or cached), studies use it (auto mode)."""
+    monkeypatch.delenv("LHVTS_BATCH_KERNEL", raising=False)
     ensure_batch_compiled(jit=True)
     assert batch_kernel() == "jit"
 
@@ -79,7 +80,7 @@ print(json.dumps({"rc": rc, "kernel": batch_kernel(), "batch_sigs": len(fly_batc
 
 
 @needs_aot
-def test_first_sweep_on_an_empty_numba_cache_compiles_nothing(tmp_path):
+def test_first_sweep_on_an_empty_numba_cache_compiles_nothing(tmp_path, monkeypatch):
     """A fresh process with an empty numba cache (a new install) runs a sweep on the AOT kernel:
     no flight-kernel signature is compiled or written to the cache, and the results equal the
     same sweep on the warm JIT kernel (this process)."""
@@ -98,6 +99,7 @@ def test_first_sweep_on_an_empty_numba_cache_compiles_nothing(tmp_path):
     assert not kernels, f"the flight kernel was compiled into the empty cache: {kernels}"
 
     from lhvts.studies.sweep import sweep
+    monkeypatch.delenv("LHVTS_BATCH_KERNEL", raising=False)
     ensure_batch_compiled(jit=True)
     warm = sweep(load_mission("vsb30-v07", ["integrator.method=adaptive"]), "launch.elevation_deg",
                  np.arange(84.0, 86.0 + 1e-9, 0.25))
