@@ -71,6 +71,7 @@ def _histogram(plt, v, nominal, label, scale, title, path):
 
 def write_figures(result, stats: dict, folder: Path) -> list[Path]:
     """Write the study's figures into ``folder``; returns their paths."""
+    from lhvts.plots import path_label
     plt = _plt()
     folder = Path(folder)
     ok = result.ok
@@ -102,7 +103,7 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
                 nom = result.nominal(key)
                 if np.isfinite(nom):
                     ax.axvline(nom / 1e3, color="black", ls="--", lw=1.2, label=f"nominal {nom / 1e3:.4g} km")
-                for lim, name in ((alt_hi, "altitude_max_m"), (alt_lo, "altitude_min_m")):
+                for lim, name in ((alt_hi, "window top limit"), (alt_lo, "window bottom limit")):
                     if np.isfinite(lim) and v.min() - 0.5 <= lim / 1e3 <= v.max() + 0.5:
                         ax.axvline(lim / 1e3, color="grey", ls=":", lw=1.2, label=f"{name} {lim / 1e3:g} km")
                 ax.legend(fontsize=8, loc="upper left")
@@ -142,9 +143,10 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
             ax.scatter(X[fin, j], y[fin], s=size, alpha=alpha, color="#4c78a8", linewidths=0,
                        rasterized=True)
             r = by_name[p]
-            ax.set_title(f"{p}\nPearson r = {r['pearson']:.3f}, SRC = {r['src']:.3f}"
-                         if r["pearson"] is not None and r["src"] is not None else p, fontsize=9)
-            ax.set_xlabel(p)
+            name = path_label(p)
+            ax.set_title(f"{name}\nPearson r = {r['pearson']:.3f}, SRC = {r['src']:.3f}"
+                         if r["pearson"] is not None and r["src"] is not None else name, fontsize=9)
+            ax.set_xlabel(name)
             ax.set_ylabel("impact downrange [km]")
             ax.grid(alpha=0.3)
             ax.ticklabel_format(useOffset=False)
@@ -166,13 +168,13 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
     for k, o in enumerate(outs):
         rk = {r["parameter"]: r for r in stats["sensitivity"][o]["ranking"]}
         vals = [rk[p]["src"] if rk[p]["src"] is not None else 0.0 for p in params]
-        ax.barh(ypos + (k - (len(outs) - 1) / 2) * h, vals, height=h, color=colors[k % 3], label=o)
-    ax.set_yticks(ypos, params)
+        ax.barh(ypos + (k - (len(outs) - 1) / 2) * h, vals, height=h, color=colors[k % 3], label=path_label(o))
+    ax.set_yticks(ypos, [path_label(p) for p in params])
     ax.invert_yaxis()
     ax.axvline(0, color="black", lw=0.8)
     ax.set_xlabel("standardized regression coefficient")
     ax.set_title(f"Sensitivity - {tail}", fontsize=10)
-    ax.legend(fontsize=8, loc="best")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))   # beside the bars
     ax.grid(axis="x", alpha=0.3)
     out.append(_save(fig, folder / "sensitivity.png"))
     plt.close(fig)
