@@ -273,3 +273,26 @@ def test_13_downrange_is_continuous_past_half_a_circumference():
     assert dr[-1] == pytest.approx(v * r_e / (r_e + h) * tr["time_s"][-1], rel=1e-6)
     assert dr[-1] > 20037e3
     assert any("max_time_s" in w for w in tr.summary()["warnings"])
+
+
+# ---- 12: the air-relative turning frames see the wind
+
+@pytest.mark.parametrize("wind", [0.0, 10.0, -25.0])
+def test_12_trim_frame_holds_alpha_to_the_air_relative_velocity(wind):
+    """Oracle: the trim frame's definition: the axis follows v_A at constant alpha, so a glide
+    started along v_A keeps alpha = 0 to 1e-3 deg (the integration tolerance) in a steady wind
+    that varies with altitude
+    (before: 0 to 10 deg of drift in 10 m/s)."""
+    from lhvts.spec import Dynamics, Environment
+    env = Environment(atmosphere="us1976",
+                      wind=table("altitude_m", [0.0, 20e3, 40e3], [0.0, wind, 0.5 * wind]))
+    body = Stage("glider", 400.0, None, Aero(0.1, cd=table("mach", [0.0, 10.0], [0.3, 0.3]),
+                                             cl_alpha_per_rad=2.0))
+    m = Mission(name="trim", stages=(body,), environment=env, launch=None,
+                initial_state=InitialState(altitude_m=30e3, velocity_east_mps=1500.0,
+                                           velocity_up_mps=-100.0, dynamics="turning"),
+                dynamics=Dynamics(turning_frame="trim"),
+                integrator=Integrator(method="adaptive", max_time_s=60.0, output_step_s=1.0))
+    tr = lhvts.simulate(m)
+    alpha = tr["alpha_deg"][np.isfinite(tr["alpha_deg"])]
+    assert np.max(np.abs(alpha)) < 1e-3

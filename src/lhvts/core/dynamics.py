@@ -25,7 +25,7 @@ from numba import njit
 
 from lhvts.core.aerodynamics import V_MIN_MPS, aero_forces
 from lhvts.core.earth import gravity_radial
-from lhvts.core.environment import air_state, sample_air, store_air  # noqa: F401 (re-export)
+from lhvts.core.environment import air_state, sample_air, store_air, wind_rate  # noqa: F401
 from lhvts.core.layout import (
     DYN_PROGRAM, DYN_RAMP, DYN_TURNING, I_GRAVITY, M_DYN, P_EARTH_A_M, P_EARTH_GM, P_EARTH_J2,
     P_EARTH_OMEGA, P_G0_MPS2, P_START_ALT_M, R_X, R_Y, THETA, V_X, V_Y, X_DRAG_N, X_F_AXIAL,
@@ -60,14 +60,15 @@ def specific_force(thrust, drag, lift, mass, cth, sth, v_A_x, v_A_y, v_A):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def phase_rates(t, s, r_m, up_x, up_y, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, I, T, M, dy,
-                aux):
+def phase_rates(t, s, r_m, up_x, up_y, alt_m, a_x, a_y, u_E_x, u_E_y, v_A_x, v_A_y, cth, sth,
+                split, P, I, T, M, dy, aux):
     """d(v_I)/dt and d(theta)/dt by the dynamic model in force."""
     dyn = int(M[M_DYN])
     if dyn == DYN_RAMP:
         ramp(s, a_x, a_y, u_E_x, u_E_y, up_x, up_y, cth, sth, P, M, dy, aux)
     elif dyn == DYN_TURNING:
-        turning(s, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, M, dy)
+        dW_x, dW_y = wind_rate(s, up_x, up_y, r_m, alt_m, I, T)
+        turning(s, a_x, a_y, v_A_x, v_A_y, dW_x, dW_y, cth, sth, split, P, M, dy)
     elif dyn == DYN_PROGRAM:
         program(s, r_m, a_x, a_y, P, I, T, M, dy)
     else:
@@ -93,7 +94,8 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     a_y = f_y - g * up_y
     dy[R_X] = s[V_X]
     dy[R_Y] = s[V_Y]
-    phase_rates(t, s, r_m, up_x, up_y, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, I, T, M, dy, aux)
+    phase_rates(t, s, r_m, up_x, up_y, alt_m, a_x, a_y, u_E_x, u_E_y, v_A_x, v_A_y, cth, sth, split,
+                P, I, T, M, dy, aux)
     store_air(s, up_x, up_y, alt_m, temp_K, pres_Pa, rho, sound_mps, v_A_x, v_A_y, v_A, mach,
               q_Pa, aux)
     aux[X_MASS_KG] = mass

@@ -1,5 +1,6 @@
 """Stage 1 of the right-hand side: the environment at the vehicle (position, atmosphere, wind,
-air-relative velocity). Gravity is ``earth.gravity_radial``.
+air-relative velocity, and the wind's rate of change along the flight for the air-relative
+turning frames). Gravity is ``earth.gravity_radial``.
 
 Velocities: ``v_I`` inertial (the state), ``u_E`` Earth-relative (v_I - omega x r), ``v_A``
 air-relative (u_E - wind). The wind blows east (a table vs altitude): east = (-sin phi, cos phi)
@@ -19,7 +20,7 @@ from lhvts.core.layout import (
     V_Y, X_ALT_M, X_MACH, X_PRESSURE_PA, X_Q_PA, X_RHO, X_SOUND_MPS, X_TEMP_K, X_VA_MPS, X_VA_X,
     X_VA_Y, X_VR_MPS,
 )
-from lhvts.core.tables import interp1
+from lhvts.core.tables import interp1, slope1
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -75,3 +76,27 @@ def sample_air(s, P, I, T, aux):
      mach, q_Pa) = air_state(s, P, I, T)
     store_air(s, up_x, up_y, alt_m, temp_K, pres_Pa, rho, sound_mps, v_A_x, v_A_y, v_A, mach,
               q_Pa, aux)
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def wind_rate(s, up_x, up_y, r_m, alt_m, I, T):
+    """d(wind)/dt along the trajectory (inertial components): the wind w(h) east changes with
+    the altitude (w'(h) dh/dt) and turns with the east direction (de/dt = -dphi/dt up)."""
+    if I[I_WIND_TAB] < 0:
+        return 0.0, 0.0
+    w = interp1(T, I[I_WIND_TAB], alt_m)
+    dw_dh = slope1(T, I[I_WIND_TAB], alt_m)
+    v_r = s[V_X] * up_x + s[V_Y] * up_y
+    dphi = (s[R_X] * s[V_Y] - s[R_Y] * s[V_X]) / (r_m * r_m)
+    rate = dw_dh * v_r
+    return -up_y * rate - w * dphi * up_x, up_x * rate - w * dphi * up_y
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def wind_at(s, P, I, T):
+    """The wind vector (inertial components) at state s's position."""
+    if I[I_WIND_TAB] < 0:
+        return 0.0, 0.0
+    r_m = math.sqrt(s[R_X] * s[R_X] + s[R_Y] * s[R_Y])
+    w = interp1(T, I[I_WIND_TAB], r_m - P[P_EARTH_A_M])
+    return -s[R_Y] / r_m * w, s[R_X] / r_m * w

@@ -6,8 +6,9 @@ d(theta)/dt. The phase in force is ``M[M_DYN]`` (DYN_*), switched by ``dynamics:
   with the Earth (d theta/dt = omega, the paper's -Omega with its clockwise theta); no backward
   sliding while thrust < axial weight, no motion while held on the launcher.
 - turning (Eqs. 1-3, 10): the axis turns with the normal acceleration so the normal body
-  component of the velocity stays constant; the velocity is Earth-relative (FRAME_AIR), inertial
-  (FRAME_INERTIAL), or the axis follows u_E at constant alpha (FRAME_TRIM). With the paper's
+  component of the velocity stays constant; the velocity is air-relative (FRAME_AIR: Earth-
+  relative minus the wind), inertial (FRAME_INERTIAL), or the axis follows v_A at constant alpha
+  (FRAME_TRIM). With the paper's
   scheme (``split``) only the axial acceleration enters dv/dt and the integrator rotates the
   tangential velocity by the step's delta-theta afterwards (Eq. 10, ``steppers.eq10``); the
   continuous form is its limit: dv/dt = the full acceleration.
@@ -28,6 +29,7 @@ from lhvts.core.layout import (
     FRAME_INERTIAL, FRAME_TRIM, I_PROGRAM_TAB, M_FRAME, M_HELD, M_PITCH_RATE,
     M_T_MID, P_DIRECTION, P_EARTH_OMEGA, R_X, R_Y, THETA, V_X, V_Y, X_FREE_CLIMB, X_RAIL_ACC,
 )
+from lhvts.core.environment import wind_at
 from lhvts.core.tables import slope1
 
 RAD = math.pi / 180.0
@@ -54,8 +56,9 @@ def ramp(s, a_x, a_y, u_E_x, u_E_y, up_x, up_y, cth, sth, P, M, dy, aux):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def turning(s, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, M, dy):
-    """The turning manoeuvre in the frame M[M_FRAME]."""
+def turning(s, a_x, a_y, v_A_x, v_A_y, dW_x, dW_y, cth, sth, split, P, M, dy):
+    """The turning manoeuvre in the frame M[M_FRAME]: the air-relative velocity v_A (FRAME_AIR,
+    FRAME_TRIM; its rate d(v_A)/dt = d(v_I)/dt - omega x v_I - d(wind)/dt) or the inertial one."""
     omega = P[P_EARTH_OMEGA]
     frame = int(M[M_FRAME])
     if frame == FRAME_INERTIAL:                    # inertial components frozen
@@ -63,12 +66,12 @@ def turning(s, a_x, a_y, u_E_x, u_E_y, cth, sth, split, P, M, dy):
         cor_y = 0.0
         t_x = s[V_X]
         t_y = s[V_Y]
-    else:                                          # Earth-relative components
-        cor_x = -omega * s[V_Y]
-        cor_y = omega * s[V_X]
-        t_x = u_E_x
-        t_y = u_E_y
-    du_x = a_x - cor_x                             # d(u)/dt of a free point mass
+    else:                                          # air-relative components
+        cor_x = -omega * s[V_Y] + dW_x
+        cor_y = omega * s[V_X] + dW_y
+        t_x = v_A_x
+        t_y = v_A_y
+    du_x = a_x - cor_x                             # d(v_A)/dt of a free point mass
     du_y = a_y - cor_y
     if frame == FRAME_TRIM:                        # trim: axis turns with u, alpha constant
         u2 = t_x * t_x + t_y * t_y
@@ -107,7 +110,7 @@ def program(s, r_m, a_x, a_y, P, I, T, M, dy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def true_rates(s, dy, P, M, out):
+def true_rates(s, dy, P, I, T, M, out):
     """The full derivative from a derivative of the paper's split turning scheme, which drops
     the normal acceleration from d(v)/dt (Eq. 10 rotates the velocity instead): that
     acceleration is d(theta)/dt times the axial velocity (Eq. 3), along the body normal."""
@@ -120,8 +123,9 @@ def true_rates(s, dy, P, M, out):
         t_y = s[V_Y]
     else:
         omega = P[P_EARTH_OMEGA]
-        t_x = s[V_X] + omega * s[R_Y]
-        t_y = s[V_Y] - omega * s[R_X]
+        w_x, w_y = wind_at(s, P, I, T)
+        t_x = s[V_X] + omega * s[R_Y] - w_x
+        t_y = s[V_Y] - omega * s[R_X] - w_y
     a_normal = dy[THETA] * (t_x * cth + t_y * sth)
     out[V_X] += -a_normal * sth
     out[V_Y] += a_normal * cth

@@ -48,7 +48,7 @@ def monitors(y, dy, aux, P, I, T, M, K, g):
     the paper's split turning scheme dy lacks the normal acceleration: it is put back (K[1]
     holds the true derivative then; K[0] the state along the flow)."""
     if turning_split(I, M):
-        true_rates(y, dy, P, M, K[1])
+        true_rates(y, dy, P, I, T, M, K[1])
         dy = K[1]
     scratch = K[0]
     for i in range(NSTATE):

@@ -9,6 +9,7 @@ import math
 from numba import njit
 
 from lhvts.core.dynamics import evaluate
+from lhvts.core.environment import wind_at
 from lhvts.core.layout import (
     DYN_TURNING, FRAME_AIR, FRAME_TRIM, I_METHOD, I_SCHEME, METHOD_RK4, M_DYN, M_FRAME, NSTATE,
     P_ATOL, P_EARTH_OMEGA, P_RTOL, R_X, R_Y, SCHEME_PAPER, THETA, V_X, V_Y,
@@ -35,16 +36,18 @@ def turning_split(I, M):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def eq10(y_old, y_new, P, M):
+def eq10(y_old, y_new, P, I, T, M):
     """Paper Eq. 10: rotate the tangential (axial) velocity by the step's delta-theta, in the
-    frame whose normal component the turning model freezes (Earth-relative or inertial)."""
-    omega = P[P_EARTH_OMEGA] if int(M[M_FRAME]) == FRAME_AIR else 0.0
+    frame whose normal component the turning model freezes (air-relative or inertial)."""
+    air = int(M[M_FRAME]) == FRAME_AIR
+    omega = P[P_EARTH_OMEGA] if air else 0.0
     th0 = y_old[THETA]
     dth = y_new[THETA] - th0
     c = math.cos(th0)
     s = math.sin(th0)
-    w_x = -omega * y_new[R_Y]           # omega x r
-    w_y = omega * y_new[R_X]
+    wind_x, wind_y = wind_at(y_new, P, I, T) if air else (0.0, 0.0)
+    w_x = -omega * y_new[R_Y] + wind_x  # omega x r, plus the wind: v_A = v_I - w
+    w_y = omega * y_new[R_X] + wind_y
     u_x = y_new[V_X] - w_x
     u_y = y_new[V_Y] - w_y
     u_axial = u_x * c + u_y * s
@@ -70,7 +73,7 @@ def rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, split):
     for i in range(NSTATE):
         ynew[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
     if split:
-        eq10(y, ynew, P, M)
+        eq10(y, ynew, P, I, T, M)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
