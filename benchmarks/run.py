@@ -101,14 +101,16 @@ def bench_rk4(R) -> dict:
         py_times.append(ref["cost"]["engine_s"])
     py_s = med(py_times)
     diffs = pyref.compare(ref, eng, [k for k in pyref.COMPARED if not k.startswith("cost.")])
-    head = {k: diffs[k] for k in ("apogee.altitude_m", "impact.downrange_m",
-                                  "max_dynamic_pressure_descent.value_Pa")}
+    # apogee and range agree to 1e-9; re-entry max q is located inside the steps by the engine
+    # and taken at the step boundaries by the reference: it agrees to 1e-5 (tests/test_pyref.py)
+    head = {k: diffs[k] for k in ("apogee.altitude_m", "impact.downrange_m")}
+    head_q = diffs["max_dynamic_pressure_descent.value_Pa"]
     return {"engine_s": eng_s, "engine_best_s": best_s, "steps": eng["cost"]["steps"],
             "rhs_calls": eng["cost"]["rhs_calls"],
             "ns_per_call": eng_s / eng["cost"]["rhs_calls"] * 1e9,
             "pyref_s": py_s, "pyref_rhs_calls": ref["cost"]["rhs_calls"],
             "pyref_ns_per_call": py_s / ref["cost"]["rhs_calls"] * 1e9,
-            "pyref_max_rel_diff_headline": max(head.values()),
+            "pyref_max_rel_diff_headline": max(head.values()), "pyref_rel_diff_max_q": head_q,
             "pyref_max_rel_diff_all": max(v for v in diffs.values() if v is not None),
             "pyref_rel_diff": diffs, "apogee_m": eng["apogee"]["altitude_m"]}
 
@@ -426,9 +428,11 @@ def target_rows(res: dict, quick: bool) -> list[dict]:
         sp = a["pyref_ns_per_call"] / a["ns_per_call"]
         add("  speed-up vs pure Python, per call", sp, "x", ">= 25x", sp >= 25, "pyref [ns/call]",
             a["pyref_ns_per_call"], sp)
-        add("  pyref agrees (apogee, range, re-entry q)", a["pyref_max_rel_diff_headline"], "rel",
+        add("  pyref agrees (apogee, range)", a["pyref_max_rel_diff_headline"], "rel",
             "<= 1e-9", a["pyref_max_rel_diff_headline"] <= 1e-9, "engine summary", None, None,
             f"all compared fields: {a['pyref_max_rel_diff_all']:.1e}")
+        add("  pyref agrees (re-entry max q, located vs step boundaries)", a["pyref_rel_diff_max_q"],
+            "rel", "<= 1e-5", a["pyref_rel_diff_max_q"] <= 1e-5, "engine summary", None, None, "")
     if b:
         add("adaptive rtol 1e-8 flight", b["engine_s"] * 1e3, "ms", "< 1 ms", b["engine_s"] < 1e-3,
             "RK4 0.01 s flight [ms]", a["engine_s"] * 1e3 if a else None, b["speedup_vs_rk4"],

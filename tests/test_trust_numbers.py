@@ -296,3 +296,17 @@ def test_12_trim_frame_holds_alpha_to_the_air_relative_velocity(wind):
     tr = lhvts.simulate(m)
     alpha = tr["alpha_deg"][np.isfinite(tr["alpha_deg"])]
     assert np.max(np.abs(alpha)) < 1e-3
+
+
+def test_implied_isp_outside_100_500_s_is_warned():
+    """Oracle: Isp = impulse / (propellant g0): the V07's S31 table (about 1.59 MN s) over its
+    propellant is a plausible ~250 s; ten times the propellant implies ~25 s: a warning naming
+    the stage and the number."""
+    ok = _summary("vsb30-v07", FAST)
+    assert not [w for w in ok["warnings"] if "implies Isp" in w]
+    from lhvts.io.mission import load_mission
+    m = load_mission("vsb30-v07", {**FAST})
+    prop = m.stages[0].motor.propellant_mass_kg
+    s = _summary("vsb30-v07", {**FAST, "stage.S31.motor.propellant_mass_kg": prop * 10})
+    texts = [w for w in s["warnings"] if "implies Isp" in w]
+    assert len(texts) == 1 and "S31" in texts[0]

@@ -6,6 +6,7 @@ import time
 from pathlib import Path
 
 from lhvts.core import layout as L
+from lhvts.core.earth import G0_MPS2
 from lhvts.core.compile import Compiled, compile_mission
 from lhvts.errors import FlightError, InputError
 from lhvts.spec import Mission
@@ -70,6 +71,29 @@ def ensure_compiled():
     return fly
 
 
+ISP_PLAUSIBLE_S = (100.0, 500.0)     # specific impulses of real rocket motors lie well inside
+
+
+def implied_isp_warnings(c: Compiled, P) -> list[str]:
+    """A motor burned in proportion to its impulse implies Isp = impulse / (propellant g0): a
+    value outside ISP_PLAUSIBLE_S means the thrust table and the propellant mass disagree."""
+    out = []
+    for k, name in enumerate(c.stage_names):
+        pb, ib = L.stage_p.py_func(k), L.stage_i.py_func(k)
+        if c.I[ib + L.IS_HAS_MOTOR] == 0 or c.I[ib + L.IS_MASS_MODE] != L.MASS_IMPULSE:
+            continue
+        if c.I[ib + L.IS_THRUST_TAB] < 0 or not P[pb + L.PS_PROP_KG] > 0:
+            continue
+        impulse = P[pb + L.PS_THRUST_SCALE] * P[pb + L.PS_TABLE_IMPULSE_NS]
+        isp = impulse / (P[pb + L.PS_PROP_KG] * G0_MPS2)
+        lo, hi = ISP_PLAUSIBLE_S
+        if not lo <= isp <= hi:
+            out.append(f"stage {name}: the thrust table's impulse ({impulse:.6g} N s) over its "
+                       f"propellant ({P[pb + L.PS_PROP_KG]:g} kg) implies Isp = {isp:.4g} s, "
+                       f"outside {lo:g}-{hi:g} s")
+    return out
+
+
 def run_compiled(c: Compiled, record: bool = True, P=None) -> Trajectory:
     fly = ensure_compiled()
     t0 = time.perf_counter()
@@ -78,7 +102,8 @@ def run_compiled(c: Compiled, record: bool = True, P=None) -> Trajectory:
     check_status(c, status, S)
     m = c.mission
     summ = summary_dict(m.name, S, c.stage_names, m.window is not None, engine_s, m.integrator.method)
-    summ["warnings"] = list(m.warnings) + summ["warnings"]      # the mission file's, then the flight's
+    summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, c.P if P is None else P)
+                        + summ["warnings"])      # the mission file's, its motors', the flight's
     labels = [lab for lab, _ in c.events]
     return make_trajectory(m.name, rows, log_t, log_e, labels, summ)
 

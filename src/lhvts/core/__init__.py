@@ -10,8 +10,8 @@ Where things go (each a module of this package):
   ``aerodynamics`` (drag, lift), then ``phases`` (the dynamic models: ramp, turning, free,
   program). A new force model is a function beside these, added in ``dynamics.specific_force``;
   a new dynamic phase is a function in ``phases`` with a ``DYN_`` code.
-- ``integrate``: the steppers, events, actions, the observer (samples and the summary: a new
-  summary quantity is set in ``integrate.observer``) and the flight loop.
+- ``integrate``: the steppers, events, actions, the located summary (``integrate.extrema``: a
+  new summary quantity is located there), the observer (history rows, warnings) and the loop.
 - ``compile``: a validated mission to the flat arrays.
 
 Cache guard: numba's on-disk cache keys a compiled function by its own source file only, so a

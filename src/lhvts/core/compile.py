@@ -202,8 +202,8 @@ def _integrator_window(m: Mission, P, I):
 
 
 def _motor(m: Mission, k, s, P, I, tables: _Tables, paths):
-    pb = L.stage_p(k)
-    ib = L.stage_i(k)
+    pb = L.stage_p.py_func(k)
+    ib = L.stage_i.py_func(k)
     mo = s.motor
     mk = f"stage.{s.name}.motor"
     I[ib + L.IS_HAS_MOTOR] = 1
@@ -240,7 +240,7 @@ def _motor(m: Mission, k, s, P, I, tables: _Tables, paths):
 
 
 def _aero(k, s, I, tables: _Tables):
-    ib = L.stage_i(k)
+    ib = L.stage_i.py_func(k)
     ae = s.aero
     I[ib + L.IS_HAS_AERO] = 1
     for (tab_slot, kind_slot), tab in zip(L.AERO_TABLES, (ae.cd, ae.cl, ae.cd_power_on)):
@@ -251,8 +251,8 @@ def _aero(k, s, I, tables: _Tables):
 def _stages(m: Mission, P, I, tables: _Tables, paths):
     I[L.I_N_STAGES] = len(m.stages)
     for k, s in enumerate(m.stages):
-        pb = L.stage_p(k)
-        ib = L.stage_i(k)
+        pb = L.stage_p.py_func(k)
+        ib = L.stage_i.py_func(k)
         # defaults of a stage without a motor or aerodynamics
         P[pb + L.PS_PROP_KG] = 0.0
         P[pb + L.PS_THRUST_SCALE] = 1.0

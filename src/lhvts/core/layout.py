@@ -35,7 +35,8 @@ AERO_TABLES = ((IS_CD_TAB, IS_CD_KIND), (IS_CL_TAB, IS_CL_KIND),  # noqa: F821 (
                (IS_CDP_TAB, IS_CDP_KIND))                         # noqa: F821
 
 
-# ---- base indices of the per-item blocks (inline: free in the compiled code)
+# ---- base indices of the per-item blocks (inline: free in the compiled code; Python code calls
+# their ``py_func``, so that building a mission never starts numba's dispatcher)
 
 @njit(cache=True, inline="always", _nrt=False)
 def stage_p(k):

@@ -306,12 +306,13 @@ class _Ctx:
 _OPS = {">": operator.gt, ">=": operator.ge, "<": operator.lt, "<=": operator.le}
 
 
-def _check_range(x: float, ranges, key, ctx):
+def _check_range(x: float, ranges, key, ctx, what: str = ""):
+    """x against range rules such as ">0", "<=90"; the message is prefixed by ``what``."""
     for r in ranges:
         m = re.fullmatch(r"(>=|<=|>|<)(.+)", r)
         op, bound = m.group(1), float(m.group(2))
         if not _OPS[op](x, bound):
-            raise ctx.err(f"must be {op} {_fmt(bound)} (got {_fmt(x)})", key)
+            raise ctx.err(f"{what}must be {op} {_fmt(bound)} (got {_fmt(x)})", key)
 
 
 def _number(v, key, ctx, ranges=()) -> float:
@@ -767,10 +768,7 @@ def _arg_number(text: str, what: str, ranges, key, ctx) -> float:
         raise ctx.err(f"{what}: '{text}' is not a number", key) from None
     if not math.isfinite(x):
         raise ctx.err(f"{what}: the number must be finite (got '{text}')", key)
-    for r in ranges:
-        m = re.fullmatch(r"(>=|<=|>|<)(.+)", r)
-        if not _OPS[m.group(1)](x, float(m.group(2))):
-            raise ctx.err(f"{what}: must be {m.group(1)} {m.group(2)} (got {_fmt(x)})", key)
+    _check_range(x, ranges, key, ctx, f"{what}: ")
     return x
 
 

@@ -43,14 +43,9 @@ def window_margin(alt_m, mach, P):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def monitors(y, dy, aux, P, I, T, M, K, g):
-    """Every monitor (layout MON_*) at state y with derivative dy and aux values, into g. With
-    the paper's split turning scheme dy lacks the normal acceleration: it is put back (K[1]
-    holds the true derivative then; K[0] the state along the flow)."""
-    if turning_split(I, M):
-        true_rates(y, dy, P, I, T, M, K[1])
-        dy = K[1]
-    scratch = K[0]
+def monitor_values(y, dy, aux, P, I, T, scratch, g):
+    """Every monitor (layout MON_*) at state y with its full derivative dy and aux values, into
+    g; scratch receives the state a FLOW_EPS_S along the flow."""
     for i in range(NSTATE):
         scratch[i] = y[i] + FLOW_EPS_S * dy[i]
     air = air_state(scratch, P, I, T)
@@ -61,15 +56,19 @@ def monitors(y, dy, aux, P, I, T, M, K, g):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
+def monitors(y, dy, aux, P, I, T, M, K, g):
+    """The monitors at a step's end from the integrator's derivative dy. With the paper's split
+    turning scheme dy lacks the normal acceleration: it is put back first (into K[1])."""
+    if turning_split(I, M):
+        true_rates(y, dy, P, I, T, M, K[1])
+        dy = K[1]
+    monitor_values(y, dy, aux, P, I, T, K[0], g)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def monitor_value(kind, y, dy, aux, P, I, T, M, K, g):
     """One monitor's value (for the locator; dy the full derivative)."""
-    for i in range(NSTATE):
-        K[0, i] = y[i] + FLOW_EPS_S * dy[i]
-    air = air_state(K[0], P, I, T)
-    g[MON_Q_RATE] = (air[14] - aux[X_Q_PA]) / FLOW_EPS_S
-    g[MON_MACH_RATE] = (air[13] - aux[X_MACH]) / FLOW_EPS_S
-    g[MON_WINDOW] = window_margin(aux[X_ALT_M], aux[X_MACH], P)
-    g[MON_WINDOW_TOP] = aux[X_ALT_M] - P[P_WINDOW_ALT_MAX_M]
+    monitor_values(y, dy, aux, P, I, T, K[0], g)
     return g[kind]
 
 

@@ -1,12 +1,6 @@
-"""The observer: output samples (one row of the time history, layout ``O_*``) and the summary
-built from them (apogee and impact come from the located events, in ``loop``).
-
-The summary tracks max q and max Mach on ascent and descent (Mach only where q >= 100 Pa), the
-activation window (the longest contiguous part of the descent with Mach >= mach_min inside the
-altitude band, its ends interpolated between samples), the Mach number descending through the
-window's top altitude, the burnouts, the final state and the plausibility warnings. A new
-summary quantity gets a ``Y_`` slot (with its JSON key) in the registry and is set here.
-"""
+"""The observer: output samples (one row of the time history, layout ``O_*``), the burnout
+states and the plausibility warnings checked at every step. The summary's located figures are in
+``extrema``; nothing in the summary is read from the output samples."""
 
 from __future__ import annotations
 
