@@ -310,3 +310,18 @@ def test_implied_isp_outside_100_500_s_is_warned():
     s = _summary("vsb30-v07", {**FAST, "stage.S31.motor.propellant_mass_kg": prop * 10})
     texts = [w for w in s["warnings"] if "implies Isp" in w]
     assert len(texts) == 1 and "S31" in texts[0]
+
+
+# ---- the ground at the launch site (issue 12, item 5)
+
+def test_a_launch_from_a_high_site_lands_at_the_site_altitude():
+    """Oracle: the definition of the ground: a launch from a 1400 m site impacts where the
+    altitude is 1400 m (the default ground is the launch altitude); an explicit ground altitude
+    of 0 m flies on to sea level, later and farther."""
+    s = _summary("vsb30-v07", {**FAST, "launch.altitude_m": 1400.0})
+    assert s["final"]["altitude_m"] == pytest.approx(1400.0, abs=1e-3)
+    s0 = _summary("vsb30-v07", {**FAST, "launch.altitude_m": 1400.0,
+                                "environment.ground_altitude_m": 0.0})
+    assert s0["final"]["altitude_m"] == pytest.approx(0.0, abs=1e-3)
+    assert s0["impact"]["time_s"] > s["impact"]["time_s"]
+    assert s0["impact"]["downrange_m"] > s["impact"]["downrange_m"]

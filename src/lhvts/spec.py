@@ -85,6 +85,8 @@ class Environment:
     rho0_kgpm3: float = 1.225             # exponential atmosphere
     scale_height_m: float = 7200.0        # exponential atmosphere
     wind: Table | None = None             # axes ("altitude_m",), east component in m/s
+    ground_altitude_m: float | None = None  # where flights end; None: the launch site's altitude
+                                            # ([launch]) or 0 m ([initial_state])
 
 
 @dataclass(frozen=True)

@@ -148,6 +148,8 @@ def _start(m: Mission, P, I, paths):
             raise InputError("dynamics 'program' needs a [pitch_program]", file=m.source,
                              key="initial_state.dynamics")
     P[L.P_DIRECTION] = 1.0 if direction == "east" else -1.0
+    ground = m.environment.ground_altitude_m        # NaN: the launch site's altitude (or 0 m)
+    P[L.P_GROUND_ALT_M] = ground if ground is not None else np.nan
     for slot in (L.P_RAIL_LENGTH_M, L.P_START_VE_MPS, L.P_START_VU_MPS, L.P_START_PITCH_DPS):
         P[slot] = 0.0
 

@@ -14,7 +14,8 @@ import numpy as np
 from numba import njit
 
 from lhvts.core.layout import (
-    M_LAST_ANGLE, M_TURNS, P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA, R_X, R_Y, V_X, V_Y,
+    I_START, M_LAST_ANGLE, M_TURNS, P_DIRECTION, P_EARTH_A_M, P_EARTH_OMEGA, P_GROUND_ALT_M,
+    P_START_ALT_M, R_X, R_Y, START_RAIL, V_X, V_Y,
 )
 
 # WGS84 (NIMA TR8350.2, 3rd ed., Table 3.1 and 3.2; J2 = -sqrt(5) * C20bar, C20bar = -4.84166774985e-4)
@@ -66,6 +67,16 @@ def wrap_angle(a):
 def earth_relative_velocity(s, omega):
     """u_E = v_I - omega x r of state s (the rotation axis is z): (u_x, u_y)."""
     return s[V_X] + omega * s[R_Y], s[V_Y] - omega * s[R_X]
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def ground_altitude_m(P, I):
+    """Where flights end: P_GROUND_ALT_M, or by default the launch site's altitude on a rail and
+    sea level from an initial state."""
+    g = P[P_GROUND_ALT_M]
+    if g == g:
+        return g
+    return P[P_START_ALT_M] if I[I_START] == START_RAIL else 0.0
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)

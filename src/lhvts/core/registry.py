@@ -127,6 +127,9 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
     ("P_RHO0", "kg/m^3", "", "exponential atmosphere: sea-level density", "environment.rho0_kgpm3"),
     ("P_SCALE_HEIGHT_M", "m", "", "exponential atmosphere: scale height",
      "environment.scale_height_m"),
+    ("P_GROUND_ALT_M", "m", "", "altitude of the ground, flights end there (NaN: the launch "
+     "altitude, or 0 from an initial state)",
+     "environment.ground_altitude_m"),
     ("P_START_ALT_M", "m", "", "launch or initial altitude",
      ("launch.altitude_m", "initial_state.altitude_m")),
     ("P_START_ELEV_DEG", "deg", "L", "rail or initial axis elevation (NaN: along v_A)",
@@ -147,7 +150,7 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
     ("P_WINDOW_MACH", "-", "", "activation window: minimum Mach", "window.mach_min"),
     ("P_WINDOW_ALT_MIN_M", "m", "", "activation window: bottom altitude", "window.altitude_min_m"),
     ("P_WINDOW_ALT_MAX_M", "m", "", "activation window: top altitude", "window.altitude_max_m"),
-], extra=2)
+], extra=1)
 
 P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
     ("PS_INERT_KG", "kg", "", "inert mass", "inert_mass_kg"),

@@ -104,6 +104,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "rho0_kgpm3": _num(_E, "rho0_kgpm3", ">0", needs=("atmosphere", "exponential")),
         "scale_height_m": _num(_E, "scale_height_m", ">0", needs=("atmosphere", "exponential")),
         "wind": _Key("table"),
+        "ground_altitude_m": _num(_E, "ground_altitude_m", ">=-500", "<=9000"),
     },
     "launch": {
         "altitude_m": _num(_L, "altitude_m", ">=0"),

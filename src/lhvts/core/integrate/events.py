@@ -14,6 +14,7 @@ import math
 from numba import njit
 
 from lhvts.core.dynamics import evaluate
+from lhvts.core.earth import ground_altitude_m
 from lhvts.core.integrate.extrema import monitor_value
 from lhvts.core.integrate.steppers import K_STAGE, step
 from lhvts.core.layout import (
@@ -34,7 +35,7 @@ NAN = math.nan
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def event_g(kind, value, t, y, aux, P):
+def event_g(kind, value, t, y, aux, P, I):
     """Event function of condition ``kind``; its sign change marks the condition."""
     if kind == COND_RAIL_EXIT:
         return aux[X_RAIL_S_M] - P[P_RAIL_LENGTH_M]
@@ -43,7 +44,7 @@ def event_g(kind, value, t, y, aux, P):
     if kind == COND_APOGEE:
         return aux[X_VR_MPS]
     if kind == COND_IMPACT:
-        return aux[X_ALT_M]
+        return aux[X_ALT_M] - ground_altitude_m(P, I)
     if kind == COND_ALTITUDE_BELOW or kind == COND_ALTITUDE_ABOVE:
         return aux[X_ALT_M] - value
     if kind == COND_MACH_BELOW or kind == COND_MACH_ABOVE:
@@ -137,7 +138,7 @@ def locate(kind, value, monitor, down, g0, g1, tol, t, y, hs, k1, P, I, T, M, K,
         if monitor:
             gc = monitor_value(kind, yev, K[K_STAGE], aux, P, I, T, M, K, gmon)
         else:
-            gc = event_g(kind, value, t + c_, yev, aux, P)
+            gc = event_g(kind, value, t + c_, yev, aux, P, I)
         if down:
             gc = -gc
         if gc >= 0.0:
@@ -172,7 +173,7 @@ def detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev
         if (kind == COND_RAIL_EXIT or kind == COND_LIFTOFF) and not on_ramp:
             continue
         val = P[event_p(I, e) + PE_VALUE]
-        g1 = event_g(kind, val, t + hs, ynew, aux_end, P)
+        g1 = event_g(kind, val, t + hs, ynew, aux_end, P, I)
         gnew[e] = g1
         g0 = gprev[e]
         if downward(kind):

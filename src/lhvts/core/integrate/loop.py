@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit, prange
 
 from lhvts.core.dynamics import evaluate
-from lhvts.core.earth import downrange_m, wrap_angle
+from lhvts.core.earth import downrange_m, ground_altitude_m, wrap_angle
 from lhvts.core.integrate.actions import do_actions, set_axis_elevation
 from lhvts.core.integrate.events import (
     RAIL_SPEED_MIN_MPS,
@@ -197,7 +197,7 @@ def on_ground(t, y, k1, aux, P, I, M, S, ev_state, ev_t):
     going down or at rest, a fall that the crossing search cannot see). Returns whether it did."""
     if M[M_LIFTED] == 0.0 or int(M[M_DYN]) == DYN_RAMP:
         return False
-    if not (aux[X_ALT_M] <= 0.0 and aux[X_VR_MPS] <= V_REST_MPS):
+    if not (aux[X_ALT_M] <= ground_altitude_m(P, I) and aux[X_VR_MPS] <= V_REST_MPS):
         return False
     if aux[X_VR_MPS] >= -V_REST_MPS:              # at rest: does it start to climb?
         r2 = y[R_X] * y[R_X] + y[R_Y] * y[R_Y]
@@ -312,14 +312,14 @@ def fire_located(t, hs, truncated, y, aux, P, I, M, S, W, ev_state, ev_t, gprev,
                 log_t[nlog] = t                 # logged now, armed for the next one
                 log_e[nlog] = e
                 nlog += 1
-                gprev[e] = event_g(kind, P[event_p(I, e) + PE_VALUE], t, y, aux, P)
+                gprev[e] = event_g(kind, P[event_p(I, e) + PE_VALUE], t, y, aux, P, I)
             else:
                 ev_state[e] = EV_PENDING
                 ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
         elif gnew[e] == gnew[e] and not truncated:
             gprev[e] = gnew[e]          # computed at this very state in the detection
         else:
-            gprev[e] = event_g(kind, P[event_p(I, e) + PE_VALUE], t, y, aux, P)
+            gprev[e] = event_g(kind, P[event_p(I, e) + PE_VALUE], t, y, aux, P, I)
     return fired, nlog
 
 
@@ -519,7 +519,7 @@ def finite_state(y):
 def initial_g(t, y, aux, P, I, gprev):
     """Every event function at the start (crossings are sign changes from there)."""
     for e in range(I[I_N_EVENTS]):
-        gprev[e] = event_g(I[event_i(I, e) + IE_COND], P[event_p(I, e) + PE_VALUE], t, y, aux, P)
+        gprev[e] = event_g(I[event_i(I, e) + IE_COND], P[event_p(I, e) + PE_VALUE], t, y, aux, P, I)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
