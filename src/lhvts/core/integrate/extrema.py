@@ -3,8 +3,8 @@ running maxima.
 
 Every headline figure is located on the integrator's own step, never read from output samples:
 
-- max q and max Mach: at every step end the rates dq/dt and dMach/dt along the flow (a forward
-  difference of the air data along f(t, y), FLOW_EPS_S) are monitored; a step over which a rate
+- max q and max Mach: at every step end where q >= 1 Pa the rates dq/dt and dMach/dt along the
+  flow (a forward difference of the air data along f(t, y), FLOW_EPS_S) are monitored; a step over which a rate
   goes from > 0 to <= 0 holds a local maximum, located as the zero of the rate by the event
   locator on the one-step map; every step boundary is a candidate too (maxima at breakpoints,
   e.g. at burnout, sit on one).
@@ -34,6 +34,7 @@ from lhvts.core.layout import (
 NAN = float("nan")
 FLOW_EPS_S = 1e-5        # forward-difference step of the rates along the flow (s)
 MACH_Q_MIN_PA = 100.0    # Mach extremes count in the sensible atmosphere only (q >= 100 Pa)
+Q_MONITOR_MIN_PA = 1.0   # the rates of q and Mach are monitored where q is at least this
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -58,7 +59,15 @@ def monitor_values(y, dy, aux, P, I, T, scratch, g):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def monitors(y, dy, aux, P, I, T, M, K, g):
     """The monitors at a step's end from the integrator's derivative dy. With the paper's split
-    turning scheme dy lacks the normal acceleration: it is put back first (into K[1])."""
+    turning scheme dy lacks the normal acceleration: it is put back first (into K[1]). Where q is
+    below Q_MONITOR_MIN_PA (the thin upper atmosphere) the rates are not formed (NaN): maxima of q
+    below 1 Pa are not located, the step boundaries bound them."""
+    if aux[X_Q_PA] < Q_MONITOR_MIN_PA:
+        g[MON_Q_RATE] = NAN
+        g[MON_MACH_RATE] = NAN
+        g[MON_WINDOW] = window_margin(aux[X_ALT_M], aux[X_MACH], P)
+        g[MON_WINDOW_TOP] = aux[X_ALT_M] - P[P_WINDOW_ALT_MAX_M]
+        return
     if turning_split(I, M):
         true_rates(y, dy, P, I, T, M, K[1])
         dy = K[1]

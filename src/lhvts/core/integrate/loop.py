@@ -610,21 +610,13 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
         k1_valid = k1_valid and not fired
         # 2. a new interval: its end, the flags of the coming interval, f(t, y), the monitors
         if not k1_valid:
-            tb = next_breakpoint(t, P, I, T, M, ev_state, ev_t)
-            begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
-            monitors(y, k1, aux, P, I, T, M, K, mon[0])
+            tb = new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev_t,
+                              gprev)
             nrhs += 1
             k1_valid = True
-            if first:
-                initial_g(t, y, aux, P, I, gprev)
-                candidate(t, aux, S)
-                if mon[0, MON_WINDOW] >= 0.0:
-                    open_window(S, W, t, aux[X_ALT_M])
         # 3. samples (recording): on the output grid and at every event instant
-        k = round(t / P[P_OUTPUT_STEP_S])
-        on_grid = abs(t - k * P[P_OUTPUT_STEP_S]) <= TIME_TOL
-        if record and (first or on_grid or nlog > 0 and log_t[nlog - 1] == t):
-            nrows = observe(t, y, aux, P, I, M, rows, nrows, row)
+        if record:
+            nrows = sample_instant(t, first, y, aux, P, I, M, rows, nrows, row, log_t, nlog)
             if nrows < 0:
                 return ST_HISTORY_FULL, 0, 0
         first = False
@@ -653,11 +645,7 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
             nrhs += n
         # accept, then fire the located state events
         t = tb if landing else t + hs
-        copy_into(y, ynew)
-        copy_into(k1, f_end)
-        copy_into(aux, aux_end)
-        copy_into(mon[0], mon[1])
-        update_turns(y, t, P, M)
+        accept(t, y, ynew, k1, f_end, aux, aux_end, mon, P, M)
         nsteps += 1
         fired, nlog = fire_located(t, hs, truncated, y, aux, P, I, M, S, W, ev_state, ev_t, gprev,
                                    gnew, hloc, mon[0], log_t, log_e, nlog)
@@ -672,6 +660,43 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
         copy_into(rows[nrows], row)
         nrows += 1
     return status, nrows, nlog
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev_t, gprev):
+    """A new interval from t (after a breakpoint or an event): its end (returned), the mode flags,
+    f(t, y) into k1, the monitors at t; at the start also the event functions and the summary's
+    first candidate."""
+    tb = next_breakpoint(t, P, I, T, M, ev_state, ev_t)
+    begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
+    monitors(y, k1, aux, P, I, T, M, K, mon[0])
+    if first:
+        initial_g(t, y, aux, P, I, gprev)
+        candidate(t, aux, S)
+        if mon[0, MON_WINDOW] >= 0.0:
+            open_window(S, W, t, aux[X_ALT_M])
+    return tb
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def sample_instant(t, first, y, aux, P, I, M, rows, nrows, row, log_t, nlog):
+    """Recording: a row at t if t is the start, on the output grid or an event instant. Returns
+    nrows, -1 if the history is full."""
+    k = round(t / P[P_OUTPUT_STEP_S])
+    on_grid = abs(t - k * P[P_OUTPUT_STEP_S]) <= TIME_TOL
+    if first or on_grid or nlog > 0 and log_t[nlog - 1] == t:
+        return observe(t, y, aux, P, I, M, rows, nrows, row)
+    return nrows
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def accept(t, y, ynew, k1, f_end, aux, aux_end, mon, P, M):
+    """The step's end becomes the current state (and its derivative, aux values, monitors)."""
+    copy_into(y, ynew)
+    copy_into(k1, f_end)
+    copy_into(aux, aux_end)
+    copy_into(mon[0], mon[1])
+    update_turns(y, t, P, M)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
