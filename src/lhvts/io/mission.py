@@ -739,14 +739,7 @@ def _stages(raw_stages, atmosphere: str, ctx) -> tuple[spec.Stage, ...]:
             _check_unknown(d, _SCHEMA["stage"], f"stage[{i}]", ctx)
             raise ctx.err("missing required key 'name'", f"stage[{i}].name")
         name = d["name"]
-        if not isinstance(name, str):
-            raise ctx.err(f"expected a string, got {_what(name)}", f"stage[{i}].name")
-        if not name or _BAD_NAME.search(name):
-            raise ctx.err(f"stage name {name!r} must be non-empty, without spaces, dots, quotes or "
-                          "'=' (it is used in parameter paths such as stage.<name>.inert_mass_kg)",
-                          f"stage[{i}].name")
-        if name in seen:
-            raise ctx.err(f"duplicate stage name '{name}' (names must be unique)", f"stage[{i}].name")
+        _spec_stage_name(name, i, seen, ctx)
         seen.add(name)
         prefix = f"stage.{name}"
         v = _section(d, _SCHEMA["stage"], prefix, ctx)
