@@ -434,7 +434,7 @@ def target_rows(res: dict, quick: bool) -> list[dict]:
         add("  pyref agrees (re-entry max q, located vs step boundaries)", a["pyref_rel_diff_max_q"],
             "rel", "<= 1e-5", a["pyref_rel_diff_max_q"] <= 1e-5, "engine summary", None, None, "")
     if b:
-        add("adaptive rtol 1e-8 flight", b["engine_s"] * 1e3, "ms", "< 1 ms", b["engine_s"] < 1e-3,
+        add("adaptive rtol 1e-8 flight", b["engine_s"] * 1e3, "ms", "< 0.4 ms", b["engine_s"] < 0.4e-3,
             "RK4 0.01 s flight [ms]", a["engine_s"] * 1e3 if a else None, b["speedup_vs_rk4"],
             f"{b['rhs_calls']} RHS calls")
         add("  apogee vs RK4 at 0.005 s", b["apogee_error_m"], "m", "< 1 m", b["apogee_error_m"] < 1.0,
