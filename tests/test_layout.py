@@ -12,7 +12,7 @@ from lhvts.core import layout as L
 from lhvts.core import registry as R
 
 SRC = Path(L.__file__).resolve().parents[1]
-ROOT = SRC.parents[1]
+ROOT = Path(__file__).resolve().parents[1]     # the repository (the package may be installed)
 
 
 def _sources():
