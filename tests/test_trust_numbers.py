@@ -325,3 +325,19 @@ def test_a_launch_from_a_high_site_lands_at_the_site_altitude():
     assert s0["final"]["altitude_m"] == pytest.approx(0.0, abs=1e-3)
     assert s0["impact"]["time_s"] > s["impact"]["time_s"]
     assert s0["impact"]["downrange_m"] > s["impact"]["downrange_m"]
+
+
+def test_7_an_altitude_just_below_the_apogee_is_crossed():
+    """Oracle: the located apogee. altitude_above at 1 m below the apogee fires, before the
+    apogee: the step truncated at the apogee reveals the crossing the full step hid."""
+    import tomllib
+    from lhvts.io.mission import builtin_path, mission_from_dict
+    apo = _summary("vsb30-v07", FAST)["apogee"]
+    raw = tomllib.loads(builtin_path("vsb30-v07").read_text())
+    raw["integrator"]["method"] = "adaptive"
+    raw["event"].append({"when": f"altitude_above:{apo['altitude_m'] - 1.0}",
+                         "do": ["turning_frame:air"]})
+    tr = lhvts.simulate(mission_from_dict(raw, source="a.toml"))
+    n = len(raw["event"]) - 1
+    fired = [e["time_s"] for e in tr.events if e["event"] == f"event[{n}]"]
+    assert len(fired) == 1 and fired[0] < apo["time_s"]

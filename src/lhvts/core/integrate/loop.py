@@ -435,6 +435,14 @@ def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P,
         hs = hmin
         landing = False
         nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4)
+        # the shorter step can reveal a crossing the full one hid (an altitude_above value
+        # just below an apogee that the step was truncated at): detect again over it
+        hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev,
+                         gnew, hloc)
+        nrhs += n
+        if hmin < hs - ROOT_TOL:
+            hs = hmin
+            nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4)
     monitors(ynew, f_end, aux_end, P, I, T, M, K, mon[1])
     for quantity in (COND_DYNAMIC_PRESSURE_ABOVE, COND_MACH_ABOVE):
         if not armed_kind(quantity, I, ev_state):
