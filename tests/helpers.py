@@ -32,7 +32,7 @@ def coast_mission(alt=100e3, ve=3000.0, vu=2000.0, method="rk4", step=0.01, tmax
     )
 
 
-# The reconstructed VSB-30 data set of shared/vsb30.md (E: estimates), for engine tests.
+# The reconstructed VSB-30 data set of docs/vsb30.md (E: estimates), for engine tests.
 MACH = [0, 0.5, 0.8, 0.9, 1.0, 1.1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10]
 CD_FULL = [.45, .45, .48, .56, .80, .92, .90, .80, .66, .57, .50, .42, .37, .34, .31, .30]
 CD_UPPER = [.38, .38, .41, .48, .70, .80, .78, .70, .58, .50, .44, .37, .33, .30, .28, .27]

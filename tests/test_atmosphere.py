@@ -240,7 +240,7 @@ def test_us1976_speed_of_sound_table_III(z, a):
 
 def test_us1976_temperature_80_to_86_km():
     """Oracle: [T1h] Table I prints T = TM up to 85.5 km and the kinetic 186.87 K at 86 km; lhvts
-    follows the report's M/M0 smoothing (atmosphere.md), so its T lies below the printed value
+    follows the report's M/M0 smoothing (docs/model.md, atmospheres), so its T lies below the printed value
     by at most TM (1 - 0.999579) < 0.08 K there, and matches at 80 and 86 km."""
     for z, t, _, _ in T1H_80_86:
         T = state(US1976, z)[0]
@@ -306,7 +306,7 @@ def test_us1962_layer_and_segment_bases(h, z_km, t_kinetic, p_mbar, rho):
 
 
 def test_us1962_molecular_scale_temperature_above_90_km():
-    """Oracle: the 1962 definition (atmosphere.md): TM 180.65 K at 90 km, linear in z with the
+    """Oracle: the 1962 definition (docs/model.md, atmospheres): TM 180.65 K at 90 km, linear in z with the
     tabulated gradients, 2700.65 K at 700 km; the temperature returned above 90 km is TM."""
     assert state(US1962, 90000.0)[0] == pytest.approx(180.65, abs=1e-9)
     assert state(US1962, 95000.0)[0] == pytest.approx(180.65 + 3.0 * 5.0, abs=1e-9)
@@ -326,7 +326,7 @@ def test_us1962_molecular_weight_against_huwaldt(z_km, m):
 
 
 def test_us1962_and_us1976_agree_below_51_km_and_differ_above():
-    """Oracle: both standards (atmosphere.md: identical up to H = 51 km'); above, [T1] 1976 rows
+    """Oracle: both standards (docs/model.md, atmospheres: identical up to H = 51 km'); above, [T1] 1976 rows
     at 60 and 80 km and [S62] at 61 km' show different temperatures (1962: TM linear from
     270.65 K at 52 km' to 252.65 K at 61 km' and to 180.65 K at 79 km')."""
     for z in np.linspace(-5000.0, Z_H51 - 1.0, 301):
@@ -407,7 +407,7 @@ def test_never_negative_nan_or_infinite(model, z):
 @given(rho0=st.floats(0.01, 100.0), hs=st.floats(100.0, 50000.0), z=st.floats(-5000.0, 2e5))
 def test_exponential_closed_form(rho0, hs, z):
     """Oracle: the closed form rho = rho0 exp(-z/H), T0 = g0 H / R, p = rho R T0,
-    a = sqrt(gamma R T0), R = R*/M0 (model.md, atmosphere.md)."""
+    a = sqrt(gamma R T0), R = R*/M0 (docs/model.md)."""
     r = 8314.32 / 28.9644
     t0 = 9.80665 * hs / r
     rho = rho0 * math.exp(-z / hs)
@@ -419,7 +419,7 @@ def test_exponential_closed_form(rho0, hs, z):
 
 
 def test_above_the_top_and_vacuum():
-    """Oracle: the contract (model.md 2): above 700 km (1962) / 1000 km (1976) density and
+    """Oracle: the contract (docs/model.md): above 700 km (1962) / 1000 km (1976) density and
     pressure are 0, temperature stays at the top value; "none" is vacuum."""
     for model, top in ((US1962, 700e3), (US1976, 1000e3)):
         at_top = state(model, top)
@@ -469,7 +469,7 @@ def test_properties_arrays_and_nan_where_not_defined():
 
 
 def test_unknown_model_name_is_an_input_error_with_a_suggestion():
-    """Oracle: the contract (mission-format.md: bad input names the key and what is wrong)."""
+    """Oracle: the contract (docs/mission-reference.md: bad input names the key and what is wrong)."""
     with pytest.raises(InputError) as err:
         properties("us1977", [0.0])
     assert "did you mean 'us1976'" in str(err.value)

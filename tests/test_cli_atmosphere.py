@@ -34,7 +34,7 @@ def us1962_rows():
 
 
 def test_json_shape(us1962_rows):
-    """Oracle: the command contract (mission-format.md): a list of objects with these keys,
+    """Oracle: the command contract (docs/mission-reference.md): a list of objects with these keys,
     null where the standard does not define the quantity."""
     assert [row["altitude_m"] for row in us1962_rows] == [0.0, 11000.0, 60000.0, 700000.0]
     for row in us1962_rows:
@@ -79,7 +79,7 @@ def test_60_km_lies_on_the_published_1962_layer(us1962_rows):
 
 def test_700_km(us1962_rows):
     """Oracle: [S62] at 700 km (1.1918e-9 mbar, 1.537e-13 kg/m^3, kinetic 1507.61 K) and the 1962
-    definition TM = 2700.65 K there (atmosphere.md); no speed of sound above 90 km."""
+    definition TM = 2700.65 K there (docs/model.md, atmospheres); no speed of sound above 90 km."""
     row = us1962_rows[3]
     assert rel(row["pressure_Pa"], 1.1918e-7) < 1e-3
     assert rel(row["density_kgpm3"], 1.537e-13) < 1e-3
@@ -113,7 +113,7 @@ def test_us1976_json_above_the_top_and_text_table():
     (("atmosphere", "us1976", "inf", "--json"), "ALTITUDE_M 'inf'"),
 ])
 def test_bad_input_exits_2_with_one_message(args, needle):
-    """Oracle: the contract (mission-format.md): exit code 2, one clear message on stderr naming
+    """Oracle: the contract (docs/mission-reference.md): exit code 2, one clear message on stderr naming
     the argument, no traceback, nothing on stdout."""
     run = lhvts(*args)
     assert run.returncode == 2

@@ -1,5 +1,5 @@
 """Bad options are exit code 2 with one message, no traceback, within 5 s: found before any
-compilation or flight. Oracle: mission-format.md's exit codes (2 for bad input, one message on
+compilation or flight. Oracle: docs/mission-reference.md's exit codes (2 for bad input, one message on
 stderr naming the file or option, the key and what is wrong)."""
 
 import subprocess

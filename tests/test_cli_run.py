@@ -1,6 +1,6 @@
 """``lhvts run`` end to end, in a subprocess (the command line users and outside checks run).
 
-Truth source: the CLI contract of shared/mission-format.md (JSON summary keys, exit code 2 with
+Truth source: the CLI contract of docs/mission-reference.md (JSON summary keys, exit code 2 with
 one message and no traceback for bad input, the files written to --out).
 """
 
@@ -121,7 +121,7 @@ def test_set_changes_the_result(tmp_path, json_run):
               "--out", tmp_path)
     assert r.returncode == 0, r.stderr
     s0, s1 = _strict_json(r0.stdout), _strict_json(r.stdout)
-    # lower elevation: lower apogee, longer range (model.md 8: +1 deg -> range -38 km)
+    # lower elevation: lower apogee, longer range (docs/model.md: +1 deg -> range -38 km)
     assert s1["apogee"]["altitude_m"] < s0["apogee"]["altitude_m"]
     assert s1["impact"]["downrange_m"] > s0["impact"]["downrange_m"] + 10e3
     meta = (tmp_path / "history.csv").read_text().splitlines()[:8]

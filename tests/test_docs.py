@@ -32,6 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 REGENERATE = "python -m lhvts.io.reference > docs/mission-reference.md"
 
+TEAM_NOTES = "shared" + "/"      # the team's notes folder beside a checkout (not in a clone)
 
 def _pages() -> list[Path]:
     return [ROOT / "README.md"] + sorted(DOCS.rglob("*.md"))
@@ -181,16 +182,28 @@ def _standalone_files() -> list[Path]:
 
 
 def test_nothing_points_to_the_team_notes_outside_the_repository():
-    """Oracle: a clone has no ../shared folder; README, docs and the built-in missions must not
-    send readers there (nor to 'model.md section N' style notes)."""
+    """Oracle: a clone has no folder of team notes beside it; README, docs and the built-in
+    missions must not send readers there (nor to 'model.md section N' style notes)."""
     for path in _standalone_files():
         text = path.read_text(encoding="utf-8", errors="replace")
         rel = path.relative_to(ROOT)
-        assert "../shared" not in text, f"{rel} mentions ../shared"
-        assert "shared/" not in text, f"{rel} mentions shared/"
+        assert TEAM_NOTES not in text, f"{rel} mentions {TEAM_NOTES}"
         if path.suffix == ".toml":   # the built-in missions cite docs/<page>.md, never a bare note
             assert not re.search(r"(?<!docs/)\b(model|vsb30|mission-format)\.md", text), \
                 f"{rel} cites a notes file instead of docs/<page>.md"
+
+
+def test_code_and_tests_cite_the_repository_docs_not_the_team_notes():
+    """Oracle: the same rule for comments and docstrings: every .py file of src/, tests/ and
+    benchmarks/ cites docs/<page>.md, never the team's notes folder or a bare notes file."""
+    bare = re.compile(r"(?<![\w/])(model|vsb30|mission-format|atmosphere|style)\.md")
+    for folder in ("src", "tests", "benchmarks"):
+        for path in sorted((ROOT / folder).rglob("*.py")):
+            text = path.read_text(encoding="utf-8", errors="replace")
+            rel = path.relative_to(ROOT)
+            assert TEAM_NOTES not in text, f"{rel} mentions {TEAM_NOTES}"
+            if path.name not in ("reference.py", "test_docs.py"):   # these link docs pages
+                assert not bare.search(text), f"{rel} cites a notes file: {bare.search(text)[0]}"
 
 
 def test_docs_files_named_by_builtin_missions_exist():

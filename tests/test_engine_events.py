@@ -133,6 +133,6 @@ def test_absent_quantities_are_none_not_zero():
 
 
 def test_time_history_is_immutable(flight):
-    """The result is immutable (style.md: simulate(mission) -> Trajectory)."""
+    """The result is immutable (the project's standard: simulate(mission) -> Trajectory)."""
     with pytest.raises(ValueError):
         flight["altitude_m"][0] = 1.0

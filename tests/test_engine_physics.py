@@ -153,7 +153,7 @@ def test_rk4_converges_at_fourth_order():
 
 def _polar_reference(t_end=60.0):
     """Independent integration (scipy DOP853, rtol 1e-12) of the point-mass equations in speed /
-    flight-path-angle form (model.md 4), for a body flying with alpha = 0:
+    flight-path-angle form (docs/model.md), for a body flying with alpha = 0:
     dV/dt = (F - D)/m - g sin(gamma); V dgamma/dt = -(g - V^2/r) cos(gamma);
     dr/dt = V sin(gamma); dphi/dt = V cos(gamma)/r; constant thrust along V, m_dot = F/(Isp g0)."""
     from scipy.integrate import solve_ivp

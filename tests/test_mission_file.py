@@ -1,6 +1,6 @@
-"""Mission files (lhvts.io.mission): the contract of mission-format.md.
+"""Mission files (lhvts.io.mission): the contract of docs/mission-reference.md.
 
-Truth source: mission-format.md (key names, sections, event grammar, parameter paths) and the
+Truth source: docs/mission-reference.md (key names, sections, event grammar, parameter paths) and the
 brief's validation rules; the corpus in tests/missions/ holds one file per kind of bad input.
 """
 
@@ -74,7 +74,7 @@ def test_builtin_missions_load(name):
     assert s31.motor.thrust.values.max() == 166300.0
     assert s30.motor.thrust.grid[0][-1] == 29.0
     assert payload.motor is None and payload.aero.reference_area_m2 == 0.1507
-    # power-on CD = power-off CD - 0.08 * max(0, 1 - M/4) (vsb30.md)
+    # power-on CD = power-off CD - 0.08 * max(0, 1 - M/4) (docs/vsb30.md)
     for stage in (s31, s30):
         mach = stage.aero.cd.grid[0]
         expected = stage.aero.cd.values - 0.08 * np.maximum(0.0, 1.0 - mach / 4.0)

@@ -1,7 +1,7 @@
 """Output files (lhvts.io.output): atomic writes, the CSV / Parquet time history with its metadata,
 strict JSON, and the readable summary table.
 
-Truth source: the contract of shared/mission-format.md (JSON without NaN, values that do not
+Truth source: the contract of docs/mission-reference.md (JSON without NaN, values that do not
 occur are null / printed as a dash) and the POSIX rename semantics of os.replace.
 """
 

@@ -1,5 +1,5 @@
 """The built-in VSB-30 missions against the paper's published results (oracle: the paper's
-Figs. 4-7 and text, tabulated in shared/model.md section 8). Three parameters of vsb30-v07
+Figs. 4-7 and text, tabulated in docs/model.md). Three parameters of vsb30-v07
 were calibrated to apogee, range and re-entry max q (documented in the mission file); the
 re-entry Mach, its altitude, the activation window and the sizing are checks, not fits."""
 

@@ -1,6 +1,6 @@
 """Every parameter path that ``numeric_paths`` lists for the built-in missions works through every
 entry point: ``--set`` (``lhvts.simulate(overrides=...)`` and the CLI), ``sweep``, ``calibrate``
-and a ``[dispersion]`` entry of a mission file (mission-format.md: "The same paths are used by
+and a ``[dispersion]`` entry of a mission file (docs/mission-reference.md: "The same paths are used by
 ``--set``, ``calibrate`` and ``sweep``"; README: ``event.<i>.value``, ``event.<i>.do.<j>``).
 
 Oracles: the compiled parameter vector P (the entry of the path's index must hold the value set),

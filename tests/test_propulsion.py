@@ -1,5 +1,5 @@
 """Propulsion: the thrust table's time window, burnout at propellant exhaustion, the ambient
-pressure correction of sea-level and vacuum tables (model.md section 3)."""
+pressure correction of sea-level and vacuum tables (docs/model.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The README's examples run (style.md: docs that disagree with the code are a defect). Oracle:
+"""The README's examples run (the project's standard: docs that disagree with the code are a defect). Oracle:
 the README text itself — its Python block executes, its two first lines are the install/run and
 install/test commands, and every command of its command table exists in the CLI."""
 

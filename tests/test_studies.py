@@ -132,7 +132,7 @@ def test_parse_targets_weights_and_errors():
 # ---- the command line: JSON contracts and bad input
 
 def test_cli_size_payload_json():
-    """Oracle: mission-format.md's contract of ``size-payload --json``."""
+    """Oracle: docs/mission-reference.md's contract of ``size-payload --json``."""
     out = _lhvts("size-payload", MISSION, "--mach", "6.8", "--altitude-m", "30000", "--json")
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
@@ -168,7 +168,7 @@ def test_cli_sweep_json_and_plot(tmp_path):
     (["size-payload", "--mach", "30"], "no payload between"),
 ])
 def test_cli_bad_input_exits_2(args, needle):
-    """Oracle: mission-format.md's exit codes (2, one message on stderr, no traceback)."""
+    """Oracle: docs/mission-reference.md's exit codes (2, one message on stderr, no traceback)."""
     out = _lhvts(*args)
     assert out.returncode == 2, out.stdout + out.stderr
     assert "Traceback" not in out.stderr

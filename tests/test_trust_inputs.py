@@ -1,7 +1,7 @@
 """Trust in the inputs: a Mission built or edited in Python gets the mission file's rules, keys
 ignored by their selector are refused, and the small conveniences of reading files and
 overrides. Oracle: the rules of the schema (``lhvts.io.mission._SCHEMA``) and the messages the
-same mistake gets in a TOML file (mission-format.md: one message naming file, key and reason)."""
+same mistake gets in a TOML file (docs/mission-reference.md: one message naming file, key and reason)."""
 
 import dataclasses
 import subprocess

@@ -1,4 +1,4 @@
-"""The paper's headline results (model.md section 8) against lhvts' built-in missions.
+"""The paper's headline results (docs/model.md) against lhvts' built-in missions.
 
 ``python -m lhvts.reproduction`` prints the table kept in the README; the test suite asserts the
 tolerances of the issue that set them.

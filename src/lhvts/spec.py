@@ -126,7 +126,7 @@ class Integrator:
 
 @dataclass(frozen=True)
 class Dynamics:
-    """Options of the dynamic models (model.md section 4)."""
+    """Options of the dynamic models (docs/model.md)."""
 
     turning_frame: str = "air"            # "air": air-relative components frozen; "inertial"; "trim"
     turning_scheme: str = "paper"         # "paper": RK4 + Eq. 10 rotation between steps; "continuous"

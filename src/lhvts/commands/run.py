@@ -7,7 +7,7 @@ Writes into ``--out`` (default ``./lhvts-out/<mission name>/``): ``history.csv``
 overrides, which apply to MISSION only) is flown too; its files and the overlay figures (both
 missions on the same axes) go to ``<out>/compare-<B name>/``.
 
-``--json`` prints exactly one JSON object on stdout: the summary (mission-format.md), plus
+``--json`` prints exactly one JSON object on stdout: the summary (docs/mission-reference.md), plus
 ``"compare"`` (B's summary) with ``--compare``; nothing else goes to stdout, and NaN never
 appears (values that do not occur are null). Without ``--json``: the readable table and where the
 files were written.

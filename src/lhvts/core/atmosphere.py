@@ -88,7 +88,7 @@ def _geopotential_layer_bases(h_base_m, gradient_k_per_m):
     return np.array(t_base), np.array(p_base)
 
 
-# --- 1962, 0-90 km: layers in geopotential altitude (1962 standard, Table I of atmosphere.md) ----
+# --- 1962, 0-90 km: layers in geopotential altitude (1962 standard, the 1962 standard's Table I, see docs/model.md) ----
 _H62_BASE_M = np.array([0.0, 11000.0, 20000.0, 32000.0, 47000.0, 52000.0, 61000.0, 79000.0])
 _L62_K_PER_M = np.array([-6.5e-3, 0.0, 1.0e-3, 2.8e-3, 0.0, -2.0e-3, -4.0e-3, 0.0])
 _T62_BASE_K, _P62_BASE_PA = _geopotential_layer_bases(_H62_BASE_M, _L62_K_PER_M)
@@ -99,7 +99,7 @@ _L76_K_PER_M = np.array([-6.5e-3, 0.0, 1.0e-3, 2.8e-3, 0.0, -2.8e-3, -2.0e-3])
 _T76_BASE_K, _P76_BASE_PA = _geopotential_layer_bases(_H76_BASE_M, _L76_K_PER_M)
 
 # M/M0 at z = 80.0, 80.5, ... 86.0 km (linear in between), the 1976 report's smoothing of the
-# transition to the kinetic temperature of 186.8673 K at 86 km (atmosphere.md). Only the
+# transition to the kinetic temperature of 186.8673 K at 86 km (docs/model.md, atmospheres). Only the
 # temperature T = TM M/M0 uses it; p, rho and the speed of sound (with TM) are unaffected.
 # Deviation from the standard: Table I itself prints T = TM up to 85.5 km and jumps to 186.87 K at
 # 86 km; with the smoothing, T here is lower than the printed value by up to 0.067 K (3.6e-4) at
@@ -137,7 +137,7 @@ def _ln_p_ratio_tm_linear_in_z_py(z_base_m, t_base_k, lapse_k_per_m, z_m):
 
 _ln_p_ratio_tm_linear_in_z = numba.njit(cache=True, error_model="numpy", _nrt=False)(_ln_p_ratio_tm_linear_in_z_py)
 
-# --- 1962, 90-700 km: TM linear in geometric z (1962 standard; atmosphere.md) -------------------
+# --- 1962, 90-700 km: TM linear in geometric z (1962 standard; docs/model.md) -------------------
 _Z62_UP_BASE_M = np.array([90.0, 100.0, 110.0, 120.0, 150.0, 160.0, 170.0, 190.0, 230.0, 300.0,
                            400.0, 500.0, 600.0, 700.0]) * 1000.0
 _L62_UP_K_PER_M = np.array([3.0, 5.0, 10.0, 20.0, 15.0, 10.0, 7.0, 5.0, 4.0, 3.3, 2.6, 1.7,

@@ -36,7 +36,7 @@ GRAVITY_CONSTANT = 2
 def gravity_radial(r_m, model, gm, a_m, j2, g0):
     """Magnitude of the (radial, inward) gravitational acceleration at distance r_m.
 
-    In the equatorial plane the J2 gravitation stays radial (model.md 2):
+    In the equatorial plane the J2 gravitation stays radial (docs/model.md):
     g = GM/r^2 (1 + 1.5 J2 (a/r)^2)  (from U = GM/r [1 - J2 (a/r)^2 P2(sin phi)], phi = 0).
     """
     if model == GRAVITY_CONSTANT:

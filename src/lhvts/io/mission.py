@@ -1,6 +1,6 @@
 """Mission files: TOML -> validated :class:`lhvts.spec.Mission`.
 
-The file format is the contract in ``mission-format.md``. Every problem in a mission file is
+The file format is the contract in ``docs/mission-reference.md``. Every problem in a mission file is
 reported as one :class:`~lhvts.errors.InputError` naming the file, the dotted key and what is
 wrong (``stage.S31.motor.propellant_mass_kg: must be > 0 (got -5)``); nothing a user can write
 makes this module raise anything else.

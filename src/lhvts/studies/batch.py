@@ -1,7 +1,7 @@
 """The batch path shared by every study: one compiled mission, many parameter sets, one call of
 the parallel kernel (numba ``prange`` over whole flights).
 
-A study names parameters by the paths of mission-format.md. Paths that live in the engine's
+A study names parameters by the paths of docs/mission-reference.md. Paths that live in the engine's
 parameter vector (``Compiled.paths``: masses, scales, elevation, delays, pitch rates ...) are
 varied in place; any other numeric path (a table value, say) is varied by re-validating and
 re-compiling the mission for that flight (slower, same result).

@@ -1,4 +1,4 @@
-"""Monte Carlo samples of a mission's ``[dispersion]`` table (mission-format.md).
+"""Monte Carlo samples of a mission's ``[dispersion]`` table (docs/mission-reference.md).
 
 Reproducibility contract: the parameters of flight ``i`` depend only on ``(seed, i)``, never on
 how many flights are drawn, in which chunks, on which worker or in which order. Flight ``i`` owns

@@ -36,7 +36,7 @@ from lhvts.errors import InputError
 from lhvts.spec import Mission
 
 # Quantities of the statistics (JSON key -> dotted summary path), in display order. The first
-# three are the contract's (mission-format.md, `lhvts montecarlo --json`).
+# three are the contract's (docs/mission-reference.md, `lhvts montecarlo --json`).
 QUANTITIES = {
     "apogee_altitude_m": "apogee.altitude_m",
     "impact_downrange_m": "impact.downrange_m",
