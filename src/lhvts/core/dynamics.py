@@ -25,7 +25,7 @@ from numba import njit
 
 from lhvts.core.aerodynamics import V_MIN_MPS, aero_forces
 from lhvts.core.earth import gravity_radial
-from lhvts.core.environment import air_state, sample_air, store_air, wind_rate  # noqa: F401
+from lhvts.core.environment import air_state, store_air, wind_rate
 from lhvts.core.layout import (
     DYN_PROGRAM, DYN_RAMP, DYN_TURNING, I_GRAVITY, M_DYN, P_EARTH_A_M, P_EARTH_GM, P_EARTH_J2,
     P_EARTH_OMEGA, P_G0_MPS2, P_START_ALT_M, R_X, R_Y, THETA, V_X, V_Y, X_DRAG_N, X_F_AXIAL,

@@ -68,16 +68,6 @@ def store_air(s, up_x, up_y, alt_m, temp_K, pres_Pa, rho, sound_mps, v_A_x, v_A_
     aux[X_VA_Y] = v_A_y
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def sample_air(s, P, I, T, aux):
-    """The aux values a summary sample needs (altitude, Mach, q, air data, v_A), without the
-    forces: for summary-only runs' dense samples."""
-    (r_m, up_x, up_y, alt_m, temp_K, pres_Pa, rho, sound_mps, u_E_x, u_E_y, v_A_x, v_A_y, v_A,
-     mach, q_Pa) = air_state(s, P, I, T)
-    store_air(s, up_x, up_y, alt_m, temp_K, pres_Pa, rho, sound_mps, v_A_x, v_A_y, v_A, mach,
-              q_Pa, aux)
-
-
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def wind_rate(s, up_x, up_y, r_m, alt_m, I, T):
     """d(wind)/dt along the trajectory (inertial components): the wind w(h) east changes with

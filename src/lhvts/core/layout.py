@@ -16,7 +16,6 @@ from lhvts.core import registry as _R
 
 globals().update(_R.constants())
 
-STATE_NAMES = tuple(s.name for s in _R.STATE.slots)
 COLUMNS = tuple(_R.column_name(s) for s in _R.COLUMN_BLOCK.slots)
 CONDITION_CODES = dict(_R.CODES["COND_"])
 ACTION_CODES = dict(_R.CODES["ACT_"])
