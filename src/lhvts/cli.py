@@ -71,9 +71,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plots", action="store_true")
 
     p = sub.add_parser("calibrate", help="fit parameters so the summary matches targets")
-    _add_mission(p)
-    p.add_argument("--param", action="append", required=True, metavar="PATH")
-    p.add_argument("--target", action="append", required=True, metavar="KEY=VALUE")
+    p.add_argument("mission", nargs="?", default=None,
+                   help="mission file or built-in name (default: vsb30-v07; with --campaign, the "
+                        "mission of the flights that name none)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
+                   help="override a parameter path for this run (repeatable)")
+    p.add_argument("--allow-code", action="store_true",
+                   help="let the mission's [[routine]] Python files run (docs/routines.md); "
+                        "only for files you trust")
+    p.add_argument("--campaign", metavar="FILE",
+                   help="fit shared parameters to several flights (a campaign TOML file); "
+                        "--param and --target then add to the file (--target FLIGHT:KEY=VALUE)")
+    p.add_argument("--leave-one-out", action="store_true",
+                   help="with --campaign: refit once per fitted flight without it and report "
+                        "its prediction errors")
+    p.add_argument("--param", action="append", default=[], metavar="PATH")
+    p.add_argument("--target", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--bounds", action="append", default=[], metavar="PATH=LO:HI",
                    help="bound a fitted parameter (repeatable), within the mission's own ranges")
     p.add_argument("--tolerance", type=float, default=None, metavar="REL",

@@ -15,6 +15,9 @@ parameter in [LO, HI], inside the values the mission file allows (masses > 0, el
 |relative residual| (absolute for a zero target) a target may keep: exit code 3, "targets not
 met", and ``"success": false`` when any target misses it (the best point found and every
 residual are still printed); 0 when every target is met.
+
+``--campaign FILE`` fits shared parameters to several flights at once
+(``lhvts.commands.campaign``, ``lhvts.studies.campaign``).
 """
 
 from __future__ import annotations
@@ -24,6 +27,17 @@ import sys
 
 
 def main(args) -> int:
+    if getattr(args, "campaign", None):
+        from lhvts.commands.campaign import main as campaign_main
+        return campaign_main(args)
+    from lhvts.errors import InputError
+    if getattr(args, "leave_one_out", False):
+        raise InputError("--leave-one-out needs --campaign", key="--leave-one-out")
+    for opt, items, form in (("--param", args.param, "PATH"), ("--target", args.target, "KEY=VALUE")):
+        if not items:
+            raise InputError(f"give at least one {opt} {form} (or a --campaign file)", key=opt)
+    if args.mission is None:
+        args.mission = "vsb30-v07"
     from lhvts.io.mission import load_mission
     from lhvts.studies.calibrate import calibrate, reproduce_command
 

@@ -304,8 +304,9 @@ def _targets(targets):
     return list(targets)
 
 
-def calibrate(mission, params, targets, *, overrides=(), threads: int | None = None,
-              max_evaluations: int = 100, allow_code: bool = False) -> CalibrationResult:
+def calibrate(mission=None, params=(), targets=(), *, overrides=(), threads: int | None = None,
+              max_evaluations: int = 100, allow_code: bool = False, campaign=None,
+              leave_one_out: bool = False):
     """Fit parameter paths so that the flight's summary matches targets, as ``lhvts calibrate
     MISSION --param ... --target ...`` (weighted least squares on relative residuals, the
     Jacobian by central differences flown in one batch).
@@ -324,7 +325,21 @@ def calibrate(mission, params, targets, *, overrides=(), threads: int | None = N
     >>> df = r.to_pandas()
     >>> len(df) == r.summary()["evaluations"], list(df.columns[:3])
     (True, ['batch', 'point', 'launch.elevation_deg'])
+
+    ``campaign``: a campaign file (or its content as a dict) instead of mission, params and
+    targets: shared parameters fitted to several flights, held-out flights' errors, and with
+    ``leave_one_out`` each fitted flight predicted by a fit without it; returns a
+    ``lhvts.studies.campaign.CampaignResult`` (docs/api.md, "Campaigns").
     """
+    if campaign is not None:      # several flights: lhvts.studies.campaign
+        from lhvts.studies.campaign import run_campaign
+        if params or targets or overrides:
+            raise InputError("with campaign=, the parameters, targets and overrides are the "
+                             "campaign's (give them in it)", key="campaign")
+        return run_campaign(campaign, mission=mission, threads=threads,
+                            leave_one_out=leave_one_out, max_evaluations=max_evaluations)
+    if mission is None:
+        raise InputError("give a mission (or campaign=)", key="mission")
     from lhvts.core.compile import compile_mission
     from lhvts.studies.calibrate import calibrate as _calibrate, parse_params, reproduce_command
     m = _mission(mission, overrides, allow_code)

@@ -164,6 +164,35 @@ def _resolve(mission):
     return compile_mission(resolve(mission))
 
 
+def fd_points(x: np.ndarray, s: np.ndarray, lb: np.ndarray, ub: np.ndarray,
+              rel_step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The 2 n + 1 parameter rows of one evaluation: x itself, then x +- h along each axis
+    (``h`` relative to the value, or to the start's scale ``s`` near zero), one-sided at a
+    bound. Returns (rows, h+, h-)."""
+    n = x.size
+    h = rel_step * np.maximum(np.abs(x), s * 1e-2)
+    hp = np.minimum(h, np.maximum(ub - x, 0.0))
+    hm = np.minimum(h, np.maximum(x - lb, 0.0))
+    X = np.tile(x, (2 * n + 1, 1))
+    for j in range(n):
+        X[1 + 2 * j, j] += hp[j]
+        X[2 + 2 * j, j] -= hm[j]
+    return X, hp, hm
+
+
+def fd_jacobian(Y: np.ndarray, hp: np.ndarray, hm: np.ndarray) -> np.ndarray:
+    """d y / d x by central differences from the rows of :func:`fd_points` flown (Y: one row
+    per point, one column per quantity); a column whose neighbours failed stays 0."""
+    n = hp.size
+    J = np.zeros((Y.shape[1], n))
+    for j in range(n):
+        d = hp[j] + hm[j]
+        yp, ym = Y[1 + 2 * j], Y[2 + 2 * j]
+        if d > 0.0 and np.all(np.isfinite(yp)) and np.all(np.isfinite(ym)):
+            J[:, j] = (yp - ym) / d
+    return J
+
+
 class _Problem:
     """Residuals and their Jacobian from one batch call per point (cached for the solver)."""
 
@@ -203,26 +232,10 @@ class _Problem:
         if key in self.cache:
             return self.cache[key]
         x = self.x_of(z)
-        n = x.size
-        # relative to the value, or to the start's scale (|x0|, or 1 for a zero start) when
-        # the value is near zero
-        h = self.rel_step * np.maximum(np.abs(x), self.s * 1e-2)
-        # keep x +- h inside the bounds (one-sided there)
-        hp = np.minimum(h, np.maximum(self.ub - x, 0.0))
-        hm = np.minimum(h, np.maximum(x - self.lb, 0.0))
-        X = np.tile(x, (2 * n + 1, 1))
-        for j in range(n):
-            X[1 + 2 * j, j] += hp[j]
-            X[2 + 2 * j, j] -= hm[j]
+        X, hp, hm = fd_points(x, self.s, self.lb, self.ub, self.rel_step)
         Y = self.fly(X)
         r0 = self.residuals_of(Y[:1])[0]
-        J = np.zeros((len(self.targets), n))
-        for j in range(n):
-            d = hp[j] + hm[j]
-            yp, ym = Y[1 + 2 * j], Y[2 + 2 * j]
-            if d > 0.0 and np.all(np.isfinite(yp)) and np.all(np.isfinite(ym)):
-                # d r / d z_j = d r / d x_j * s_j
-                J[:, j] = (yp - ym) / d / self.scale * self.s[j]
+        J = fd_jacobian(Y, hp, hm) / self.scale[:, None] * self.s[None, :]
         self.cache = {key: (r0, J, Y[0])}
         return self.cache[key]
 
