@@ -87,12 +87,14 @@ def test_leave_one_out_predicts_each_fitted_flight(fitted):
 
 def test_parameter_sigma_is_the_target_sigma_over_the_slope():
     """Oracle: one parameter, one target: sigma_x = sigma_y / |dy/dx|, the slope from two flights
-    at +-0.5 % of the fitted value."""
-    target = _truth_flight(85.0)["apogee.altitude_m"]
+    at +-0.5 % of the fitted value. RK4 flights: the adaptive ones' step control makes a 1e-4
+    finite difference noisy at the per-cent level."""
+    target = lhvts.simulate(MISSION, overrides={**TRUTH, "launch.elevation_deg": 85.0},
+                            record=False).summary()["apogee"]["altitude_m"]
     camp = {"parameters": {THRUST: [0.9, 1.1]},
             "flight": [{"name": "A", "mission": MISSION, "targets": {"apogee.altitude_m": target},
                         "uncertainty": {"apogee.altitude_m": 2000.0},
-                        "overrides": {**BASE, "launch.elevation_deg": 85.0,
+                        "overrides": {"integrator.method": "rk4", "launch.elevation_deg": 85.0,
                                       "stage.S31.aero.cd_scale": 1.10, "stage.S30.aero.cd_scale": 1.10}}]}
     r = run_campaign(camp)
     x = r.parameters[THRUST]
