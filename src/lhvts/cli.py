@@ -94,6 +94,23 @@ def build_parser() -> argparse.ArgumentParser:
                         "a target misses it")
     p.add_argument("--json", action="store_true")
 
+    p = sub.add_parser("optimize", help="parameter values that maximise or minimise a summary "
+                                        "quantity under constraints")
+    _add_mission(p)
+    p.add_argument("--param", action="append", required=True, metavar="PATH=LO:HI",
+                   help="a parameter and its bounds (repeatable; A,B=LO:HI: one shared value)")
+    p.add_argument("--objective", required=True, metavar="max:KEY|min:KEY")
+    p.add_argument("--constraint", action="append", default=[], metavar="KEY<=V",
+                   help="KEY<=V or KEY>=V on a flat summary quantity (repeatable)")
+    p.add_argument("--method", choices=["auto", "gradient", "evolution"], default="auto",
+                   help="auto (default): gradient (SLSQP), differential evolution if that ends "
+                        "infeasible; evolution for rough problems")
+    p.add_argument("--seed", type=int, default=0, help="differential evolution's seed")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--out", metavar="DIR", help="folder for the optimum's flight "
+                   "(default ./lhvts-out/<mission>-optimum/)")
+    p.add_argument("--no-plots", action="store_true")
+
     p = sub.add_parser("montecarlo", help="dispersed flights from the mission's [dispersion]")
     _add_mission(p)
     p.add_argument("-n", type=int, default=1000, dest="n")
@@ -120,7 +137,7 @@ def _glue_values(argv: list[str]) -> list[str]:
     i = 0
     while i < len(argv):
         a = argv[i]
-        if a in ("--values", "--bounds") and i + 1 < len(argv) and argv[i + 1].startswith("-"):
+        if a in ("--values", "--bounds", "--param") and i + 1 < len(argv) and argv[i + 1].startswith("-"):
             out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue
