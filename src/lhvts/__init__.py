@@ -1,9 +1,10 @@
-"""lhvts: low-order hypersonic vehicle trajectory simulator (2-DoF, equatorial plane)."""
+"""lhvts: low-order hypersonic vehicle trajectory simulator (sounding rockets and hypersonic test
+vehicles over the rotating WGS84 Earth)."""
 
 __version__ = "0.1.0"
 
 __all__ = ["__version__", "simulate", "load_mission", "sweep", "montecarlo", "calibrate",
-           "size_payload"]
+           "size_payload", "optimize"]
 
 _STUDIES = ("sweep", "montecarlo", "calibrate", "size_payload")
 
@@ -15,6 +16,9 @@ def __getattr__(name):  # lazy: `import lhvts` stays light
     if name == "load_mission":
         from lhvts.io.mission import load_mission
         return load_mission
+    if name == "optimize":
+        from lhvts.studies.optimize import optimize
+        return optimize
     if name in _STUDIES:
         from lhvts.studies import api
         return getattr(api, name)
