@@ -111,6 +111,21 @@ def build_parser() -> argparse.ArgumentParser:
                    "(default ./lhvts-out/<mission>-optimum/)")
     p.add_argument("--no-plots", action="store_true")
 
+    p = sub.add_parser("wind-weighting", help="launcher settings that cancel the day's wind "
+                                              "(layer weighting factors, ballistic wind, Go/No-Go)")
+    _add_mission(p)
+    p.add_argument("--sounding", metavar="FILE",
+                   help="the day's wind: CSV or a University of Wyoming listing (default: the "
+                        "mission's own wind)")
+    p.add_argument("--target", metavar="LAT,LON",
+                   help="the wanted impact (default: the no-wind impact)")
+    p.add_argument("--tolerance-m", type=float, default=100.0, metavar="M",
+                   help="iterate flown trajectories until the impact is this close (default 100)")
+    p.add_argument("--layers", metavar="Z0,Z1,...", help="layer boundaries in m")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--out", metavar="DIR")
+    p.add_argument("--no-plots", action="store_true")
+
     p = sub.add_parser("montecarlo", help="dispersed flights from the mission's [dispersion]")
     _add_mission(p)
     p.add_argument("-n", type=int, default=1000, dest="n")

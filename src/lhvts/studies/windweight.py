@@ -1,0 +1,271 @@
+"""Wind weighting: the launcher settings that bring the impact back to its no-wind point (or a
+target) despite the day's wind profile, from flown trajectories.
+
+The method (the classical one of sounding-rocket ranges, after Lewis; computed here from lhvts's
+own flights instead of tabulated ballistic factors):
+
+1. Layer sensitivities: for each altitude layer k, the vehicle is flown with a unit wind (1 m/s
+   toward the east, then toward the north) inside the layer only; the impact's displacement from
+   the no-wind impact, in local east/north metres, is D_k^E and D_k^N per m/s.
+2. Weighting factors: weight_east_k = D_k^E . e / sum_j D_j^E . e (the along-wind share of
+   layer k; likewise north), so they sum to 1; their cumulative curve shows where the wind
+   matters. The ballistic wind of a profile is sum_k weight_k * w_k, w_k the profile's mean
+   wind over the layer; the predicted displacement is sum_k (D_k^E w_k^E + D_k^N w_k^N).
+3. Correction: the launcher's tilt from the vertical as a vector t = (90 - elevation) (sin az,
+   cos az) (east, north, degrees); its Jacobian J = d impact / d t from four no-wind flights at
+   +-0.1 deg. The linear correction is t_1 = t_0 - J^-1 (predicted displacement + nominal impact
+   - target); then flown trajectories with the full profile are iterated, t <- t - J^-1 miss,
+   until the miss is within ``tolerance_m`` (100 m by default). A tilt that crosses the vertical
+   gives an elevation <= 90 deg with the azimuth turned by 180 deg.
+4. Go/No-Go: the corrected elevation and azimuth inside the launcher's limits and the corrected
+   impact inside the mission's ``[range_safety]`` polygon (when it has one).
+
+The vehicle's response to wind is the mission's dynamic model: the point mass's weathercocking
+overstates it (docs/model.md), a rigid body is the model to weight winds with.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+
+from lhvts.errors import InputError
+
+DEFAULT_LAYERS_M = (0.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 3000.0, 5000.0, 7000.0, 10000.0,
+                    13000.0, 16000.0, 20000.0, 25000.0, 30000.0, 40000.0, 60000.0, 80000.0)
+TILT_STEP_DEG = 0.1
+_EDGE_M = 1.0          # the wind steps from 0 to its value over 1 m at a layer's edges
+
+
+def _table(alt, values):
+    from lhvts.spec import Table
+    return Table(("altitude_m",), (np.asarray(alt, float),), np.asarray(values, float))
+
+
+def _layer_wind(bottom: float, top: float, east: float, north: float):
+    """(east table, north table): the wind (east, north) inside [bottom, top], 0 outside."""
+    alt = [min(bottom - 2 * _EDGE_M, -1000.0), bottom - _EDGE_M, bottom, top, top + _EDGE_M,
+           max(top + 2 * _EDGE_M, 1e6)]
+    shape = [0.0, 0.0, 1.0, 1.0, 0.0, 0.0]
+    return _table(alt, [east * s for s in shape]), _table(alt, [north * s for s in shape])
+
+
+def _tilt_of(elevation_deg: float, azimuth_deg: float) -> np.ndarray:
+    z = 90.0 - elevation_deg
+    a = math.radians(azimuth_deg)
+    return np.array([z * math.sin(a), z * math.cos(a)])
+
+
+def _settings_of(tilt: np.ndarray, azimuth_if_vertical: float) -> tuple[float, float]:
+    """(elevation, azimuth in [0, 360)) of a tilt vector; the vertical keeps the given azimuth."""
+    z = float(np.hypot(*tilt))
+    if z < 1e-12:
+        return 90.0, azimuth_if_vertical % 360.0
+    return 90.0 - z, math.degrees(math.atan2(tilt[0], tilt[1])) % 360.0
+
+
+class _Flights:
+    """The mission flown with other winds and launcher settings; impacts in local metres."""
+
+    def __init__(self, mission):
+        from lhvts.flight import resolve
+        self.m = resolve(mission)
+        if self.m.launch is None:
+            raise InputError("wind weighting needs a rail launch ([launch]): the launcher's "
+                             "elevation and azimuth are what it corrects", key="launch")
+        self.count = 0
+        self.engine_s = 0.0
+        self.origin = None
+
+    def fly(self, tilt: np.ndarray, east=None, north=None) -> dict:
+        import lhvts
+        la = self.m.launch
+        az0 = la.azimuth_deg if la.azimuth_deg is not None else (90.0 if la.direction == "east" else 270.0)
+        el, az = _settings_of(tilt, az0)
+        env = dataclasses.replace(self.m.environment, wind=east, wind_north=north)
+        m = dataclasses.replace(self.m, environment=env,
+                                launch=dataclasses.replace(la, elevation_deg=el, azimuth_deg=az))
+        t0 = time.perf_counter()
+        s = lhvts.simulate(m, record=False).summary()
+        self.engine_s += time.perf_counter() - t0
+        self.count += 1
+        imp = s.get("impact") or {}
+        if imp.get("latitude_deg") is None:
+            raise InputError("a wind-weighting flight has no impact (it ends before the ground)",
+                             key="integrator.max_time_s")
+        p = {"latitude_deg": imp["latitude_deg"], "longitude_deg": imp["longitude_deg"],
+             "elevation_deg": el, "azimuth_deg": az}
+        if self.origin is None:
+            self.origin = p
+        p["east_m"], p["north_m"] = self.local(p)
+        return p
+
+    def local(self, p) -> tuple[float, float]:
+        """East and north metres of an impact from the no-wind impact (the geodesic's length
+        along its azimuth at the origin)."""
+        from lhvts.core.earth import WGS84_A_M
+        from lhvts.core.geodesy import WGS84_F, geodesic_inverse
+        o = self.origin
+        s, a1, _, _ = geodesic_inverse(math.radians(o["latitude_deg"]), math.radians(o["longitude_deg"]),
+                                       math.radians(p["latitude_deg"]), math.radians(p["longitude_deg"]),
+                                       WGS84_A_M, WGS84_F)
+        return (0.0, 0.0) if s == 0.0 else (s * math.sin(a1), s * math.cos(a1))
+
+
+def _profile(m, sounding, layers) -> tuple[np.ndarray, np.ndarray, tuple]:
+    """Mean east and north wind over each layer, and the full-profile tables."""
+    if sounding is not None:
+        alt, e, n = sounding.altitude_m, sounding.east_mps, sounding.north_mps
+    else:
+        env = m.environment
+        if env.wind is None and env.wind_north is None:
+            raise InputError("no wind to weight: give --sounding FILE or a mission with "
+                             "[environment] wind", key="environment.wind")
+        grid = np.union1d(*(t.grid[0] for t in (env.wind, env.wind_north) if t is not None))
+        alt = grid
+        e = np.interp(grid, env.wind.grid[0], env.wind.values) if env.wind is not None else 0 * grid
+        n = (np.interp(grid, env.wind_north.grid[0], env.wind_north.values)
+             if env.wind_north is not None else 0 * grid)
+    means_e, means_n = [], []
+    for b, t in zip(layers[:-1], layers[1:]):
+        z = np.linspace(b, t, 41)
+        means_e.append(float(np.mean(np.interp(z, alt, e))))
+        means_n.append(float(np.mean(np.interp(z, alt, n))))
+    return np.array(means_e), np.array(means_n), (_table(alt, e), _table(alt, n))
+
+
+def _check_layers(layers) -> tuple[float, ...]:
+    lay = tuple(float(x) for x in layers)
+    if len(lay) < 2 or any(not math.isfinite(x) for x in lay) or any(hi <= lo for lo, hi in zip(lay[:-1], lay[1:])):
+        raise InputError("the layer boundaries must be at least two finite, increasing altitudes",
+                         key="--layers")
+    return lay
+
+
+def _jacobian(fl: _Flights, t0: np.ndarray) -> np.ndarray:
+    """d impact (east, north m) / d tilt (east, north deg), central differences, no wind."""
+    J = np.zeros((2, 2))
+    for j in range(2):
+        dt = np.zeros(2)
+        dt[j] = TILT_STEP_DEG
+        a, b = fl.fly(t0 + dt), fl.fly(t0 - dt)
+        J[:, j] = [(a["east_m"] - b["east_m"]) / (2 * TILT_STEP_DEG),
+                   (a["north_m"] - b["north_m"]) / (2 * TILT_STEP_DEG)]
+    return J
+
+
+def _limits(launch, limits) -> dict:
+    """The launcher's limits: ``limits`` (elevation_min_deg ... azimuth_max_deg), else the
+    mission's [launch] keys of the same names, else none (elevation <= 90)."""
+    out = {}
+    for k in ("elevation_min_deg", "elevation_max_deg", "azimuth_min_deg", "azimuth_max_deg"):
+        v = (limits or {}).get(k, getattr(launch, k, None))
+        out[k] = None if v is None else float(v)
+    return out
+
+
+def _azimuth_inside(az: float, lo: float | None, hi: float | None) -> bool:
+    if lo is None and hi is None:
+        return True
+    lo = 0.0 if lo is None else lo
+    hi = 360.0 if hi is None else hi
+    return (az - lo) % 360.0 <= (hi - lo) % 360.0 or hi - lo >= 360.0
+
+
+def go_no_go(m, corrected: dict, impact: dict, limits: dict, converged: bool) -> tuple[bool, list[str]]:
+    reasons = []
+    el, az = corrected["elevation_deg"], corrected["azimuth_deg"]
+    if not converged:
+        reasons.append("the correction did not bring the impact within the tolerance")
+    if limits["elevation_min_deg"] is not None and el < limits["elevation_min_deg"]:
+        reasons.append(f"elevation {el:.3f} deg below the launcher's minimum {limits['elevation_min_deg']:g}")
+    if limits["elevation_max_deg"] is not None and el > limits["elevation_max_deg"]:
+        reasons.append(f"elevation {el:.3f} deg above the launcher's maximum {limits['elevation_max_deg']:g}")
+    if not _azimuth_inside(az, limits["azimuth_min_deg"], limits["azimuth_max_deg"]):
+        reasons.append(f"azimuth {az:.3f} deg outside the launcher's range "
+                       f"[{limits['azimuth_min_deg']}, {limits['azimuth_max_deg']}]")
+    rs = getattr(m, "range_safety", None)
+    if rs is not None:
+        from lhvts.geography import inside_polygon
+        if not bool(inside_polygon(np.array([impact["latitude_deg"]]), np.array([impact["longitude_deg"]]),
+                                   np.asarray(rs.latitude_deg), np.asarray(rs.longitude_deg))[0]):
+            reasons.append(f"the corrected impact is outside the range-safety area {rs.label!r}")
+    return not reasons, reasons
+
+
+def wind_weighting(mission, sounding=None, *, layers=DEFAULT_LAYERS_M, target=None,
+                   tolerance_m: float = 100.0, max_iterations: int = 10, limits=None) -> dict:
+    """Weighting factors, ballistic wind, predicted and flown impacts and corrected settings
+    (module docstring). ``sounding``: a :class:`lhvts.io.sounding.Sounding` (None: the mission's
+    own wind); ``target``: (latitude, longitude) of the wanted impact (None: the no-wind one)."""
+    if not (math.isfinite(tolerance_m) and tolerance_m > 0):
+        raise InputError("must be a number > 0", key="--tolerance-m")
+    lay = _check_layers(layers)
+    fl = _Flights(mission)
+    m = fl.m
+    we, wn, (tab_e, tab_n) = _profile(m, sounding, lay)
+    la = m.launch
+    az0 = la.azimuth_deg if la.azimuth_deg is not None else (90.0 if la.direction == "east" else 270.0)
+    t0 = _tilt_of(la.elevation_deg, az0)
+    nominal = fl.fly(t0)
+    D_e, D_n = [], []
+    for b, t in zip(lay[:-1], lay[1:]):
+        p = fl.fly(t0, *_layer_wind(b, t, 1.0, 0.0))
+        D_e.append((p["east_m"], p["north_m"]))
+        p = fl.fly(t0, *_layer_wind(b, t, 0.0, 1.0))
+        D_n.append((p["east_m"], p["north_m"]))
+    D_e, D_n = np.array(D_e), np.array(D_n)
+    w_e = D_e[:, 0] / D_e[:, 0].sum()
+    w_n = D_n[:, 1] / D_n[:, 1].sum()
+    predicted = D_e.T @ we + D_n.T @ wn
+    uncorrected = fl.fly(t0, tab_e, tab_n)
+    goal = np.zeros(2) if target is None else np.array(fl.local({"latitude_deg": target[0],
+                                                                  "longitude_deg": target[1]}))
+    J = _jacobian(fl, t0)
+    tilt = t0 - np.linalg.solve(J, predicted - goal)
+    linear = _settings_of(tilt, az0)
+    history = []
+    for _ in range(max_iterations):
+        p = fl.fly(tilt, tab_e, tab_n)
+        miss = np.array([p["east_m"], p["north_m"]]) - goal
+        history.append({"elevation_deg": p["elevation_deg"], "azimuth_deg": p["azimuth_deg"],
+                        "miss_m": float(np.hypot(*miss))})
+        if np.hypot(*miss) <= tolerance_m:
+            break
+        tilt = tilt - np.linalg.solve(J, miss)
+    converged = history[-1]["miss_m"] <= tolerance_m
+    lim = _limits(la, limits)
+    corrected = {"elevation_deg": p["elevation_deg"], "azimuth_deg": p["azimuth_deg"]}
+    go, reasons = go_no_go(m, corrected, p, lim, converged)
+
+    def point(q):
+        return {k: q[k] for k in ("latitude_deg", "longitude_deg", "east_m", "north_m")}
+    return {
+        "mission": m.name,
+        "layers": [{"altitude_bottom_m": b, "altitude_top_m": t, "weight_east": float(w_e[k]),
+                    "weight_north": float(w_n[k]), "mean_wind_east_mps": float(we[k]),
+                    "mean_wind_north_mps": float(wn[k]),
+                    "displacement_per_mps_east_wind_m": D_e[k].tolist(),
+                    "displacement_per_mps_north_wind_m": D_n[k].tolist()}
+                   for k, (b, t) in enumerate(zip(lay[:-1], lay[1:]))],
+        "ballistic_wind": {"east_mps": float(w_e @ we), "north_mps": float(w_n @ wn)},
+        "predicted_displacement_m": {"east_m": float(predicted[0]), "north_m": float(predicted[1])},
+        "nominal_impact": point(nominal),
+        "uncorrected_impact": point(uncorrected),
+        "target_impact": None if target is None else {"latitude_deg": target[0], "longitude_deg": target[1]},
+        "nominal_settings": {"elevation_deg": la.elevation_deg, "azimuth_deg": az0 % 360.0},
+        "linear_correction": {"elevation_deg": linear[0], "azimuth_deg": linear[1]},
+        "corrected": corrected,
+        "corrected_impact": point(p),
+        "iterations": history,
+        "converged": converged,
+        "tolerance_m": tolerance_m,
+        "limits": lim,
+        "go": go,
+        "reasons": reasons,
+        "flights": fl.count,
+        "engine_s": fl.engine_s,
+    }
