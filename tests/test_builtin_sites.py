@@ -3,7 +3,7 @@
 them. Oracles: the file of vsb30-v07 (the vehicle is copied from it), the published site
 coordinates cited in the files (degrees, minutes, seconds), pyproj.Geod (GeographicLib) for the
 estimated nominal impact points along the launch azimuth's geodesic, and a brute-force
-point-in-polygon count (matplotlib.path.Path) beside lhvts.studies.impact.inside_polygon.
+point-in-polygon count (matplotlib.path.Path) beside lhvts.geography.inside_polygon.
 Flying them (impact inside the polygon, the dispersion block) is the 3-D engine's test."""
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from lhvts.io.mission import BUILTIN_DIR, builtin_missions
-from lhvts.studies import impact as IM
+from lhvts.geography import inside_polygon
 
 SITES = ("vsb30-alcantara", "vsb30-esrange")
 # the estimated nominal range along the azimuth each file's comments state (km), and the margin
@@ -87,7 +87,7 @@ def test_polygon_holds_the_estimated_nominal_impact(name):
     """Oracles: pyproj.Geod's direct geodesic for the estimated nominal impact (the stated range
     along the launch azimuth from the site), which the file's comments must quote to 1e-4 deg; a
     brute-force point-in-polygon count (matplotlib.path.Path) agreeing with
-    lhvts.studies.impact.inside_polygon; the geodesic distance from that point to every edge
+    lhvts.geography.inside_polygon; the geodesic distance from that point to every edge
     (straight in longitude/latitude, densified) at least the margin."""
     from matplotlib.path import Path as MPath
     from pyproj import Geod
@@ -105,7 +105,7 @@ def test_polygon_holds_the_estimated_nominal_impact(name):
     quoted = (float(m[1]) * (1 if m[2] == "N" else -1), float(m[3]) * (1 if m[4] == "E" else -1))
     assert quoted == pytest.approx((lat, lon), abs=1e-4)
     assert f"{RANGE_KM[name]} km" in text
-    assert IM.inside_polygon(np.array([lat]), np.array([lon]), lat_v, lon_v)[0]
+    assert inside_polygon(np.array([lat]), np.array([lon]), lat_v, lon_v)[0]
     assert MPath(np.c_[lon_v, lat_v]).contains_point((lon, lat))
     t = np.linspace(0.0, 1.0, 2001)
     for i in range(len(lat_v)):

@@ -93,6 +93,12 @@ BAD = [
     ({"longitude_deg": [0, 0, 1]}, "range_safety.latitude_deg", "missing required key"),
     ({"latitude_deg": [0, 1, 1], "longitude_deg": [0, 0, 1], "vertices": 3},
      "range_safety.vertices", "unknown key"),
+    ({"latitude_deg": [0, 1, 0, 1], "longitude_deg": [0, 1, 1, 0]}, "range_safety.latitude_deg",
+     "intersects itself (a bow-tie)"),
+    ({"latitude_deg": [65, 65, 65, 65, 90], "longitude_deg": [0, 90, 180, 270, 0]},
+     "range_safety.latitude_deg", "north pole alone"),
+    ({"latitude_deg": [0, 0, 1], "longitude_deg": [-200, 180, 0]}, "range_safety.longitude_deg",
+     "a polygon spans at most 360 deg"),
 ]
 
 
@@ -362,3 +368,42 @@ def test_ellipses_reach_the_study_files(study, tmp_path):
     names = set(_kml_placemarks(tmp_path / "impacts.kml"))
     assert {"ellipse 1 sigma", "ellipse 2 sigma", "ellipse 3 sigma", "ellipse 50 %",
             "ellipse 90 %", "ellipse 99 %", "launch site"} <= names
+
+
+# ---------------------------------------------------------------------------------------------
+# polygons as written: the wide box of the range-safety issue, from Esrange
+
+WIDE_BOX = {"name": "wide box", "latitude_deg": [60.0, 60.0, 75.0, 75.0],
+            "longitude_deg": [-100.0, 100.0, 100.0, -100.0]}
+
+
+@pytest.mark.parametrize("longitude,outside", [(None, False), (150.0, True)])
+def test_wide_box_from_esrange_counts_what_it_says(tmp_path, longitude, outside):
+    """Oracle: matplotlib.path.Path on the box's vertices as written (longitudes -100 .. 100,
+    latitudes 60 .. 75: 200 deg wide through Greenwich) for the same impacts: from Esrange
+    (21.1 E) every impact is inside, from Esrange moved to 150 E every one is outside; before,
+    the box was turned into the 160 deg box through the antimeridian and both counts were
+    wrong. impacts.geojson writes the polygon tested: the same vertices."""
+    from matplotlib.path import Path
+
+    from lhvts.commands.montecarlo import write_outputs
+    from lhvts.studies.montecarlo import run_montecarlo
+    raw = tomllib.loads(builtin_path("vsb30-esrange").read_text(encoding="utf-8"))
+    raw["range_safety"] = WIDE_BOX
+    if longitude is not None:
+        raw["launch"]["longitude_deg"] = longitude
+    r = run_montecarlo(mission_from_dict(raw, source="esrange.toml"), 6, seed=2,
+                       method="adaptive", progress=False)
+    st = r.statistics()
+    p = st["impact_dispersion"]["probability_outside_polygon"]
+    lat, lon = r.impact_points()
+    inside = Path(np.column_stack([WIDE_BOX["longitude_deg"], WIDE_BOX["latitude_deg"]])
+                  ).contains_points(np.column_stack([lon, lat]))
+    assert len(lat) == p["impacts"] == 6
+    assert p["outside"] == int((~inside).sum()) == (6 if outside else 0)
+    write_outputs(r, st, tmp_path, "csv", plots=False)
+    doc = _strict((tmp_path / "impacts.geojson").read_text())
+    ring = [f for f in doc["features"] if f["properties"]["name"] == "wide box"][0]
+    ring = ring["geometry"]["coordinates"][0]
+    assert ring == [[x, y] for x, y in zip(WIDE_BOX["longitude_deg"] + [-100.0],
+                                           WIDE_BOX["latitude_deg"] + [60.0])]

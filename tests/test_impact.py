@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from lhvts.geography import inside_polygon
 from lhvts.studies import impact as IM
 
 NOM = (-2.9, -44.0)     # a nominal impact point off the Brazilian coast (deg)
@@ -144,19 +145,19 @@ def test_probability_outside_polygon_matches_brute_force(poly):
 
 
 def test_polygon_across_the_antimeridian_and_none_outside():
-    """Oracle: matplotlib.path on longitudes unwrapped to [0, 360) (a polygon across 180 deg), and
-    with no impact outside the Clopper-Pearson interval is [0, 1 - (a/2)^(1/n)] (closed form)."""
+    """Oracle: matplotlib.path on longitudes unwrapped to [0, 360) (a polygon across 180 deg,
+    written with longitudes beyond 180 as lhvts.geography reads it), and with no impact outside
+    the Clopper-Pearson interval is [0, 1 - (a/2)^(1/n)] (closed form)."""
     nom = (10.0, 179.9)
     rng = np.random.default_rng(4)
     e, n_ = rng.normal(0, 20, 500), rng.normal(0, 20, 500)
     lat, lon = IM.latlon_of_east_north_km(e, n_, *nom)
     assert lon.min() < -179 and lon.max() > 179
-    poly = [(9.5, 179.7), (10.5, 179.7), (10.5, -179.5), (9.5, -179.5)]
-    got = IM.inside_polygon(lat, lon, [p[0] for p in poly], [p[1] for p in poly])
-    shifted = [(p[0], p[1] % 360.0) for p in poly]
-    want = _poly_path(shifted).contains_points(np.column_stack([lon % 360.0, lat]))
+    poly = [(9.5, 179.7), (10.5, 179.7), (10.5, 180.5), (9.5, 180.5)]
+    got = inside_polygon(lat, lon, [p[0] for p in poly], [p[1] for p in poly])
+    want = _poly_path(poly).contains_points(np.column_stack([lon % 360.0, lat]))
     assert np.array_equal(got, want) and 0 < got.sum() < len(got)
-    big = [(0.0, 170.0), (20.0, 170.0), (20.0, -170.0), (0.0, -170.0)]
+    big = [(0.0, 170.0), (20.0, 170.0), (20.0, 190.0), (0.0, 190.0)]
     pr = IM.impact_dispersion(lat, lon, *nom, polygon=big)["probability_outside_polygon"]
     assert pr["outside"] == 0
     assert pr["interval"][0] == 0.0

@@ -17,6 +17,7 @@ from typing import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
+from lhvts.geography import check_polygon, near_longitude
 from lhvts.plots import _Fig
 
 GROUND_TRACK = "ground_track.png"
@@ -33,12 +34,15 @@ def _continuous_lon(lon: np.ndarray) -> np.ndarray:
     return out
 
 
-def _polygon_lonlat(polygon, ref_lon: float, per_edge: int = 16):
-    """A closed polygon's (lon, lat) densified along its edges (edges straight in lon/lat, as the
-    probability is computed), longitudes within 180 deg of ref_lon."""
-    from lhvts.studies.impact import check_polygon, near_longitude
+def _polygon_lonlat(polygon, ref_lon: float | None = None, per_edge: int = 16):
+    """A closed polygon's (lon, lat) densified along its edges (edges straight in lon/lat between
+    the vertices as written, as the probability is computed). ``ref_lon``: the whole polygon
+    moved by the whole turns that bring its middle longitude nearest it (the same polygon, drawn
+    beside a track), never vertex by vertex."""
     plat, plon = check_polygon(polygon)
-    plon = near_longitude(plon, ref_lon)
+    if ref_lon is not None:
+        mid = 0.5 * (plon.min() + plon.max())
+        plon = plon + (float(near_longitude(mid, ref_lon)) - mid)
     la = np.append(plat, plat[0])
     lo = np.append(plon, plon[0])
     t = np.linspace(0.0, 1.0, per_edge, endpoint=False)
@@ -73,7 +77,6 @@ def ground_track(path, lat_deg, lon_deg, alt_m=None, events: Iterable[Mapping] =
     if ok.any():
         i0 = np.argmax(ok)
         ax.plot(lon[i0], lat[i0], marker="^", color="k", ms=8, ls="none", label="launch")
-    from lhvts.studies.impact import near_longitude
     ref = float(lon[ok][0]) if ok.any() else 0.0
     shown = 0
     for k, ev in enumerate(events):
@@ -135,7 +138,7 @@ def impact_dispersion(path, lat_deg, lon_deg, dispersion: Mapping, polygon: Sequ
     if not (cov is not None and ell):
         notes.append("no ellipse: " + dispersion.get("reasons", {}).get("ellipses", "not computed"))
     if polygon is not None:
-        plo, pla = _polygon_lonlat(polygon, lon0)
+        plo, pla = _polygon_lonlat(polygon)
         pe, pn = IM.east_north_km(pla, plo, lat0, lon0)
         ax.plot(pe, pn, color="tab:red", lw=1.8, label=polygon_name or "range-safety area")
         pr = dispersion.get("probability_outside_polygon")

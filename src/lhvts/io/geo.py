@@ -7,8 +7,10 @@ Build the features with ``track_features`` / ``impact_features`` and write them 
 section 3.1.1: longitude first; altitude third and optional). Polygons are closed rings with
 the exterior counter-clockwise (RFC 7946 section 3.1.6, the right-hand rule). A ground track that
 crosses the antimeridian is cut there into a MultiLineString (RFC 7946 section 3.1.9); polygons
-(ellipses, the range-safety area) are not cut: their longitudes stay continuous and may leave
-[-180, 180] near the antimeridian. KML writes the same features (altitudes absolute); simplekml
+are not cut: an ellipse's longitudes are made continuous and may leave [-180, 180] near the
+antimeridian, and the range-safety polygon is written with exactly the vertices it was given and
+tested with (``lhvts.geography``: one across the antimeridian is written with longitudes beyond
+180, a polar cap closes along the pole's latitude). KML writes the same features (altitudes absolute); simplekml
 is imported only when a KML file is written.
 """
 
@@ -22,6 +24,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
+from lhvts.geography import check_polygon, near_longitude, ring_vertices, signed_area
 from lhvts.io.output import atomic_open, dumps, jsonable
 
 STYLES = {   # KML colours (aabbggrr) and widths per feature style
@@ -75,17 +78,15 @@ def _cut_antimeridian(pts: list[tuple]) -> list[list[tuple]]:
     return [c for c in parts if len(c) >= 2]
 
 
-def _ring(lon, lat) -> list[tuple]:
-    """A closed, counter-clockwise ring of positions from vertex arrays (closing optional)."""
-    from lhvts.studies.impact import near_longitude
-    lon = np.asarray(lon, dtype=float)
-    lat = np.asarray(lat, dtype=float)
-    if lon[0] == lon[-1] and lat[0] == lat[-1]:
-        lon, lat = lon[:-1], lat[:-1]
-    ref = lon[0]
-    lon = near_longitude(lon, ref)                      # continuous across the antimeridian
-    area = 0.5 * np.sum(lon * np.roll(lat, -1) - np.roll(lon, -1) * lat)
-    if area < 0:
+def _ring(lon, lat, continuous: bool = True) -> list[tuple]:
+    """A closed, counter-clockwise ring of positions from vertex arrays (closing optional; a
+    clockwise ring reversed). ``continuous``: longitudes made continuous across the
+    antimeridian (a ring lhvts drew itself, such as an ellipse); otherwise the vertices exactly
+    as given (a range-safety polygon: the polygon that was tested)."""
+    lat, lon = ring_vertices(lat, lon)
+    if continuous:
+        lon = near_longitude(lon, lon[0])
+    if signed_area(lat, lon) < 0:
         lon, lat = lon[::-1], lat[::-1]
     pts = [_pos(x, y) for x, y in zip(lon, lat)]
     return pts + [pts[0]]
@@ -124,10 +125,10 @@ def track_features(lat_deg, lon_deg, alt_m=None, events: Iterable[Mapping] = (),
 
 def polygon_feature(polygon: Sequence, name: str | None = None,
                     properties: Mapping | None = None) -> GeoFeature:
-    """The range-safety polygon ([(lat, lon), ...]) as a closed counter-clockwise Polygon."""
-    from lhvts.studies import impact as IM
-    plat, plon = IM.check_polygon(polygon)
-    return GeoFeature("Polygon", _ring(plon, plat), name or "range-safety area", "polygon",
+    """The range-safety polygon ([(lat, lon), ...]) as a closed counter-clockwise Polygon of its
+    vertices as given (``lhvts.geography``: what the probability of landing outside tests)."""
+    plat, plon = check_polygon(polygon)
+    return GeoFeature("Polygon", _ring(plon, plat, continuous=False), name or "range-safety area", "polygon",
                       dict(properties or {}))
 
 

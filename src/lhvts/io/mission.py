@@ -41,6 +41,7 @@ import numpy as np
 
 from lhvts import spec
 from lhvts.errors import InputError
+from lhvts.geography import polygon_problem
 from lhvts.core.tables import check_breakpoints, check_values
 
 RK4_STEP_MAX_S = 1.0      # the longest fixed step accepted (the adaptive first step may be longer)
@@ -1485,9 +1486,6 @@ def _check_integrator(integrator: spec.Integrator, ctx) -> None:
                       "integrator.output_step_s")
 
 
-MIN_POLYGON_VERTICES = 3
-
-
 def _range_safety(d, ctx) -> spec.RangeSafety:
     """[range_safety] of a file: the section's keys, then the polygon (``_check_range_safety``)."""
     v = _section(d, _SCHEMA["range_safety"], "range_safety", ctx)
@@ -1499,9 +1497,10 @@ def _range_safety(d, ctx) -> spec.RangeSafety:
 
 
 def _check_range_safety(rs: spec.RangeSafety, ctx) -> None:
-    """The polygon: at least 3 distinct vertices (a repeated first vertex at the end closes the
-    ring, as GeoJSON writes it, and is allowed), latitudes and longitudes of the same length,
-    finite, in range, not all on one line (no area). Self-intersection is not checked."""
+    """The polygon: latitudes and longitudes of the same length, finite, in range, then the
+    rules of ``lhvts.geography.polygon_problem`` on the vertices as written (at least 3
+    distinct; a repeated first vertex at the end closes the ring, as GeoJSON writes it; at most
+    360 deg of longitude; no lone vertex at a pole; not self-intersecting; some area)."""
     sch = _SCHEMA["range_safety"]
     if rs.name is not None and not isinstance(rs.name, str):
         raise ctx.err(f"expected a string, got {_what(rs.name)}", "range_safety.name")
@@ -1522,20 +1521,9 @@ def _check_range_safety(rs: spec.RangeSafety, ctx) -> None:
     if len(lat) != len(lon):
         raise ctx.err(f"has {len(lon)} vertices but range_safety.latitude_deg has {len(lat)}: "
                       "give one longitude per latitude", "range_safety.longitude_deg")
-    pts = np.column_stack([lat, lon])
-    if len(pts) > 1 and np.all(pts[0] == pts[-1]):
-        pts = pts[:-1]                               # the closing vertex, as in GeoJSON
-    distinct = len(np.unique(pts, axis=0)) if len(pts) else 0
-    if distinct < MIN_POLYGON_VERTICES:
-        raise ctx.err(f"a polygon needs at least {MIN_POLYGON_VERTICES} distinct vertices "
-                      f"(got {distinct})", "range_safety.latitude_deg")
-    x, y = pts[:, 1], pts[:, 0]
-    x = x - 360.0 * np.round((x - x[0]) / 360.0)     # continuous across the antimeridian
-    area = 0.5 * abs(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-    span = max(np.ptp(x), np.ptp(y))
-    if not area > 1e-12 * span * span:
-        raise ctx.err("the vertices lie on one line: the polygon has no area",
-                      "range_safety.latitude_deg")
+    problem = polygon_problem(lat, lon)
+    if problem is not None:
+        raise ctx.err(problem[1], f"range_safety.{problem[0]}")
 
 
 def _check_window(w: spec.Window, ctx) -> None:

@@ -17,13 +17,14 @@ and longitudes; see docs/geodesy.md):
   radii; the Gaussian value sqrt(-2 ln(1 - p)) beside it), each with semi-axes in km, the major
   axis' orientation (deg clockwise from north, 0..180) and the fraction of the sample inside;
 - ``probability_outside_polygon``: the fraction of impacts outside a range-safety polygon
-  (latitude/longitude vertices; edges straight in longitude/latitude as in GeoJSON, RFC 7946
-  section 3.1.1) with its Clopper-Pearson ("exact") binomial confidence interval
+  (latitude/longitude vertices taken as written, edges straight in longitude/latitude as in
+  GeoJSON, RFC 7946 section 3.1.1; the rules, antimeridian and poles included, are those of
+  ``lhvts.geography``) with its Clopper-Pearson ("exact") binomial confidence interval
   (scipy.stats.binomtest), which never leaves [0, 1] and stays meaningful with no impact outside.
 
 A block that cannot be computed is ``None`` with its reason in ``reasons`` (fewer than 3 impacts,
 a singular covariance, no polygon). Bad arguments (shapes, a polygon of fewer than 3 vertices)
-raise ValueError.
+raise ValueError (a polygon: with the reason ``lhvts.geography`` gives).
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ import math
 import numpy as np
 
 from lhvts.core.geodesy import WGS84_A_M, WGS84_F, geodesic_direct_array, geodesic_inverse_array
+from lhvts.geography import check_polygon, inside_polygon
 
 SIGMAS = (1.0, 2.0, 3.0)
 CONTAINMENT = (0.50, 0.90, 0.99)
@@ -101,52 +103,6 @@ def ellipse_outline_km(center_km, cov, k: float, n: int = 73) -> tuple[np.ndarra
     if np.linalg.det(v) < 0:                        # keep the turning sense counter-clockwise
         pts = pts[:, ::-1]
     return center_km[0] + pts[0], center_km[1] + pts[1]
-
-
-def near_longitude(lon_deg, ref_deg: float):
-    """Longitudes (deg) shifted by whole turns to within 180 deg of ``ref_deg`` (unchanged,
-    bit for bit, when they already are)."""
-    lon = np.asarray(lon_deg, dtype=float)
-    return lon - 360.0 * np.round((lon - ref_deg) / 360.0)
-
-
-def inside_polygon(lat_deg, lon_deg, poly_lat_deg, poly_lon_deg) -> np.ndarray:
-    """Which points are inside the polygon (even-odd ray casting in longitude/latitude, edges
-    straight in those coordinates; longitudes taken within 180 deg of the polygon's first
-    vertex, so a polygon across the antimeridian works; not one around a pole)."""
-    plat = np.asarray(poly_lat_deg, dtype=float)
-    ref = float(np.asarray(poly_lon_deg, dtype=float)[0])
-    plon = near_longitude(poly_lon_deg, ref)
-    y = np.atleast_1d(np.asarray(lat_deg, dtype=float))
-    x = near_longitude(np.atleast_1d(lon_deg), ref)
-    inside = np.zeros(x.shape, dtype=bool)
-    j = len(plat) - 1
-    for i in range(len(plat)):
-        yi, yj, xi, xj = plat[i], plat[j], plon[i], plon[j]
-        crosses = (yi > y) != (yj > y)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x_at = xi + (y - yi) * (xj - xi) / (yj - yi)
-        inside ^= crosses & (x < x_at)
-        j = i
-    return inside
-
-
-def check_polygon(polygon) -> tuple[np.ndarray, np.ndarray]:
-    """Latitude and longitude arrays of a polygon given as [(lat, lon), ...] (closing vertex
-    optional); ValueError unless there are at least 3 distinct finite vertices in range."""
-    p = np.asarray(polygon, dtype=float)
-    if p.ndim != 2 or p.shape[1] != 2:
-        raise ValueError("the polygon must be a list of [latitude_deg, longitude_deg] vertices")
-    if len(p) > 1 and np.all(p[0] == p[-1]):
-        p = p[:-1]
-    if not np.all(np.isfinite(p)):
-        raise ValueError("the polygon's vertices must be finite numbers")
-    if np.any(np.abs(p[:, 0]) > 90.0) or np.any(np.abs(p[:, 1]) > 360.0):
-        raise ValueError("the polygon's latitudes must be within [-90, 90] deg and longitudes "
-                         "within [-360, 360] deg")
-    if len(np.unique(p, axis=0)) < 3:
-        raise ValueError("the polygon needs at least 3 distinct vertices")
-    return p[:, 0].copy(), p[:, 1].copy()
 
 
 def _ellipse(center, cov, k, d2, expected, kind, label, gaussian_k=None):
@@ -262,5 +218,5 @@ def covariance_matrix(block: dict) -> np.ndarray | None:
 
 
 __all__ = ["impact_dispersion", "east_north_km", "latlon_of_east_north_km", "ellipse_axes",
-           "ellipse_outline_km", "inside_polygon", "check_polygon", "gaussian_fraction",
-           "gaussian_radius", "near_longitude", "sample_km", "covariance_matrix", "SIGMAS", "CONTAINMENT"]
+           "ellipse_outline_km", "gaussian_fraction", "gaussian_radius", "sample_km",
+           "covariance_matrix", "SIGMAS", "CONTAINMENT"]
