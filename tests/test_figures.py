@@ -135,12 +135,13 @@ def test_glide_from_an_initial_state_has_no_ascent_plot_and_no_ascent_legend(tmp
 
 def test_time_plots_mark_ignition_burnout_jettison_and_deployment(pair, tmp_path):
     """vsb30-hypersonic: S31 ignition at 0, S31 burnout + jettison at 13.5 s, S30 ignition at
-    15 s, S30 burnout at 44 s, S30 jettison (payload deployed, alpha hold) at 59 s, the alpha
-    schedule at 460 s: a vertical line and a label at each, on every time plot."""
+    15 s, S30 burnout at 44 s, S30 separated (the payload flies alone; alpha hold) at 59 s, the
+    alpha schedule at 460 s: a vertical line and a label at each, on every time plot; a stage
+    separation is never called a deployment (the word of the recovery devices)."""
     (m_h, t_h), _ = pair
     figs, _, _ = _draw([t_h], [m_h], tmp_path)
     expected = {0.0: "S31 ignition", 13.5: "S31 burnout", 15.0: "S30 ignition",
-                44.0: "S30 burnout", 59.0: "payload deployed", 460.0: "alpha schedule"}
+                44.0: "S30 burnout", 59.0: "S30 separated", 460.0: "alpha schedule"}
     for name in ("velocity_time.png", "dynamic_pressure_time.png", "mach_time.png"):
         ax = figs[name].axes[0]
         vlines = sorted({round(float(l.get_xdata()[0]), 3) for l in ax.get_lines()
@@ -149,7 +150,8 @@ def test_time_plots_mark_ignition_burnout_jettison_and_deployment(pair, tmp_path
         for t_ev, word in expected.items():
             assert any(abs(v - t_ev) < 1e-3 for v in vlines), (name, t_ev, vlines)
             assert any(word in lab for lab in labels), (name, word, labels)
-        assert any("S31 burnout + jettison" == lab for lab in labels), labels
+        assert any("S31 burnout + separated" == lab for lab in labels), labels
+        assert not any("deployed" in lab for lab in labels), labels
 
 
 def test_mach_altitude_has_altitude_on_the_vertical_axis(pair, tmp_path):

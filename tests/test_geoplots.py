@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from test_figures import _texts   # every title, label, legend entry and note of a figure
 
 from lhvts import geoplots
@@ -101,3 +102,69 @@ def test_impact_figure_without_ellipses_says_why(tmp_path):
     geoplots.impact_dispersion(tmp_path / "i.png", [-1.3, -1.4], [-43.5, -43.6], d,
                                inspect=lambda n, f: figs.setdefault(n, f))
     assert any(t.startswith("no ellipse") and "at least 3" in t for t in _texts(figs["i.png"]))
+
+
+ANDOYA = (69.294, 16.021)
+
+
+def _andoya_track(n=200, az_deg=335.0, range_km=250.0):
+    from pyproj import Geod
+    s = np.linspace(0.0, range_km * 1e3, n)
+    lon, lat, _ = Geod(ellps="WGS84").fwd(np.full(n, ANDOYA[1]), np.full(n, ANDOYA[0]),
+                                          np.full(n, az_deg), s)
+    return lat, lon, 1.2e6 * (s / s[-1]) * (1 - s / s[-1])
+
+
+def test_ground_track_at_high_latitude_shows_true_headings(tmp_path):
+    """Oracle: pyproj.Geod: a track flown on azimuth 335 deg from Andoya (69.3 N) is drawn at the
+    geodesic's own heading (within 1.5 deg, the heading turns by about 2 deg along 250 km): the
+    axes' aspect is 1 / cos(mid-latitude), so a degree of longitude is cos(latitude) as long
+    on the page as a degree of latitude (unscaled, 335 deg would be drawn as about 300 deg)."""
+    from pyproj import Geod
+    lat, lon, alt = _andoya_track()
+    figs = {}
+    geoplots.ground_track(tmp_path / "t.png", lat, lon, alt,
+                          inspect=lambda n, f: figs.setdefault(n, f))
+    ax = figs["t.png"].axes[0]
+    mid = 0.5 * (lat.min() + lat.max())
+    assert ax.get_aspect() == pytest.approx(1.0 / math.cos(math.radians(mid)), rel=1e-12)
+    ax.apply_aspect()
+    xy = ax.transData.transform(np.column_stack([lon, lat]))
+    for i in (20, 100, 180):
+        d = xy[i + 1] - xy[i - 1]
+        drawn = math.degrees(math.atan2(d[0], d[1])) % 360.0
+        az = Geod(ellps="WGS84").inv(lon[i - 1], lat[i - 1], lon[i + 1], lat[i + 1])[0] % 360.0
+        assert abs(drawn - az) < 1.5, (i, drawn, az)
+
+
+def test_ground_track_labels_stay_inside_the_frame(tmp_path):
+    """Oracle: matplotlib's renderer: every event label's extent lies inside the axes' box
+    (hence inside the figure and clear of the title, whose box it does not overlap), for
+    crowded long labels at the ends of the track, where the old fixed offsets ran out of the
+    frame."""
+    lat, lon, alt = _andoya_track()
+    names = ["VS30 ignition + VS30 burnout + VS30 separated", "Orion ignition",
+             "Orion burnout + Orion separated + free flight", "apogee",
+             "main deployed (a long label at the far end)", "impact"]
+    idx = [0, 2, 6, 100, 197, 199]
+    events = [{"name": nm, "latitude_deg": lat[i], "longitude_deg": lon[i]}
+              for nm, i in zip(names, idx)]
+    figs = {}
+    geoplots.ground_track(tmp_path / "t.png", lat, lon, alt, events,
+                          title="andoya-vs30-orion: ground track",
+                          polygon=[(69.0, 12.0), (69.0, 17.0), (72.5, 17.0), (72.5, 12.0)],
+                          inspect=lambda n, f: figs.setdefault(n, f))
+    fig = figs["t.png"]
+    ax = fig.axes[0]
+    r = fig.canvas.get_renderer()
+    frame, page, title = ax.get_window_extent(r), fig.bbox, ax.title.get_window_extent(r)
+    labels = {t.get_text(): t.get_window_extent(r) for t in ax.texts}
+    assert set(labels) == set(names)
+    for text, bb in labels.items():
+        assert frame.x0 <= bb.x0 and bb.x1 <= frame.x1, text
+        assert frame.y0 <= bb.y0 and bb.y1 <= frame.y1, text
+        assert not bb.overlaps(title), text
+        assert page.x0 <= bb.x0 and bb.x1 <= page.x1 and page.y0 <= bb.y0 and bb.y1 <= page.y1
+    legend = ax.get_legend().get_texts()
+    assert [t.get_text() for t in legend] == ["track (colour: altitude)", "launch", "events",
+                                              "range-safety area"]

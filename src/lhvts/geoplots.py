@@ -51,13 +51,75 @@ def _polygon_lonlat(polygon, ref_lon: float | None = None, per_edge: int = 16):
     return dlo, dla
 
 
+# where a label may sit about its point (offset in points, alignment), tried in this order and
+# then farther out with a leader line; the first that lies inside the axes and clear of the
+# legend and the labels already placed wins
+_LABEL_SPOTS = ((7, 3, "left", "bottom"), (-7, 3, "right", "bottom"), (7, -3, "left", "top"),
+                (-7, -3, "right", "top"), (0, 8, "center", "bottom"), (0, -8, "center", "top"))
+_LABEL_SCALES = (1.0, 2.5, 4.5)
+_FRAME_PAD_PX = 3.0
+
+
+def _label(ax, xy, text, dx, dy, ha, va, leader: bool):
+    return ax.annotate(text, xy, textcoords="offset points", xytext=(dx, dy), ha=ha, va=va,
+                       fontsize=8, zorder=6,
+                       bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.75),
+                       arrowprops=dict(arrowstyle="-", lw=0.6, color="0.35") if leader else None)
+
+
+def place_labels(fig, ax, points: Sequence[tuple[float, float, str]]) -> list:
+    """Label each (x, y, text) point inside the axes' frame (so never over the title or out of
+    the figure), clear of the legend and of each other where a spot allows; a label that fits
+    no spot is moved inside the frame with a leader line. Call once the layout and limits are
+    final (after ``_Fig.finish``): the spots are measured with the figure's renderer."""
+    renderer = fig.canvas.get_renderer()
+    ax.apply_aspect()
+    frame = ax.get_window_extent(renderer).padded(-_FRAME_PAD_PX)
+    leg = ax.get_legend()
+    taken = [leg.get_window_extent(renderer)] if leg is not None else []
+    px_per_pt = fig.dpi / 72.0
+    out = []
+    for x, y, text in points:
+        best = None
+        for scale in _LABEL_SCALES:
+            for dx, dy, ha, va in _LABEL_SPOTS:
+                a = _label(ax, (x, y), text, dx * scale, dy * scale, ha, va, scale > 1.0)
+                bb = a.get_window_extent(renderer)
+                inside = (bb.x0 >= frame.x0 and bb.x1 <= frame.x1 and bb.y0 >= frame.y0
+                          and bb.y1 <= frame.y1)
+                score = (not inside, sum(bb.overlaps(t) for t in taken))
+                if best is None or score < best[0]:
+                    if best is not None:
+                        best[1].remove()
+                    best = (score, a, bb)
+                else:
+                    a.remove()
+                if score == (False, 0):
+                    break
+            if best[0] == (False, 0):
+                break
+        score, a, bb = best
+        if score[0]:                                   # no spot inside: move it in
+            sx = max(frame.x0 - bb.x0, 0.0) + min(frame.x1 - bb.x1, 0.0)
+            sy = max(frame.y0 - bb.y0, 0.0) + min(frame.y1 - bb.y1, 0.0)
+            ox, oy = a.xyann
+            a.remove()
+            a = _label(ax, (x, y), text, ox + sx / px_per_pt, oy + sy / px_per_pt,
+                       a.get_ha(), a.get_va(), True)
+            bb = a.get_window_extent(renderer)
+        taken.append(bb)
+        out.append(a)
+    return out
+
+
 def ground_track(path, lat_deg, lon_deg, alt_m=None, events: Iterable[Mapping] = (),
                  title: str = "ground track", polygon: Sequence | None = None,
                  inspect: Callable | None = None, polygon_name: str | None = None) -> Path:
-    """The sub-vehicle track on a longitude/latitude grid (the aspect keeps a degree of longitude
-    cos(latitude) as long as a degree of latitude at the mean latitude), coloured by altitude
-    when given; the launch point, the events (``latitude_deg``, ``longitude_deg``, ``name``)
-    marked and labelled; an optional range-safety polygon."""
+    """The sub-vehicle track on a longitude/latitude grid, coloured by altitude when given; the
+    launch point, the events (``latitude_deg``, ``longitude_deg``, ``name``) marked and
+    labelled inside the frame (``place_labels``); an optional range-safety polygon. The axes'
+    aspect is 1 / cos(mid-latitude of what is drawn): a degree of longitude is drawn
+    cos(latitude) as long as a degree of latitude, so distances and headings look true there."""
     lat = np.asarray(lat_deg, dtype=float)
     lon = _continuous_lon(lon_deg)
     ok = np.isfinite(lat) & np.isfinite(lon)
@@ -78,24 +140,26 @@ def ground_track(path, lat_deg, lon_deg, alt_m=None, events: Iterable[Mapping] =
         i0 = np.argmax(ok)
         ax.plot(lon[i0], lat[i0], marker="^", color="k", ms=8, ls="none", label="launch")
     ref = float(lon[ok][0]) if ok.any() else 0.0
-    shown = 0
+    labels, lats = [], list(lat[ok])
     for k, ev in enumerate(events):
         la, lo = ev.get("latitude_deg"), ev.get("longitude_deg")
         if la is None or lo is None or not (math.isfinite(la) and math.isfinite(lo)):
             continue
         lo = float(near_longitude(lo, ref))
         ax.plot(lo, la, marker="o", color="tab:red", ms=5, ls="none",
-                label="events" if shown == 0 else None)
-        ax.annotate(str(ev.get("name", f"event {k + 1}")), (lo, la), textcoords="offset points",
-                    xytext=(5, (4, -12, 16, -24)[shown % 4]), fontsize=8)   # staggered
-        shown += 1
+                label="events" if not labels else None)
+        labels.append((lo, float(la), str(ev.get("name", f"event {k + 1}"))))
+        lats.append(float(la))
     if polygon is not None:
         plo, pla = _polygon_lonlat(polygon, ref)
         ax.plot(plo, pla, color="tab:red", lw=1.5, ls="--", label=polygon_name or "range-safety area")
+        lats += list(pla)
+    ax.margins(0.08)
     ax.autoscale_view()
-    mean_lat = float(np.nanmean(lat[ok])) if ok.any() else 0.0
-    ax.set_aspect(1.0 / max(math.cos(math.radians(mean_lat)), 0.05), adjustable="datalim")
+    mid_lat = 0.5 * (min(lats) + max(lats)) if lats else 0.0
+    ax.set_aspect(1.0 / max(math.cos(math.radians(mid_lat)), 0.05), adjustable="datalim")
     f.finish()
+    place_labels(f.fig, ax, labels)
     if inspect:
         inspect(Path(path).name, f.fig)
     return f.save(Path(path))

@@ -4,8 +4,8 @@ Figures only: nothing in the core imports this module, and matplotlib is importe
 functions (object-oriented API on the Agg canvas: no pyplot, no global backend switch), so
 ``lhvts`` starts without it. Several trajectories are overlaid on the same axes, one colour
 each, with the mission names in the legend. The time plots mark the events (ignitions,
-burnouts, jettisons, the deployment of the last stage, switches of the dynamic model, recovery
-devices deployed, aerodynamic configurations switched) with vertical lines and short labels.
+burnouts, stage separations, switches of the dynamic model, recovery devices deployed,
+aerodynamic configurations switched) with vertical lines and short labels.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ MACH_ALT_TOP_KM = 100.0     # Mach vs altitude: shown up to this altitude
 # file name -> what it shows (the order figures() writes them)
 FIGURES = {
     "altitude_downrange.png": "altitude vs downrange (paper Figs. 4a, 5a)",
-    "velocity_time.png": "inertial and air-relative speed vs time (Figs. 4b, 5b)",
+    "velocity_time.png": "inertial, Earth-relative and air-relative speed vs time (Figs. 4b, 5b)",
     "dynamic_pressure_time.png": "dynamic pressure vs time (Figs. 4c, 5d)",
     "mach_time.png": "Mach vs time (Figs. 4d, 5c)",
     "alpha_ascent.png": "angle of attack vs time on ascent (Fig. 6a; only when a stage has lift)",
@@ -150,8 +150,9 @@ MERGE_S = 0.05      # events closer than this share one line
 
 
 def event_marks(traj, mission=None) -> list[tuple[float, str]]:
-    """(time, short label) of the flight's ignitions, burnouts, jettisons, the deployment of
-    the last stage (the jettison that leaves it alone) and the switches of the dynamic model,
+    """(time, short label) of the flight's ignitions, burnouts, stage separations (a
+    ``jettison:`` action: "<stage> separated"; "deployed" is kept for recovery devices) and the
+    switches of the dynamic model,
     from the event log (``traj.events``; the mission file's ``do`` names what its own events
     did) and the summary's burnouts. Events at the same time share one label."""
     s = traj.summary()
@@ -177,10 +178,7 @@ def event_marks(traj, mission=None) -> list[tuple[float, str]]:
             if kind == "ignite":
                 marks.append((t, f"{arg} ignition"))
             elif kind == "jettison":
-                if len(stages) >= 2 and arg == stages[-2]:
-                    marks.append((t, f"{arg} jettison: {stages[-1]} deployed"))
-                else:
-                    marks.append((t, f"{arg} jettison"))
+                marks.append((t, f"{arg} separated"))
             elif kind == "dynamics":
                 marks.append((t, _DYNAMICS.get(arg, arg)))
             elif kind == "alpha_deg":
@@ -219,15 +217,15 @@ def deployment_marks(summary: Mapping) -> list[tuple[float, str]]:
 
 
 def _order(label: str) -> int:
-    """Burnout before jettison before deployment before the change of dynamics."""
-    for i, word in enumerate(("burnout", "ignition", "jettison")):
+    """Burnout before separation before deployment before the change of dynamics."""
+    for i, word in enumerate(("burnout", "ignition", "separated")):
         if word in label:
             return i
     return 3
 
 
 def _shorten(labels: list[str]) -> list[str]:
-    """"S31 burnout", "S31 jettison" -> "S31 burnout", "jettison" (one stage name per line)."""
+    """"S31 burnout", "S31 separated" -> "S31 burnout", "separated" (one stage name per line)."""
     out, seen = [], set()
     for lab in labels:
         head, _, rest = lab.partition(" ")
@@ -426,6 +424,15 @@ def _reentry_zoom(f, trajs, n, top_km: float = 40.0) -> None:
     ax.set_ylabel("altitude [km]")
 
 
+def earth_relative_speed(columns) -> np.ndarray:
+    """Speed relative to the rotating Earth (m/s): the norm of the history's Earth-relative
+    east, north and up velocities (the inertial velocity less the Earth's rotation; the
+    air-relative speed also takes out the wind)."""
+    return np.sqrt(np.square(np.asarray(columns["velocity_east_mps"], float))
+                   + np.square(np.asarray(columns["velocity_north_mps"], float))
+                   + np.square(np.asarray(columns["velocity_up_mps"], float)))
+
+
 def _velocity_time(trajs, names, marks):
     n = len(trajs)
     f = _Fig(_title("Total velocity vs time", names), "time [s]", "speed [m/s]",
@@ -434,6 +441,8 @@ def _velocity_time(trajs, names, marks):
         c = t.columns
         f.ax.plot(c["time_s"], c["speed_inertial_mps"], color=f"C{k}", lw=_lw(k, n),
                   label=f"{name}: inertial")
+        f.ax.plot(c["time_s"], earth_relative_speed(c), color=f"C{k}", lw=_lw(k, n, 1.3),
+                  ls="-.", label=f"{name}: Earth-relative")
         f.ax.plot(c["time_s"], c["speed_air_mps"], color=f"C{k}", lw=_lw(k, n, 1.3), ls="--",
                   label=f"{name}: air-relative")
     f.ax.set_xlim(left=0.0)
