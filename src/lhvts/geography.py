@@ -32,6 +32,8 @@ way.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 MIN_VERTICES = 3
@@ -183,5 +185,82 @@ def inside_polygon(lat_deg, lon_deg, poly_lat_deg, poly_lon_deg) -> np.ndarray:
     return inside
 
 
+# ---------------------------------------------------------------------------------------------
+# Azimuthal equidistant coordinates about a point and dispersion ellipses (the geodesics of
+# core.geodesy, imported on first use so that reading a polygon imports no numba)
+
+def _geodesy(a, f):
+    """core.geodesy and the ellipsoid (default WGS84)."""
+    from lhvts.core import geodesy
+    return (geodesy, geodesy.WGS84_A_M if a is None else a, geodesy.WGS84_F if f is None else f)
+
+
+def east_north_km(lat_deg, lon_deg, lat0_deg: float, lon0_deg: float, a: float | None = None,
+                  f: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """East and north (km) of the points in the azimuthal equidistant projection about
+    (lat0, lon0): the geodesic distance s and azimuth az from it give (s sin az, s cos az)."""
+    lat = np.radians(np.atleast_1d(np.asarray(lat_deg, dtype=float)))
+    lon = np.radians(np.atleast_1d(np.asarray(lon_deg, dtype=float)))
+    if lat.shape != lon.shape or lat.ndim != 1:
+        raise ValueError("latitudes and longitudes must be 1-D arrays of the same length")
+    geo, a, f = _geodesy(a, f)
+    s, az, _, _ = geo.geodesic_inverse_array(math.radians(lat0_deg), math.radians(lon0_deg),
+                                         np.ascontiguousarray(lat), np.ascontiguousarray(lon), a, f)
+    return s * np.sin(az) / 1e3, s * np.cos(az) / 1e3
+
+
+def latlon_of_east_north_km(east_km, north_km, lat0_deg: float, lon0_deg: float,
+                            a: float | None = None, f: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The inverse of ``east_north_km``: latitude and longitude (deg) of points given in the
+    azimuthal equidistant projection about (lat0, lon0) (the geodesic direct problem)."""
+    e = np.atleast_1d(np.asarray(east_km, dtype=float)) * 1e3
+    n = np.atleast_1d(np.asarray(north_km, dtype=float)) * 1e3
+    s = np.ascontiguousarray(np.hypot(e, n))
+    az = np.ascontiguousarray(np.arctan2(e, n))
+    geo, a, f = _geodesy(a, f)
+    la, lo, _ = geo.geodesic_direct_array(math.radians(lat0_deg), math.radians(lon0_deg), az, s, a, f)
+    return np.degrees(la), np.degrees(lo)
+
+
+def ellipse_axes(cov: np.ndarray) -> tuple[float, float, float]:
+    """(major, minor) standard deviations (sqrt of the eigenvalues, km) of a 2x2 east/north
+    covariance and the major axis' orientation (deg clockwise from north, in [0, 180))."""
+    w, v = np.linalg.eigh(np.asarray(cov, dtype=float))
+    major = v[:, 1]                                   # eigh: ascending eigenvalues
+    orient = math.degrees(math.atan2(major[0], major[1])) % 180.0
+    return math.sqrt(max(w[1], 0.0)), math.sqrt(max(w[0], 0.0)), orient
+
+
+def ellipse_outline_km(center_km, cov, k: float, n: int = 73) -> tuple[np.ndarray, np.ndarray]:
+    """East and north (km) of ``n`` points around the ellipse of Mahalanobis radius k (closed:
+    the last point is the first), counter-clockwise seen from above (east right, north up)."""
+    w, v = np.linalg.eigh(np.asarray(cov, dtype=float))
+    t = np.linspace(0.0, 2.0 * math.pi, n)
+    t[-1] = 0.0
+    circle = np.vstack([np.cos(t), np.sin(t)]) * (k * np.sqrt(np.maximum(w, 0.0)))[:, None]
+    pts = v @ circle
+    if np.linalg.det(v) < 0:                        # keep the turning sense counter-clockwise
+        pts = pts[:, ::-1]
+    return center_km[0] + pts[0], center_km[1] + pts[1]
+
+
+def sample_km(lat_deg, lon_deg, nominal_lat_deg, nominal_lon_deg, a=None, f=None):
+    """East/north (km) of the finite impact points about the nominal (for figures)."""
+    lat = np.atleast_1d(np.asarray(lat_deg, dtype=float))
+    lon = np.atleast_1d(np.asarray(lon_deg, dtype=float))
+    ok = np.isfinite(lat) & np.isfinite(lon)
+    return east_north_km(lat[ok], lon[ok], nominal_lat_deg, nominal_lon_deg, a, f)
+
+
+def covariance_matrix(block: dict) -> np.ndarray | None:
+    """The 2x2 covariance (km^2) of an ``impact_dispersion`` block, or None."""
+    c = block.get("covariance_km2")
+    if not c:
+        return None
+    return np.array([[c["east_east"], c["east_north"]], [c["east_north"], c["north_north"]]])
+
+
 __all__ = ["near_longitude", "ring_vertices", "signed_area", "crossing_edges", "polygon_problem",
-           "check_polygon", "in_polygon_range", "inside_polygon", "MIN_VERTICES", "MAX_SPAN_DEG"]
+           "check_polygon", "in_polygon_range", "inside_polygon", "east_north_km",
+           "latlon_of_east_north_km", "ellipse_axes", "ellipse_outline_km", "sample_km",
+           "covariance_matrix", "MIN_VERTICES", "MAX_SPAN_DEG"]

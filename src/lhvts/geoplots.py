@@ -17,6 +17,7 @@ from typing import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
+from lhvts import geography as GEO
 from lhvts.geography import check_polygon, near_longitude
 from lhvts.plots import _Fig
 
@@ -169,13 +170,12 @@ def impact_dispersion(path, lat_deg, lon_deg, dispersion: Mapping, polygon: Sequ
                       title: str = "impact dispersion", inspect: Callable | None = None,
                       polygon_name: str | None = None) -> Path:
     """Impact points in east/north km about the nominal impact (the azimuthal equidistant
-    coordinates of ``studies.impact``), the nominal, the mean, the 1-2-3 sigma ellipses (dashed)
+    coordinates of ``lhvts.geography``), the nominal, the mean, the 1-2-3 sigma ellipses (dashed)
     and the 50/90/99 % containment ellipses (solid) of ``dispersion``, the range-safety polygon,
     and the probability of landing outside it with its interval in a note."""
-    from lhvts.studies import impact as IM
     nom = dispersion["nominal"]
     lat0, lon0 = nom["latitude_deg"], nom["longitude_deg"]
-    east, north = IM.sample_km(lat_deg, lon_deg, lat0, lon0)
+    east, north = GEO.sample_km(lat_deg, lon_deg, lat0, lon0)
     f = _Fig(title, "east of the nominal impact [km]", "north of the nominal impact [km]")
     ax = f.ax
     ax.plot(east, north, ".", ms=2.5, color="0.45", alpha=0.6, label=f"impacts ({len(east)})")
@@ -184,18 +184,18 @@ def impact_dispersion(path, lat_deg, lon_deg, dispersion: Mapping, polygon: Sequ
         m = dispersion["mean_km"]
         ax.plot(m["east"], m["north"], marker="+", color="tab:blue", ms=10, mew=2, ls="none",
                 label="mean")
-    cov = IM.covariance_matrix(dispersion)
+    cov = GEO.covariance_matrix(dispersion)
     ell = dispersion.get("ellipses")
     if cov is not None and ell:
         colours = ("tab:blue", "tab:orange", "tab:purple")
         for e, c in zip(ell["sigma"], colours):
-            x, y = IM.ellipse_outline_km((e["center_east_km"], e["center_north_km"]), cov,
+            x, y = GEO.ellipse_outline_km((e["center_east_km"], e["center_north_km"]), cov,
                                          e["mahalanobis_radius"], 181)
             ax.plot(x, y, ls="--", lw=1.3, color=c,
                     label=f"{e['label']} ({100 * e['fraction_inside']:.1f} % inside, "
                           f"Gaussian {100 * e['expected_fraction_gaussian']:.1f} %)")
         for e, c in zip(ell["containment"], colours):
-            x, y = IM.ellipse_outline_km((e["center_east_km"], e["center_north_km"]), cov,
+            x, y = GEO.ellipse_outline_km((e["center_east_km"], e["center_north_km"]), cov,
                                          e["mahalanobis_radius"], 181)
             ax.plot(x, y, ls="-", lw=1.6, color=c, label=f"{e['label']} containment")
     notes = []
@@ -203,7 +203,7 @@ def impact_dispersion(path, lat_deg, lon_deg, dispersion: Mapping, polygon: Sequ
         notes.append("no ellipse: " + dispersion.get("reasons", {}).get("ellipses", "not computed"))
     if polygon is not None:
         plo, pla = _polygon_lonlat(polygon)
-        pe, pn = IM.east_north_km(pla, plo, lat0, lon0)
+        pe, pn = GEO.east_north_km(pla, plo, lat0, lon0)
         ax.plot(pe, pn, color="tab:red", lw=1.8, label=polygon_name or "range-safety area")
         pr = dispersion.get("probability_outside_polygon")
         if pr:

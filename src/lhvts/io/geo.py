@@ -24,6 +24,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
+from lhvts import geography as GEO
 from lhvts.geography import check_polygon, near_longitude, ring_vertices, signed_area
 from lhvts.io.output import atomic_open, dumps, jsonable
 
@@ -193,7 +194,6 @@ def impact_features(lat_deg, lon_deg, nominal: tuple[float, float] | None = None
     east/north km about the nominal by the geodesic direct problem) and the range-safety polygon
     ([(lat, lon), ...], named ``polygon_name``, with the probability of landing outside as
     properties when known)."""
-    from lhvts.studies import impact as IM
     lat = np.asarray(lat_deg, dtype=float)
     lon = np.asarray(lon_deg, dtype=float)
     if lat.shape != lon.shape or lat.ndim != 1:
@@ -204,13 +204,13 @@ def impact_features(lat_deg, lon_deg, nominal: tuple[float, float] | None = None
     if nominal is not None:
         out.append(GeoFeature("Point", [_pos(nominal[1], nominal[0])], "nominal impact", "nominal",
                               {}))
-    cov = IM.covariance_matrix(dispersion) if dispersion else None
+    cov = GEO.covariance_matrix(dispersion) if dispersion else None
     ell = (dispersion or {}).get("ellipses")
     if cov is not None and ell and nominal is not None:
         for e in [*ell["sigma"], *ell["containment"]]:
-            ex, ny = IM.ellipse_outline_km((e["center_east_km"], e["center_north_km"]), cov,
+            ex, ny = GEO.ellipse_outline_km((e["center_east_km"], e["center_north_km"]), cov,
                                            e["mahalanobis_radius"], outline_points)
-            la, lo = IM.latlon_of_east_north_km(ex, ny, nominal[0], nominal[1])
+            la, lo = GEO.latlon_of_east_north_km(ex, ny, nominal[0], nominal[1])
             props = {k: e[k] for k in ("kind", "mahalanobis_radius", "semi_major_km",
                                        "semi_minor_km", "orientation_deg_from_north",
                                        "expected_fraction_gaussian", "fraction_inside")}

@@ -276,14 +276,14 @@ KEYS: dict[tuple[str, str], str] = {
     ("window", "altitude_min_m"): "Bottom of the altitude band (below `altitude_max_m`).",
     ("range_safety", "name"): "Name of the area (the exports' label; default "
                               "\"range-safety area\").",
-    ("range_safety", "latitude_deg"): "Geodetic latitudes of the polygon's vertices, in order "
-                                      "(at least 3 distinct; the ring closes itself, a repeated "
-                                      "first vertex at the end is allowed).",
-    ("range_safety", "longitude_deg"): "Longitudes of the vertices, one per latitude (east "
-                                       "positive). Edges are straight in longitude/latitude, as "
-                                       "GeoJSON draws them; a polygon may cross the antimeridian "
-                                       "(longitudes within 180 deg of the first vertex's are "
-                                       "used), not enclose a pole.",
+    ("range_safety", "latitude_deg"): "Latitudes of the vertices, in order, either way round (3 "
+                                      "distinct or more; a closing repeat allowed); a polar cap "
+                                      "closes along latitude 90, a lone pole vertex is refused.",
+    ("range_safety", "longitude_deg"): "Longitudes, one per latitude (east positive), as "
+                                       "written: edges straight in longitude/latitude; across "
+                                       "the antimeridian beyond 180 (`[170, 190, 190, 170]`: an "
+                                       "impact at -175 is tested as 185); at most 360 deg "
+                                       "(docs/geodesy.md, range-safety polygons).",
 }
 
 CONDITIONS: dict[str, str] = {
@@ -436,7 +436,8 @@ RULES: tuple[str, ...] = (
     "does not increase and starts at or below `propellant_mass_kg`.",
     "`window.altitude_min_m` < `window.altitude_max_m`.",
     "`[range_safety]` has as many `longitude_deg` as `latitude_deg`, at least 3 distinct "
-    "vertices, not all on one line (the polygon has an area); self-intersection is not checked.",
+    "vertices, spans at most 360 deg of longitude, has no lone vertex at a pole, does not "
+    "intersect itself (no bow-tie) and is not all on one line (it has an area).",
     "With RK4, `max_time_s / step_s` must not exceed `max_steps`; `max_time_s / output_step_s` "
     "must not exceed 2 million samples.",
     "`dynamics:program` (an action, or `initial_state.dynamics = \"program\"`) needs a "

@@ -33,8 +33,10 @@ import math
 
 import numpy as np
 
-from lhvts.core.geodesy import WGS84_A_M, WGS84_F, geodesic_direct_array, geodesic_inverse_array
-from lhvts.geography import check_polygon, inside_polygon
+from lhvts.core.geodesy import WGS84_A_M, WGS84_F
+from lhvts.geography import (check_polygon, covariance_matrix, east_north_km, ellipse_axes,
+                             ellipse_outline_km, inside_polygon, latlon_of_east_north_km,
+                             sample_km)
 
 SIGMAS = (1.0, 2.0, 3.0)
 CONTAINMENT = (0.50, 0.90, 0.99)
@@ -56,53 +58,6 @@ def gaussian_fraction(k: float) -> float:
 def gaussian_radius(p: float) -> float:
     """Mahalanobis radius of the 2-D Gaussian ellipse containing probability p: sqrt(-2 ln(1-p))."""
     return math.sqrt(-2.0 * math.log1p(-p))
-
-
-def east_north_km(lat_deg, lon_deg, lat0_deg: float, lon0_deg: float, a: float = WGS84_A_M,
-                  f: float = WGS84_F) -> tuple[np.ndarray, np.ndarray]:
-    """East and north (km) of the points in the azimuthal equidistant projection about
-    (lat0, lon0): the geodesic distance s and azimuth az from it give (s sin az, s cos az)."""
-    lat = np.radians(np.atleast_1d(np.asarray(lat_deg, dtype=float)))
-    lon = np.radians(np.atleast_1d(np.asarray(lon_deg, dtype=float)))
-    if lat.shape != lon.shape or lat.ndim != 1:
-        raise ValueError("latitudes and longitudes must be 1-D arrays of the same length")
-    s, az, _, _ = geodesic_inverse_array(math.radians(lat0_deg), math.radians(lon0_deg),
-                                         np.ascontiguousarray(lat), np.ascontiguousarray(lon), a, f)
-    return s * np.sin(az) / 1e3, s * np.cos(az) / 1e3
-
-
-def latlon_of_east_north_km(east_km, north_km, lat0_deg: float, lon0_deg: float,
-                            a: float = WGS84_A_M, f: float = WGS84_F) -> tuple[np.ndarray, np.ndarray]:
-    """The inverse of ``east_north_km``: latitude and longitude (deg) of points given in the
-    azimuthal equidistant projection about (lat0, lon0) (the geodesic direct problem)."""
-    e = np.atleast_1d(np.asarray(east_km, dtype=float)) * 1e3
-    n = np.atleast_1d(np.asarray(north_km, dtype=float)) * 1e3
-    s = np.ascontiguousarray(np.hypot(e, n))
-    az = np.ascontiguousarray(np.arctan2(e, n))
-    la, lo, _ = geodesic_direct_array(math.radians(lat0_deg), math.radians(lon0_deg), az, s, a, f)
-    return np.degrees(la), np.degrees(lo)
-
-
-def ellipse_axes(cov: np.ndarray) -> tuple[float, float, float]:
-    """(major, minor) standard deviations (sqrt of the eigenvalues, km) of a 2x2 east/north
-    covariance and the major axis' orientation (deg clockwise from north, in [0, 180))."""
-    w, v = np.linalg.eigh(np.asarray(cov, dtype=float))
-    major = v[:, 1]                                   # eigh: ascending eigenvalues
-    orient = math.degrees(math.atan2(major[0], major[1])) % 180.0
-    return math.sqrt(max(w[1], 0.0)), math.sqrt(max(w[0], 0.0)), orient
-
-
-def ellipse_outline_km(center_km, cov, k: float, n: int = 73) -> tuple[np.ndarray, np.ndarray]:
-    """East and north (km) of ``n`` points around the ellipse of Mahalanobis radius k (closed:
-    the last point is the first), counter-clockwise seen from above (east right, north up)."""
-    w, v = np.linalg.eigh(np.asarray(cov, dtype=float))
-    t = np.linspace(0.0, 2.0 * math.pi, n)
-    t[-1] = 0.0
-    circle = np.vstack([np.cos(t), np.sin(t)]) * (k * np.sqrt(np.maximum(w, 0.0)))[:, None]
-    pts = v @ circle
-    if np.linalg.det(v) < 0:                        # keep the turning sense counter-clockwise
-        pts = pts[:, ::-1]
-    return center_km[0] + pts[0], center_km[1] + pts[1]
 
 
 def _ellipse(center, cov, k, d2, expected, kind, label, gaussian_k=None):
@@ -201,22 +156,7 @@ def impact_dispersion(lat_deg, lon_deg, nominal_lat_deg: float, nominal_lon_deg:
     return out
 
 
-def sample_km(lat_deg, lon_deg, nominal_lat_deg, nominal_lon_deg, a=WGS84_A_M, f=WGS84_F):
-    """East/north (km) of the finite impact points about the nominal (for figures)."""
-    lat = np.atleast_1d(np.asarray(lat_deg, dtype=float))
-    lon = np.atleast_1d(np.asarray(lon_deg, dtype=float))
-    ok = np.isfinite(lat) & np.isfinite(lon)
-    return east_north_km(lat[ok], lon[ok], nominal_lat_deg, nominal_lon_deg, a, f)
-
-
-def covariance_matrix(block: dict) -> np.ndarray | None:
-    """The 2x2 covariance (km^2) of an ``impact_dispersion`` block, or None."""
-    c = block.get("covariance_km2")
-    if not c:
-        return None
-    return np.array([[c["east_east"], c["east_north"]], [c["east_north"], c["north_north"]]])
-
-
+# the geometry lives in lhvts.geography; its names stay importable here for the studies' users
 __all__ = ["impact_dispersion", "east_north_km", "latlon_of_east_north_km", "ellipse_axes",
            "ellipse_outline_km", "gaussian_fraction", "gaussian_radius", "sample_km",
            "covariance_matrix", "SIGMAS", "CONTAINMENT"]
