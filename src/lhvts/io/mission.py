@@ -1210,6 +1210,21 @@ def _distribution(v, nominal: float, key: str, ctx) -> spec.Distribution:
     return spec.Distribution("truncnormal", sigma=sigma, low=lo, high=hi, mean=mean)
 
 
+def dispersible(nominal: Mapping[str, float]) -> str:
+    """What a ``[dispersion]`` table can name in this mission: its numeric parameter paths
+    (``numeric_paths``), grouped by their section, for an error message."""
+    if not nominal:
+        return "this mission has no numeric parameter to disperse"
+    groups: dict[str, list[str]] = {}
+    for p in nominal:
+        head, _, last = p.rpartition(".")
+        groups.setdefault(head, []).append(last)
+    listed = "; ".join(f"{h}.{{{', '.join(v)}}}" if len(v) > 1 else f"{h}.{v[0]}"
+                       for h, v in groups.items())
+    return (f"what can be dispersed here: the numeric parameters ({listed}); tables (wind, "
+            "thrust, CD...) and text are not dispersible")
+
+
 def _dispersion(raw_disp, raw, ctx) -> tuple[tuple[str, spec.Distribution], ...]:
     if raw_disp is None:
         return ()
@@ -1230,10 +1245,16 @@ def _dispersion(raw_disp, raw, ctx) -> tuple[tuple[str, spec.Distribution], ...]
             except InputError:
                 known = False
             if known:
-                raise ctx.err(f"'{path}' is not a numeric parameter of this mission", key)
-            s = difflib.get_close_matches(path, list(nominal), n=1, cutoff=0.5)
-            hint = f"; did you mean '{s[0]}'?" if s else ""
-            raise ctx.err(f"unknown parameter path '{path}'{hint}", key)
+                raise ctx.err(f"'{path}' is not a numeric parameter of this mission; "
+                              + dispersible(nominal), key)
+            s = _close_path(path, nominal)
+            if s:
+                raise ctx.err(f"unknown parameter path '{path}'; did you mean '{s}'?", key)
+            slots = {}
+            for slot in _slots(raw):
+                slots.setdefault(slot.path, slot)
+            raise ctx.err(f"unknown parameter path '{path}'{_path_hint(path, slots)}; "
+                          + dispersible(nominal), key)
         out.append((path, _distribution(v, nominal[path], key, ctx)))
     return tuple(out)
 
@@ -2271,9 +2292,38 @@ def _find(raw: Mapping, path: str, file: str | None = None) -> _Slot:
         raise InputError(f"event {m.group(1)}: {what} (event.<i>.do.<j> is the value of a "
                          "pitch_rate_dps:, elevation_deg: or alpha_deg: action)", file=file,
                          key=path)
-    s = difflib.get_close_matches(path, list(slots), n=1, cutoff=0.5)
-    hint = f"; did you mean '{s[0]}'?" if s else ""
-    raise InputError(f"unknown parameter path '{path}'{hint}", file=file, key=path)
+    raise InputError(f"unknown parameter path '{path}'{_path_hint(path, slots)}", file=file,
+                     key=path)
+
+
+def _close_path(path: str, candidates: Iterable[str]) -> str | None:
+    """The candidate that ``path`` is most likely a typo of, or None. Only a path of the same
+    shape counts (same section, same number of components, the same event or routine index)
+    and only when the spelling is close: a suggestion that points elsewhere misleads."""
+    parts = path.split(".")
+    indexed = parts[0] in ("event", "routine") and len(parts) > 1
+
+    def same_shape(c: str) -> bool:
+        q = c.split(".")
+        return (len(q) == len(parts) and q[0] == parts[0]
+                and (not indexed or q[1] == parts[1]))
+
+    pool = [c for c in candidates if c != path and same_shape(c)]
+    s = difflib.get_close_matches(path, pool, n=1, cutoff=0.8)
+    return s[0] if s else None
+
+
+def _path_hint(path: str, slots: Mapping[str, _Slot]) -> str:
+    """What to add to "unknown parameter path": a key below a table (``environment.wind.east_mps``)
+    says the table has no paths inside; else a close path of the same shape, if any."""
+    parts = path.split(".")
+    for k in range(len(parts) - 1, 0, -1):
+        head = ".".join(parts[:k])
+        if head in slots and slots[head].spec.kind == "table":
+            return (f": '{head}' is a table (given whole); the values inside a table have no "
+                    "parameter path")
+    s = _close_path(path, slots)
+    return f"; did you mean '{s}'?" if s else ""
 
 
 def get_path(raw: Mapping, path: str, *, file: str | None = None) -> Any:

@@ -10,13 +10,21 @@ of the parameter matrix are split into contiguous chunks flown by a pool of work
 with ``fly(P, I, T, False)``. Each flight depends on its own row only, so the summaries are
 bit-identical to ``fly_batch``'s, whatever the chunking (tests/test_batch_kernels.py).
 
+The workers never run the caller's ``__main__``: a script that calls ``lhvts.sweep`` at its top
+level, without ``if __name__ == "__main__":``, runs once (a spawned worker normally re-imports
+the parent's main module to find pickled functions; the pool's functions all live here, so the
+workers start as they would from a notebook, whose main module has no file).
+
 This module imports only numpy and ``lhvts._aot``: a worker starts without numba.
 """
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
+import multiprocessing.context
 import signal
+import sys
 
 import numpy as np
 
@@ -53,6 +61,38 @@ def _init_worker() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+@contextlib.contextmanager
+def _main_module_hidden():
+    """While a worker is launched: ``__main__`` without the ``__spec__`` and ``__file__`` that
+    multiprocessing's spawn passes to the child, so the child does not re-run the script."""
+    main = sys.modules.get("__main__")
+    saved = {k: main.__dict__[k] for k in ("__spec__", "__file__")
+             if main is not None and k in main.__dict__}
+    try:
+        if main is not None:
+            main.__dict__.pop("__file__", None)
+            main.__spec__ = None
+        yield
+    finally:
+        if main is not None:
+            main.__dict__.update(saved)
+            if "__spec__" not in saved:
+                main.__dict__.pop("__spec__", None)
+
+
+class _SpawnProcess(multiprocessing.context.SpawnProcess):
+    """A spawned process that does not import the parent's ``__main__`` (see the module doc)."""
+
+    @staticmethod
+    def _Popen(process_obj):
+        with _main_module_hidden():
+            return multiprocessing.context.SpawnProcess._Popen(process_obj)
+
+
+class _SpawnContext(multiprocessing.context.SpawnContext):
+    Process = _SpawnProcess
+
+
 def _get_pool(workers: int):
     global _pool, _pool_workers
     if _pool is None or _pool_workers < workers:
@@ -61,7 +101,7 @@ def _get_pool(workers: int):
             _pool.shutdown(wait=False, cancel_futures=True)
         # spawn, not fork: the parent may run threads (Dask, tqdm) that fork would copy mid-lock
         _pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker,
-                                    mp_context=multiprocessing.get_context("spawn"))
+                                    mp_context=_SpawnContext())
         _pool_workers = workers
         if not _atexit:     # stopped before the interpreter tears its modules down
             import atexit
