@@ -90,7 +90,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--scheduler", metavar="ADDRESS")
     p.add_argument("--json", action="store_true")
     p.add_argument("--out", metavar="DIR")
-    p.add_argument("--format", choices=["csv", "parquet"], default="parquet")
+    p.add_argument("--format", choices=["csv", "parquet"], default=None,
+                   help="the per-flight table's format (default: parquet when the 'parquet' "
+                        "extra is installed, else csv)")
     p.add_argument("--no-plots", action="store_true")
     p.add_argument("--method", choices=["rk4", "adaptive"], default=None,
                    help="integrator of the flights (default: adaptive, ~35x faster than RK4 at "

@@ -51,4 +51,18 @@ def check_scheduler(address) -> str:
     port = int(m.group("port"))
     if not 1 <= port <= 65535:
         raise InputError(f"the port must be 1..65535 (got {port} in {text!r})", key="--scheduler")
+    from lhvts.extras import require
+    require("dask", key="--scheduler")
     return text
+
+
+def table_format(fmt: str | None) -> str:
+    """The format of a study's per-flight table: ``fmt`` as given (``parquet`` needs the
+    ``parquet`` extra: InputError if it is missing), else Parquet when pyarrow is installed and
+    CSV when it is not."""
+    from lhvts.extras import available, require
+    if fmt is None:
+        return "parquet" if available("parquet") else "csv"
+    if fmt == "parquet":
+        require("parquet", key="--format parquet")
+    return fmt

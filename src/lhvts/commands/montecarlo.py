@@ -222,11 +222,12 @@ def main(args) -> int:
     workers = getattr(args, "workers", None)
     if workers is not None and workers < 1:
         raise InputError(f"must be >= 1 (got {workers})", key="--workers")
-    from lhvts.commands.common import check_scheduler, usable_out_dir
+    from lhvts.commands.common import check_scheduler, table_format, usable_out_dir
     from lhvts.studies.montecarlo import check_size
     scheduler = getattr(args, "scheduler", None)
     if scheduler is not None:
         scheduler = check_scheduler(scheduler)
+    fmt = table_format(getattr(args, "format", None))
     method = _method(args)
     own = prepare(args.mission, args.overrides,      # InputError names `dispersion`
                   allow_code=getattr(args, "allow_code", False))
@@ -249,8 +250,7 @@ def main(args) -> int:
         raise
     stats = result.statistics()
     stats["execution"]["out"] = str(folder)
-    written = write_outputs(result, stats, folder, getattr(args, "format", "parquet") or "parquet",
-                            plots=not args.no_plots)
+    written = write_outputs(result, stats, folder, fmt, plots=not args.no_plots)
     discard_checkpoint(ckpt)
     if args.json:
         sys.stdout.write(json.dumps(stats, allow_nan=False) + "\n")

@@ -151,6 +151,9 @@ def main(args) -> int:
     as_json = bool(getattr(args, "json", False))
     overrides = list(getattr(args, "overrides", None) or [])
     fmt = getattr(args, "format", None) or "csv"
+    if fmt == "parquet":
+        from lhvts.extras import require
+        require("parquet", key="--format parquet")
     plots = not getattr(args, "no_plots", False)
     compare = getattr(args, "compare", None)
     real_stdout = sys.stdout

@@ -157,6 +157,8 @@ def write_history(traj, path: str | os.PathLike, fmt: str = "csv",
     if fmt == "csv":
         _write_csv(cols, path, meta)
     elif fmt == "parquet":
+        from lhvts.extras import require
+        require("parquet", key="format 'parquet'")
         _write_parquet(cols, path, meta)
     else:
         raise ValueError(f"unknown history format {fmt!r} (csv | parquet)")
