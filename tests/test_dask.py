@@ -1,53 +1,45 @@
 """Monte Carlo through a real Dask distributed scheduler (``lhvts montecarlo --scheduler``).
 
 Truth source: the same study run locally. A scheduler and one worker process are started on
-127.0.0.1 as subprocesses; the statistics and the per-flight table through Dask must be
-bit-identical to the local run with the same seed.
+127.0.0.1 as subprocesses (the ``processes`` fixture ends them with the test); the statistics
+and the per-flight table through Dask must be bit-identical to the local run with the same
+seed.
 """
 
 from __future__ import annotations
 
 import json
-import os
-import signal
-import socket
-import subprocess
 import sys
-import time
+from pathlib import Path
 
 import pytest
 
-from procs import free_port, stop, wait_for_port
+from procs import free_port
 
 
-def start(argv, log):
-    return subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+def lhvts(*argv, cwd, processes):
+    """``lhvts ...`` as a subprocess that ends with the test; (returncode, stdout, stderr)."""
+    out, err = Path(cwd) / f"lhvts-{len(processes.started)}.out", Path(cwd) / "lhvts.err"
+    with open(out, "w") as fo, open(err, "w") as fe:
+        proc = processes.spawn([sys.executable, "-m", "lhvts", *argv], cwd=cwd, stdout=fo,
+                               stderr=fe)
+    rc = proc.wait(timeout=300)
+    return rc, out.read_text(), err.read_text()
 
 
-def lhvts(*argv, cwd):
-    return subprocess.run([sys.executable, "-m", "lhvts", *argv], cwd=cwd, capture_output=True,
-                          text=True, timeout=300)
-
-
-def test_dask_scheduler_gives_the_local_results(tmp_path):
+def test_dask_scheduler_gives_the_local_results(tmp_path, processes):
     import pandas as pd
 
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    sched = worker = None
-    logs = open(tmp_path / "dask.log", "w")
-    try:
-        sched = start([sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1",
-                       "--port", str(port), "--no-dashboard"], logs)
-        wait_for_port(port, sched)
-        worker = start([sys.executable, "-m", "dask", "worker", address, "--nworkers", "1",
-                        "--nthreads", "1", "--no-dashboard"], logs)
+    with open(tmp_path / "dask.log", "w") as logs:
+        sched, address = processes.dask_scheduler(tmp_path, logs)
+        worker = processes.dask_worker(address, logs)
         common = ["montecarlo", "vsb30-v07", "-n", "2000", "--seed", "1", "--json", "--no-plots"]
-        dist = lhvts(*common, "--scheduler", address, "--out", "dask", cwd=tmp_path)
-        assert dist.returncode == 0, dist.stderr + (tmp_path / "dask.log").read_text()
-        local = lhvts(*common, "--out", "local", cwd=tmp_path)
-        assert local.returncode == 0, local.stderr
-        a, b = json.loads(dist.stdout), json.loads(local.stdout)
+        rc, out, err = lhvts(*common, "--scheduler", address, "--out", "dask", cwd=tmp_path,
+                             processes=processes)
+        assert rc == 0, err + (tmp_path / "dask.log").read_text()
+        rc, out_local, err = lhvts(*common, "--out", "local", cwd=tmp_path, processes=processes)
+        assert rc == 0, err
+        a, b = json.loads(out), json.loads(out_local)
         ea, eb = a.pop("execution"), b.pop("execution")
         assert ea["scheduler"] == address and eb["scheduler"] is None
         assert ea["chunks"] >= 2                     # chunks of flights per task, not one task
@@ -59,10 +51,7 @@ def test_dask_scheduler_gives_the_local_results(tmp_path):
         ta = pd.read_parquet(tmp_path / "dask" / "flights.parquet")
         tb = pd.read_parquet(tmp_path / "local" / "flights.parquet")
         pd.testing.assert_frame_equal(ta, tb, check_exact=True)   # bit-identical per flight
-    finally:
-        stop(worker)
-        stop(sched)
-        logs.close()
+        processes.stop_all()
     assert worker.poll() is not None and sched.poll() is not None
 
 

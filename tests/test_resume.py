@@ -10,9 +10,13 @@ give the identical statistics (the whole ``--json`` object except its ``executio
 bit-identical per-flight table.
 
 The interruptions are real: the ``lhvts`` command runs as a subprocess and gets SIGINT (Ctrl-C)
-or SIGKILL once at least one chunk file exists; for Dask, a scheduler and two worker processes
-run on 127.0.0.1, the client is Ctrl-C'd, then during ``--resume`` one worker (nanny and worker
-process) is SIGKILLed while it holds a task.
+or SIGKILL; for Dask, a scheduler and two worker processes run on 127.0.0.1, the client is
+Ctrl-C'd, then during ``--resume`` one worker is SIGKILLed while it holds a task. They are not
+raced against the flights: the study's test hook (``LHVTS_TEST_HOLD_DIR``,
+``lhvts.studies.montecarlo.hold_for_test``) holds the run at a known state -- the study after
+the first chunk it saved, or every Dask chunk task before it flies -- until the test has sent
+its signal, so the outcome does not depend on how fast the machine flies. Every process started
+here ends with the test (the ``processes`` fixture, tests/procs.py).
 """
 
 from __future__ import annotations
@@ -22,7 +26,6 @@ import math
 import os
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -30,12 +33,11 @@ from pathlib import Path
 
 import pytest
 
-from lhvts.studies.montecarlo import LOCAL_CHUNK
-from procs import free_port, stop, wait_for_port
+from lhvts.studies.montecarlo import HOLD_ENV, HOLD_STUDY, HOLD_TASKS, LOCAL_CHUNK
 
 pd = pytest.importorskip("pandas")
 
-N = 6000                  # flights: 3 local chunks of LOCAL_CHUNK = 2000 (~2-4 s each on one core)
+N = 4000                  # flights: 2 local chunks of LOCAL_CHUNK = 2000, 4 Dask tasks of 1000
 SEED = 3
 COMMON = ["montecarlo", "vsb30-v07", "-n", str(N), "--seed", str(SEED), "--json", "--no-plots"]
 LOCAL = ["--workers", "1"]
@@ -46,16 +48,29 @@ TIMEOUT_S = 240
 # ---------------------------------------------------------------------------------------------
 # Helpers
 
-def env() -> dict:
-    return dict(os.environ, PYTHONUNBUFFERED="1")
+def env(hold: Path | None = None) -> dict:
+    e = dict(os.environ, PYTHONUNBUFFERED="1")
+    if hold is not None:
+        e[HOLD_ENV] = str(hold)
+    return e
 
 
-def launch(tmp: Path, name: str, *argv) -> tuple[subprocess.Popen, Path, Path]:
-    """``lhvts ...`` in its own process group; stdout / stderr go to files (nothing can block)."""
+def hold_dir(tmp: Path, *gates: str) -> Path:
+    """A folder for the study's test hook, with the given gates closed (their files exist)."""
+    folder = tmp / "hold"
+    folder.mkdir(exist_ok=True)
+    for g in gates:
+        (folder / g).touch()
+    return folder
+
+
+def launch(processes, tmp: Path, name: str, *argv, hold: Path | None = None):
+    """``lhvts ...`` in its own process group, ended with the test; stdout / stderr go to files
+    (nothing can block)."""
     out, err = tmp / f"{name}.stdout", tmp / f"{name}.stderr"
     with open(out, "w") as fo, open(err, "w") as fe:
-        proc = subprocess.Popen([sys.executable, "-m", "lhvts", *argv], cwd=tmp, stdout=fo,
-                                stderr=fe, env=env(), start_new_session=True)
+        proc = processes.spawn([sys.executable, "-m", "lhvts", *argv], cwd=tmp, stdout=fo,
+                               stderr=fe, env=env(hold))
     return proc, out, err
 
 
@@ -68,19 +83,20 @@ def chunk_files(folder: Path) -> list[str]:
     return sorted(p.name for p in (folder / CHUNKS).glob("chunk-*.npz")) if (folder / CHUNKS).is_dir() else []
 
 
-def wait_for_chunks(folder: Path, proc: subprocess.Popen, err: Path, more_than=(),
-                    timeout_s=TIMEOUT_S) -> list[str]:
-    """Wait until a chunk file not in ``more_than`` exists; fail if the run ends first."""
+def wait_for_file(path: Path, proc: subprocess.Popen, err: Path, count: int = 1,
+                  timeout_s=TIMEOUT_S) -> list[Path]:
+    """Wait until ``path`` exists (a glob pattern: ``count`` matches); fail if the run ends
+    first. The time-out only bounds a broken run: the hook holds the study, nothing races."""
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
-        names = chunk_files(folder)
-        if set(names) - set(more_than):
-            return names
+        found = sorted(path.parent.glob(path.name))
+        if len(found) >= count:
+            return found
         if proc.poll() is not None:
-            pytest.fail(f"the run ended (code {proc.returncode}) before a new chunk was saved:\n"
+            pytest.fail(f"the run ended (code {proc.returncode}) before {path.name} appeared:\n"
                         + err.read_text())
         time.sleep(0.02)
-    pytest.fail(f"no new chunk file within {timeout_s} s")
+    pytest.fail(f"{path.name} did not appear within {timeout_s} s")
 
 
 def chunk_range(name: str) -> tuple[int, int]:
@@ -134,66 +150,72 @@ def assert_same_as_oracle(oracle, stdout: str, folder: Path) -> dict:
 @pytest.fixture(scope="module")
 def oracle(tmp_path_factory):
     """The uninterrupted local study."""
+    from procs import Processes
     tmp = tmp_path_factory.mktemp("oracle")
-    t0 = time.perf_counter()
-    proc, out, err = launch(tmp, "oracle", *COMMON, *LOCAL, "--out", "full")
-    rc, stdout, stderr = finish(proc, out, err)
+    processes = Processes()
+    try:
+        proc, out, err = launch(processes, tmp, "oracle", *COMMON, *LOCAL, "--out", "full")
+        rc, stdout, stderr = finish(proc, out, err)
+    finally:
+        processes.stop_all()
     assert rc == 0, stderr
     stats = json.loads(stdout)
     ex = stats.pop("execution")
-    assert ex["chunks"] == math.ceil(N / LOCAL_CHUNK) >= 3 and ex["flights_resumed"] == 0
+    assert ex["chunks"] == math.ceil(N / LOCAL_CHUNK) >= 2 and ex["flights_resumed"] == 0
     assert stats["runs"] == N and stats["failed_runs"] == 0
-    return {"stats": stats, "table": pd.read_parquet(tmp / "full" / "flights.parquet"),
-            "seconds": time.perf_counter() - t0}
+    return {"stats": stats, "table": pd.read_parquet(tmp / "full" / "flights.parquet")}
+
+
+def interrupted_after_first_chunk(processes, tmp: Path, name: str, sig, *argv):
+    """Run ``lhvts`` held by the test hook after the first chunk it saved, send ``sig``, and
+    return (returncode, stderr)."""
+    hold = hold_dir(tmp, HOLD_STUDY)
+    proc, out, err = launch(processes, tmp, name, *argv, hold=hold)
+    wait_for_file(hold / "study-held", proc, err)
+    (os.killpg(proc.pid, sig) if sig == signal.SIGKILL else proc.send_signal(sig))
+    rc, _, stderr = finish(proc, out, err, timeout=60)
+    (hold / HOLD_STUDY).unlink()
+    return rc, stderr
 
 
 # ---------------------------------------------------------------------------------------------
 # Local runs
 
-def test_ctrl_c_keeps_finished_chunks_and_resume_gives_the_uninterrupted_statistics(oracle, tmp_path):
-    """Oracle: the uninterrupted local run with the same seed. SIGINT once a chunk is saved ->
-    exit 130, a message naming --resume, no traceback; --resume reuses every saved chunk and
-    flies only the rest; statistics and per-flight table identical to the oracle."""
+def test_ctrl_c_keeps_finished_chunks_and_resume_gives_the_uninterrupted_statistics(
+        oracle, tmp_path, processes):
+    """Oracle: the uninterrupted local run with the same seed. SIGINT while the study is held
+    after its first saved chunk -> exit 130, a message naming --resume, no traceback, that one
+    chunk kept; --resume reuses it and flies only the rest; statistics and per-flight table
+    identical to the oracle."""
     total = math.ceil(N / LOCAL_CHUNK)
-    proc, out, err = launch(tmp_path, "run", *COMMON, *LOCAL, "--out", "mc")
-    try:
-        wait_for_chunks(tmp_path / "mc", proc, err)
-        proc.send_signal(signal.SIGINT)
-        rc, _, stderr = finish(proc, out, err, timeout=60)
-    finally:
-        killpg(proc)
+    rc, stderr = interrupted_after_first_chunk(processes, tmp_path, "run", signal.SIGINT,
+                                               *COMMON, *LOCAL, "--out", "mc")
     saved = assert_interrupted_cleanly(rc, stderr, tmp_path / "mc", total)
+    assert len(saved) == 1                    # held right after it: nothing more was saved
     resumed_flights = sum(b - a for a, b in map(chunk_range, saved))
 
-    proc, out, err = launch(tmp_path, "resume", *COMMON, *LOCAL, "--out", "mc", "--resume")
-    try:
-        rc, stdout, stderr = finish(proc, out, err)
-    finally:
-        killpg(proc)
+    proc, out, err = launch(processes, tmp_path, "resume", *COMMON, *LOCAL, "--out", "mc",
+                            "--resume")
+    rc, stdout, stderr = finish(proc, out, err)
     assert rc == 0, stderr
     ex = assert_same_as_oracle(oracle, stdout, tmp_path / "mc")
     assert ex["flights_resumed"] == resumed_flights > 0
     assert ex["flights_flown"] == N - resumed_flights > 0
 
 
-def test_sigkill_keeps_finished_chunks_and_resume_ignores_damaged_files(oracle, tmp_path):
+def test_sigkill_keeps_finished_chunks_and_resume_ignores_damaged_files(
+        oracle, tmp_path, processes):
     """Oracle: the uninterrupted local run with the same seed. SIGKILL (no cleanup possible)
-    once a chunk is saved; the chunk folder then also gets what a non-atomic or cut-short write
-    would leave -- a truncated chunk file under a missing chunk's name and a whole chunk under a
-    temporary name. --resume must reuse exactly the whole saved chunks, fly the rest, and give
-    statistics and a per-flight table identical to the oracle."""
-    total = math.ceil(N / LOCAL_CHUNK)
+    while the study is held after its first saved chunk; the chunk folder then also gets what a
+    non-atomic or cut-short write would leave -- a truncated chunk file under a missing chunk's
+    name and a whole chunk under a temporary name. --resume must reuse exactly the whole saved
+    chunk, fly the rest, and give statistics and a per-flight table identical to the oracle."""
     folder = tmp_path / "mc"
-    proc, out, err = launch(tmp_path, "run", *COMMON, *LOCAL, "--out", "mc")
-    try:
-        wait_for_chunks(folder, proc, err)
-        os.killpg(proc.pid, signal.SIGKILL)
-        rc = proc.wait(timeout=30)
-    finally:
-        killpg(proc)
+    rc, _ = interrupted_after_first_chunk(processes, tmp_path, "run", signal.SIGKILL,
+                                          *COMMON, *LOCAL, "--out", "mc")
     assert rc == -signal.SIGKILL
     saved = chunk_files(folder)
-    assert 1 <= len(saved) < total, saved
+    assert len(saved) == 1, saved
     ranges = [chunk_range(s) for s in saved]
     resumed_flights = sum(b - a for a, b in ranges)
 
@@ -205,11 +227,9 @@ def test_sigkill_keeps_finished_chunks_and_resume_ignores_damaged_files(oracle, 
     bad.write_bytes(whole[: len(whole) // 2])
     shutil.copyfile(ck / saved[0], ck / f".{saved[0]}.99999.tmp")
 
-    proc, out, err = launch(tmp_path, "resume", *COMMON, *LOCAL, "--out", "mc", "--resume")
-    try:
-        rc, stdout, stderr = finish(proc, out, err)
-    finally:
-        killpg(proc)
+    proc, out, err = launch(processes, tmp_path, "resume", *COMMON, *LOCAL, "--out", "mc",
+                            "--resume")
+    rc, stdout, stderr = finish(proc, out, err)
     assert rc == 0, stderr
     assert "Traceback" not in stderr
     ex = assert_same_as_oracle(oracle, stdout, folder)
@@ -241,74 +261,48 @@ def test_chunks_of_another_build_are_not_reused(tmp_path, monkeypatch):
 # ---------------------------------------------------------------------------------------------
 # Dask
 
-def test_dask_interrupted_client_and_lost_worker_resume_to_the_uninterrupted_statistics(oracle, tmp_path):
+def test_dask_interrupted_client_and_lost_worker_resume_to_the_uninterrupted_statistics(
+        oracle, tmp_path, processes):
     """Oracle: the uninterrupted *local* run with the same seed. Through a real scheduler with
-    two single-thread workers: (1) the client gets SIGINT once a chunk is saved -> exit 130 with
-    the --resume message, the finished chunks kept; (2) ``--resume`` through the same scheduler,
-    and once it has saved a new chunk one worker (its whole process group) is SIGKILLed while it
-    holds a chunk task: Dask reschedules that task on the other worker, the run finishes, and the
-    statistics and per-flight table are identical to the oracle."""
+    two single-thread workers: (1) the client gets SIGINT while held after its first saved
+    chunk -> exit 130 with the --resume message, that chunk kept; (2) ``--resume`` through the
+    same scheduler with every chunk task held before it flies: once both workers hold one, one
+    worker is SIGKILLed (it holds a task, by construction), the tasks are released, Dask
+    reschedules the lost task on the other worker, the run finishes, and the statistics and
+    per-flight table are identical to the oracle."""
     distributed = pytest.importorskip("distributed")
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    log = open(tmp_path / "dask.log", "w")
-    sched = client = proc = None
-    workers: list[subprocess.Popen] = []
     folder = tmp_path / "mc"
-    dask_args = [*COMMON, "--scheduler", address, "--out", "mc"]
-    try:
-        sched = subprocess.Popen([sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1",
-                                  "--port", str(port), "--no-dashboard"], stdout=log,
-                                 stderr=subprocess.STDOUT, start_new_session=True)
-        wait_for_port(port, sched)
-        for _ in range(2):
-            workers.append(subprocess.Popen(
-                [sys.executable, "-m", "dask", "worker", address, "--nworkers", "1", "--nthreads",
-                 "1", "--no-dashboard"], stdout=log, stderr=subprocess.STDOUT,
-                start_new_session=True))
-        client = distributed.Client(address, timeout=30, set_as_default=False)
-        client.wait_for_workers(2, timeout=60)
-        # worker address -> the process group we started (the nanny's), to kill one by address
-        group = {addr: os.getpgid(pid) for addr, pid in client.run(os.getpid).items()}
-        assert sorted(group.values()) == sorted(w.pid for w in workers)
+    hold = hold_dir(tmp_path)
+    with open(tmp_path / "dask.log", "w") as log:
+        sched, address = processes.dask_scheduler(tmp_path, log)
+        workers = [processes.dask_worker(address, log, env=env(hold)) for _ in range(2)]
+        with distributed.Client(address, timeout=30, set_as_default=False) as client:
+            client.wait_for_workers(2, timeout=60)
+            assert sorted(client.run(os.getpid).values()) == sorted(w.pid for w in workers)
+        dask_args = [*COMMON, "--scheduler", address, "--out", "mc"]
 
-        # (1) Ctrl-C the client midway
-        proc, out, err = launch(tmp_path, "dask-run", *dask_args)
-        wait_for_chunks(folder, proc, err)
-        proc.send_signal(signal.SIGINT)
-        rc, _, stderr = finish(proc, out, err, timeout=60)
+        # (1) Ctrl-C the client, held after its first saved chunk
+        rc, stderr = interrupted_after_first_chunk(processes, tmp_path, "dask-run",
+                                                   signal.SIGINT, *dask_args)
         saved = assert_interrupted_cleanly(rc, stderr, folder, total_chunks=N // 1000)
         resumed_flights = sum(b - a for a, b in map(chunk_range, saved))
 
-        # (2) resume through the scheduler; lose a worker that holds a chunk task
-        proc, out, err = launch(tmp_path, "dask-resume", *dask_args, "--resume")
-        names = wait_for_chunks(folder, proc, err, more_than=saved)
-        victim = None
-        end = time.monotonic() + 60
-        while victim is None and time.monotonic() < end and proc.poll() is None:
-            busy = {w: [k for k in keys if str(k).startswith("lhvts-mc-")]
-                    for w, keys in client.processing().items()}
-            victim = next((w for w, keys in busy.items() if keys), None)
-            if victim is None:
-                time.sleep(0.02)
-        assert victim is not None, "no worker held a chunk task: the run ended too soon"
-        assert len(chunk_files(folder)) < N // 1000          # midway: chunks still to fly
-        lost = next(w for w in workers if w.pid == group[victim])
+        # (2) resume with the chunk tasks held; lose a worker that holds one
+        (hold / HOLD_TASKS).touch()
+        proc, out, err = launch(processes, tmp_path, "dask-resume", *dask_args, "--resume",
+                                hold=hold)
+        markers = wait_for_file(hold / "task-*", proc, err, count=2)
+        pids = {int(m.name.split("-")[1]) for m in markers}
+        assert pids == {w.pid for w in workers}, markers        # each worker holds a task
+        lost = workers[0]
         killpg(lost, signal.SIGKILL)
         assert lost.poll() is not None
+        (hold / HOLD_TASKS).unlink()                            # release the tasks
         rc, stdout, stderr = finish(proc, out, err)
         assert rc == 0, stderr + (tmp_path / "dask.log").read_text()[-4000:]
         ex = assert_same_as_oracle(oracle, stdout, folder)
         assert ex["scheduler"] == address
         assert ex["flights_resumed"] == resumed_flights > 0
-        assert len(names) > len(saved)
-    finally:
-        if proc is not None:
-            killpg(proc)
-        if client is not None:
-            client.close()
-        for w in workers:
-            stop(w)
-        stop(sched)
-        log.close()
+        assert ex["flights_flown"] == N - resumed_flights
+        processes.stop_all()
     assert all(w.poll() is not None for w in workers) and sched.poll() is not None

@@ -83,7 +83,10 @@ def _warm(token: str, payload) -> str:
 
 
 def _chunk_task(token: str, payload, seed: int, start: int, n: int):
-    from lhvts.studies.montecarlo import fly_chunk
+    import os
+
+    from lhvts.studies.montecarlo import HOLD_TASKS, fly_chunk, hold_for_test
+    hold_for_test(HOLD_TASKS, f"task-{os.getpid()}-{start}")     # tests only (montecarlo.HOLD_ENV)
     c = _compiled(token, payload)
     with _KERNEL_LOCK:
         return start, fly_chunk(c, seed, start, n, _threads())
@@ -103,10 +106,9 @@ class DaskRun:
     """A connection to a Dask scheduler for one Monte Carlo study."""
 
     def __init__(self, address: str, mission, compiled=None):
-        try:
-            from distributed import Client
-        except ImportError as exc:  # pragma: no cover - dask[distributed] is a dependency
-            raise InputError(f"--scheduler needs dask[distributed] ({exc})", key="--scheduler") from None
+        from lhvts.extras import require
+        require("dask", key="--scheduler")
+        from distributed import Client
         from lhvts.studies.montecarlo import mission_token
         self.address = address
         try:

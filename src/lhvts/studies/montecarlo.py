@@ -155,6 +155,29 @@ def chunk_ranges(todo: list[tuple[int, int]], chunk: int) -> list[tuple[int, int
     return out
 
 
+# Test hook: with LHVTS_TEST_HOLD_DIR set (tests/test_resume.py), a study waits at fixed points
+# while a gate file exists in that folder, after writing a marker file, so that a test can
+# interrupt it at a known state (one chunk saved; a Dask task running) instead of racing a
+# signal against the flights. Unset, it costs one environment lookup per study.
+HOLD_ENV = "LHVTS_TEST_HOLD_DIR"
+HOLD_STUDY = "hold-study"      # gate: the study runner waits after the first chunk it saves
+HOLD_TASKS = "hold-tasks"      # gate: each Dask chunk task waits before flying
+
+
+def hold_for_test(gate: str, marker: str) -> None:
+    """Wait while ``$LHVTS_TEST_HOLD_DIR/<gate>`` exists, after creating ``<marker>`` there
+    (nothing when the variable is unset or the gate absent). A signal ends the wait as usual."""
+    folder = os.environ.get(HOLD_ENV)
+    if not folder:
+        return
+    gate_path = Path(folder) / gate
+    if not gate_path.exists():
+        return
+    (Path(folder) / marker).touch()
+    while gate_path.exists():
+        time.sleep(0.02)
+
+
 def _interrupted(exc: BaseException) -> bool:
     while exc is not None:
         if isinstance(exc, KeyboardInterrupt):
@@ -648,10 +671,14 @@ def run_montecarlo(mission, n: int, seed: int, workers: int | None = None,
             stream = run.flights(seed, chunks)
             execution = {"workers": run.nthreads, "scheduler": scheduler}
         t_fly = time.perf_counter()
+        held = os.environ.get(HOLD_ENV) is None
         for start, res in stream:
             results[start] = res
             if ckpt is not None:
                 ckpt.save(start, res)
+                if not held:
+                    held = True
+                    hold_for_test(HOLD_STUDY, "study-held")
             if bar is not None:
                 bar.update(len(res[0]))
         fly_s = time.perf_counter() - t_fly
