@@ -5,8 +5,10 @@ Prints a table of the main summary quantities per value (apogee, range, max q an
 re-entry, the activation window's top and bottom); writes ``sweep.csv`` (every flat summary
 quantity per value) and, unless ``--no-plots``, ``sweep.png`` (apogee, range and re-entry max q
 against the parameter) into ``--out`` (default ``./lhvts-out/<mission>-sweep/``). ``--json``
-prints ``{"param", "values", "results": [{"value", "ok", "failure", <summary key>: ...}, ...]}``
-and nothing else on stdout. A negative START needs ``--values=-1:1:0.5`` (argparse would read
+prints ``{"param", "values", "results": [{"value", "ok", "failure", <summary key>: ...}, ...],
+"mission", "method", "evaluations", "engine_s"}`` and nothing else on stdout. The flights use
+the mission's own integrator (``method``; ``--set integrator.method=adaptive`` for the fast one),
+unlike ``lhvts montecarlo``, which flies the adaptive one unless told otherwise. A negative START needs ``--values=-1:1:0.5`` (argparse would read
 ``-1:...`` as an option).
 """
 
@@ -50,14 +52,14 @@ def main(args) -> int:
     if args.json:
         print(json.dumps({"param": result["param"], "values": result["values"],
                           "results": result["results"], "mission": result["mission"],
-                          "evaluations": result["evaluations"], "engine_s": result["engine_s"]},
-                         indent=2))
+                          "method": result["method"], "evaluations": result["evaluations"],
+                          "engine_s": result["engine_s"]}, indent=2))
     else:
         header, rows = table_rows(result)
         widths = [max(len(r[j]) for r in [header] + [r[:len(header)] for r in rows])
                   for j in range(len(header))]
-        print(f"{result['mission']}: sweep of {result['param']}, {len(rows)} flights "
-              f"(engine {result['engine_s']:.3f} s)")
+        print(f"{result['mission']}: sweep of {result['param']}, {len(rows)} flights, "
+              f"integrator {result['method']} (the mission's; engine {result['engine_s']:.3f} s)")
         print("  ".join(h.rjust(w) for h, w in zip(header, widths)))
         for r in rows:
             line = "  ".join(c.rjust(w) for c, w in zip(r, widths))

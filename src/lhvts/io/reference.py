@@ -67,7 +67,9 @@ SECTIONS: dict[str, str] = {
     "event": "Events: a condition and the actions it fires, in file order.",
     "window": "Optional: the activation criteria of a scramjet test. The summary's window is the "
               "longest contiguous part of the descent with Mach >= `mach_min` and `altitude_min_m` "
-              "<= altitude <= `altitude_max_m`, its ends interpolated between samples.",
+              "<= altitude <= `altitude_max_m`; each end is located on the integrator's own step (the "
+              "zero of the window margin, as the summary's maxima are), not interpolated between "
+              "history samples.",
     "pitch_program": "Optional: the axis elevation above the local horizon vs time, flown by the "
                      "`program` dynamic model; an optional `azimuth_deg` column (from north, "
                      "clockwise) gives the axis azimuth too (without it: the launch azimuth).",
@@ -77,8 +79,9 @@ SECTIONS: dict[str, str] = {
                 "limit unless given. Under a pitch-rate limit the axis turns at the limit until "
                 "it catches up with the command (a located `guidance` event in the log); the "
                 "commanded alpha never exceeds `max_alpha_deg`.",
-    "routine": "Optional: user Python code run before or after the flight (see the routines "
-               "page, docs/routines.md). A mission naming routine files runs them only with "
+    "routine": "Optional: user Python code run before the flight (parameters), during it "
+               "(forces, attitude commands, extra states, compiled into the flight) or after it "
+               "(summary quantities); see the routines page, docs/routines.md. A mission naming routine files runs them only with "
                "`--allow-code` (Python: `allow_code=True`); the files lie in the mission's own "
                "folder, and the summary records each file's sha256.",
     "range_safety": "Optional: the range's safety area, a polygon of latitude/longitude vertices. "
@@ -762,10 +765,17 @@ def _paths_page() -> list[str]:
         "",
         "A parameter path names one key of the mission: `launch.<key>`, `initial_state.<key>`, "
         "`environment.<key>`, `integrator.<key>`, `dynamics.<key>`, `window.<key>`, "
+        "`guidance.<key>`, `range_safety.<key>`, "
         "`mission.<key>`, `stage.<name>.<key>`, `stage.<name>.motor.<key>`, "
         "`stage.<name>.aero.<key>`, `stage.<name>.recovery.<device>.<key>`, `event.<i>.when`, "
         "`event.<i>.delay_s` (the *path* column "
-        "above). A path addresses the value written in the file or, where the key is absent from "
+        "above); also `event.<i>.value` (the number of a `time:`, `altitude_below:`, "
+        "`mach_above:`... condition), `event.<i>.do.<j>` (the number of the event's j-th "
+        "action, a `pitch_rate_dps:`, `elevation_deg:`, `alpha_deg:`, `flight_path_deg:` or "
+        "`bank_deg:`), `routine.<i>.parameters.<name>` and `routine.<i>.initial.<state>` (a "
+        "routine's parameters and its extra states' initial values, docs/routines.md); `<i>` "
+        "and `<j>` count from 0 in file order. A table (a thrust curve, a CD table, the wind "
+        "profile) is set whole with `--set` and has no path inside it. A path addresses the value written in the file or, where the key is absent from "
         "a section that applies, its default (`stage.S31.motor.thrust_scale` is 1.0 when not "
         "written). `--set PATH=VALUE` takes any of them (the value is read as TOML: numbers, "
         "`true`/`false`, quoted strings, arrays, inline tables; a bare word is a string, e.g. "

@@ -146,9 +146,9 @@ class SweepResult:
 
     def summary(self) -> dict:
         """The ``lhvts sweep --json`` object: ``param``, ``values``, ``results``, ``mission``,
-        ``evaluations``, ``engine_s``."""
+        ``method`` (the integrator flown: the mission's own), ``evaluations``, ``engine_s``."""
         import copy
-        keys = ("param", "values", "results", "mission", "evaluations", "engine_s")
+        keys = ("param", "values", "results", "mission", "method", "evaluations", "engine_s")
         return {k: copy.deepcopy(self.data[k]) for k in keys}
 
 
@@ -159,6 +159,8 @@ def sweep(mission, param: str, values, *, overrides=(), threads: int | None = No
 
     ``values``: numbers (any sequence or array) or the command's ``"START:STOP:STEP"`` text
     (STOP included when it lands on the grid). ``threads``: numba threads (default: all cores).
+    The flights use the mission's own integrator (``overrides={"integrator.method":
+    "adaptive"}`` for the fast one); :func:`montecarlo` flies the adaptive one by default.
 
     >>> import lhvts
     >>> r = lhvts.sweep("vsb30-v07", "launch.elevation_deg", [85.0, 86.0],

@@ -89,7 +89,8 @@ def _check_path(c, path: str) -> None:
 def sweep(mission, path: str, values, threads: int | None = None) -> dict:
     """Fly one flight per value of the parameter ``path`` (one batch call).
 
-    Returns ``{"param", "mission", "values", "results", "evaluations", "engine_s"}``; each
+    Returns ``{"param", "mission", "values", "results", "evaluations", "engine_s", "method"}``
+    (``method``: the integrator flown, the mission's own); each
     result has ``value``, ``ok``, ``failure`` (the reason, or None) and every flat summary
     quantity (``studies.batch.FLAT``, None where it does not occur; the window's quantities only
     when the mission has a [window])."""
@@ -116,7 +117,8 @@ def sweep(mission, path: str, values, threads: int | None = None) -> dict:
             row[k] = x if math.isfinite(x) else None
         results.append(row)
     return {"param": path, "mission": c.mission.name, "values": [float(v) for v in vals],
-            "results": results, "evaluations": int(vals.size), "engine_s": engine_s}
+            "results": results, "evaluations": int(vals.size), "engine_s": engine_s,
+            "method": c.mission.integrator.method}
 
 
 def table_rows(result: dict) -> tuple[list[str], list[list[str]]]:
