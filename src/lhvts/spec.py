@@ -21,7 +21,7 @@ class Table:
     """A 1-D table ``values(grid[0])`` or a 2-D table ``values[i, j] = f(grid[0][i], grid[1][j])``.
 
     ``axes`` names the independent variables, e.g. ``("mach",)`` or ``("mach", "alpha_deg")``.
-    Breakpoints are strictly increasing and finite (``lhvts.core.tables.check_breakpoints``).
+    Breakpoints are strictly increasing and finite (``lhvts.core.tablepack.check_breakpoints``).
     Interpolation is linear and clamped at the ends.
     """
 

@@ -42,7 +42,7 @@ import numpy as np
 from lhvts import spec
 from lhvts.errors import InputError
 from lhvts.geography import polygon_problem
-from lhvts.core.tables import check_breakpoints, check_values
+from lhvts.core.tablepack import check_breakpoints, check_values
 
 RK4_STEP_MAX_S = 1.0      # the longest fixed step accepted (the adaptive first step may be longer)
 BUILTIN_DIR = Path(__file__).resolve().parent.parent / "builtin"
