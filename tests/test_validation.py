@@ -66,4 +66,4 @@ def test_docs_and_readme_show_the_generated_table(table):
     for page in (ROOT / "docs" / "vsb30.md", ROOT / "README.md"):
         assert text in page.read_text(encoding="utf-8"), (
             f"{page.name} does not show the current validation table: "
-            "python -m lhvts.validation --markdown")
+            "python -m lhvts.validation --update README.md docs/vsb30.md")

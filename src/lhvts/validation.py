@@ -10,9 +10,10 @@ launch site to the located impact point.
 
 A flight of the table is the built-in mission of its site (``vsb30-alcantara`` or
 ``vsb30-esrange``) with three overrides: ``launch.elevation_deg``, ``launch.azimuth_deg`` and
-``stage.payload.inert_mass_kg``. ``python -m lhvts.validation`` prints the table (``--json`` for
-the numbers, ``--markdown`` for the page in docs/vsb30.md, ``--figure PATH`` for the predicted
-against measured figure).
+``stage.payload.inert_mass_kg``. ``python -m lhvts.validation`` prints the table as Markdown
+(``--json`` for the numbers, ``--update README.md docs/vsb30.md`` writes it into those pages
+between their markers, ``--figure PATH`` draws predicted against measured, ``--scatter N`` adds
+the Monte Carlo check of :func:`scatter`).
 
 Flights used to fit the built-in data set are listed in :data:`FITTED`; the statistics are given
 separately for them and for the held-out flights, since only the held-out ones measure how well
@@ -266,14 +267,32 @@ def figure(t: dict, path) -> None:
     plt.close(fig)
 
 
+_MARKERS = ("<!-- validation table -->\n", "<!-- end validation table -->")
+
+
+def update_page(path, text: str) -> None:
+    """Put ``text`` between the page's validation-table markers."""
+    import re
+    from pathlib import Path
+    p = Path(path)
+    s = p.read_text(encoding="utf-8")
+    pattern = re.escape(_MARKERS[0]) + ".*?" + re.escape(_MARKERS[1])
+    if not re.search(pattern, s, flags=re.S):
+        raise SystemExit(f"{p}: no validation-table markers")
+    p.write_text(re.sub(pattern, lambda m: _MARKERS[0] + text + _MARKERS[1], s, flags=re.S),
+                 encoding="utf-8")
+
+
 def main(argv=None) -> int:
     import argparse
     p = argparse.ArgumentParser(prog="python -m lhvts.validation",
                                 description="fly the ten published VSB-30 flights and compare")
     p.add_argument("--json", action="store_true")
-    p.add_argument("--markdown", action="store_true")
     p.add_argument("--figure", metavar="PATH")
     p.add_argument("--set", action="append", default=[], dest="overrides", metavar="PATH=VALUE")
+    p.add_argument("--update", nargs="+", metavar="PAGE",
+                   help="write the Markdown table between the pages' validation-table markers "
+                        "(README.md, docs/vsb30.md)")
     p.add_argument("--scatter", type=int, metavar="N",
                    help="also a Monte Carlo of N flights of V07 and V08: where the measured "
                         "flights fall in the predicted distributions")
@@ -288,6 +307,8 @@ def main(argv=None) -> int:
         t["scatter"] = scatter(n=a.scatter, overrides=a.overrides)
     if a.figure:
         figure(t, a.figure)
+    for page in a.update or ():
+        update_page(page, markdown(t))
     print(json.dumps(t, indent=2) if a.json else markdown(t), end="" if not a.json else "\n")
     return 0
 

@@ -792,7 +792,8 @@ def _rules_page() -> list[str]:
 
 
 def _summary_page() -> list[str]:
-    from lhvts.studies.batch import FLAT
+    from lhvts.core.layout import SUMMARY_KEYS      # the flat summary quantities (studies.batch.FLAT)
+    FLAT = dict(SUMMARY_KEYS)
 
     lines = [
         "## The JSON summary",
