@@ -52,13 +52,19 @@ def _polygon_lonlat(polygon, ref_lon: float | None = None, per_edge: int = 16):
     return dlo, dla
 
 
-# where a label may sit about its point (offset in points, alignment), tried in this order and
-# then farther out with a leader line; the first that lies inside the axes and clear of the
-# legend and the labels already placed wins
-_LABEL_SPOTS = ((7, 3, "left", "bottom"), (-7, 3, "right", "bottom"), (7, -3, "left", "top"),
-                (-7, -3, "right", "top"), (0, 8, "center", "bottom"), (0, -8, "center", "top"))
-_LABEL_SCALES = (1.0, 2.5, 4.5)
+# where a label may sit about its point: (offset in points, alignment, level), right, left or
+# centred, above or below, stacked farther out level by level (with a leader line); the first
+# spot inside the axes and clear of the legend, the event markers and the labels already placed
+# wins, else the one with the fewest overlaps
+_LABEL_LEVELS = 5
+_LEVEL_PT = 13.0
+_LABEL_SPOTS = tuple((dx, sign * ((3.0 if dx else 8.0) + _LEVEL_PT * level), ha,
+                      "bottom" if sign > 0 else "top", level)
+                     for level in range(_LABEL_LEVELS)
+                     for dx, ha in ((7.0, "left"), (-7.0, "right"), (0.0, "center"))
+                     for sign in (1, -1))
 _FRAME_PAD_PX = 3.0
+_MARKER_PX = 4.0
 
 
 def _label(ax, xy, text, dx, dy, ha, va, leader: bool):
@@ -66,6 +72,14 @@ def _label(ax, xy, text, dx, dy, ha, va, leader: bool):
                        fontsize=8, zorder=6,
                        bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.75),
                        arrowprops=dict(arrowstyle="-", lw=0.6, color="0.35") if leader else None)
+
+
+def _text_extent(a, renderer):
+    """The label's text box in display pixels (an Annotation's own extent includes its leader
+    line, which ends on the point)."""
+    from matplotlib.text import Text
+    a.update_positions(renderer)
+    return Text.get_window_extent(a, renderer)
 
 
 def place_labels(fig, ax, points: Sequence[tuple[float, float, str]]) -> list:
@@ -78,26 +92,28 @@ def place_labels(fig, ax, points: Sequence[tuple[float, float, str]]) -> list:
     frame = ax.get_window_extent(renderer).padded(-_FRAME_PAD_PX)
     leg = ax.get_legend()
     taken = [leg.get_window_extent(renderer)] if leg is not None else []
+    from matplotlib.transforms import Bbox
     px_per_pt = fig.dpi / 72.0
+    for x, y, _ in points:
+        px, py = ax.transData.transform((x, y))
+        taken.append(Bbox.from_extents(px - _MARKER_PX, py - _MARKER_PX, px + _MARKER_PX,
+                                       py + _MARKER_PX))
     out = []
     for x, y, text in points:
         best = None
-        for scale in _LABEL_SCALES:
-            for dx, dy, ha, va in _LABEL_SPOTS:
-                a = _label(ax, (x, y), text, dx * scale, dy * scale, ha, va, scale > 1.0)
-                bb = a.get_window_extent(renderer)
-                inside = (bb.x0 >= frame.x0 and bb.x1 <= frame.x1 and bb.y0 >= frame.y0
-                          and bb.y1 <= frame.y1)
-                score = (not inside, sum(bb.overlaps(t) for t in taken))
-                if best is None or score < best[0]:
-                    if best is not None:
-                        best[1].remove()
-                    best = (score, a, bb)
-                else:
-                    a.remove()
-                if score == (False, 0):
-                    break
-            if best[0] == (False, 0):
+        for dx, dy, ha, va, level in _LABEL_SPOTS:
+            a = _label(ax, (x, y), text, dx, dy, ha, va, level > 0)
+            bb = _text_extent(a, renderer)
+            inside = (bb.x0 >= frame.x0 and bb.x1 <= frame.x1 and bb.y0 >= frame.y0
+                      and bb.y1 <= frame.y1)
+            score = (not inside, sum(bb.overlaps(t) for t in taken))
+            if best is None or score < best[0]:
+                if best is not None:
+                    best[1].remove()
+                best = (score, a, bb)
+            else:
+                a.remove()
+            if score == (False, 0):
                 break
         score, a, bb = best
         if score[0]:                                   # no spot inside: move it in
@@ -107,7 +123,7 @@ def place_labels(fig, ax, points: Sequence[tuple[float, float, str]]) -> list:
             a.remove()
             a = _label(ax, (x, y), text, ox + sx / px_per_pt, oy + sy / px_per_pt,
                        a.get_ha(), a.get_va(), True)
-            bb = a.get_window_extent(renderer)
+            bb = _text_extent(a, renderer)
         taken.append(bb)
         out.append(a)
     return out
