@@ -154,6 +154,26 @@ def test_time_plots_mark_ignition_burnout_jettison_and_deployment(pair, tmp_path
         assert not any("deployed" in lab for lab in labels), labels
 
 
+def test_velocity_figure_shows_inertial_earth_relative_and_air_speeds(pair, tmp_path):
+    """vsb30-v07 (no wind): the velocity figure has an Earth-relative curve beside the inertial
+    and air-relative ones. Oracles: without wind the air velocity is the Earth-relative
+    velocity, so that curve equals the engine's air-relative speed column (1e-9 relative), and
+    on the pad at t = 0 the vehicle rests on the Earth (Earth-relative speed 0) while its
+    inertial speed is the equator's rotation speed, omega a = 465.1 m/s (WGS84, closed form)."""
+    _, (m_v, t_v) = pair
+    figs, _, _ = _draw([t_v], [m_v], tmp_path)
+    lines = {l.get_label(): l for l in figs["velocity_time.png"].axes[0].get_lines()}
+    legend = [t.get_text() for t in figs["velocity_time.png"].axes[0].get_legend().get_texts()]
+    assert legend == ["vsb30-v07: inertial", "vsb30-v07: Earth-relative",
+                      "vsb30-v07: air-relative"]
+    earth = np.asarray(lines["vsb30-v07: Earth-relative"].get_ydata(), float)
+    air = np.asarray(t_v["speed_air_mps"], float)
+    assert np.allclose(earth, air, rtol=1e-9, atol=1e-9)
+    assert earth[0] == pytest.approx(0.0, abs=1e-6)
+    inertial = np.asarray(lines["vsb30-v07: inertial"].get_ydata(), float)
+    assert inertial[0] == pytest.approx(7.292115e-5 * 6378137.0, rel=1e-6)
+
+
 def test_mach_altitude_has_altitude_on_the_vertical_axis(pair, tmp_path):
     (m_h, t_h), _ = pair
     figs, _, _ = _draw([t_h], [m_h], tmp_path)
