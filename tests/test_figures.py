@@ -155,23 +155,37 @@ def test_time_plots_mark_ignition_burnout_jettison_and_deployment(pair, tmp_path
 
 
 def test_velocity_figure_shows_inertial_earth_relative_and_air_speeds(pair, tmp_path):
-    """vsb30-v07 (no wind): the velocity figure has an Earth-relative curve beside the inertial
-    and air-relative ones. Oracles: without wind the air velocity is the Earth-relative
-    velocity, so that curve equals the engine's air-relative speed column (1e-9 relative), and
-    on the pad at t = 0 the vehicle rests on the Earth (Earth-relative speed 0) while its
-    inertial speed is the equator's rotation speed, omega a = 465.1 m/s (WGS84, closed form)."""
+    """vsb30-v07 (no wind): the Earth-relative speed is drawn with the air-relative one, said so;
+    with a wind (vsb30-v07 with a 30 m/s east wind) both curves are drawn. Oracles: without
+    wind the air velocity is the Earth-relative velocity, so the curve equals the engine's
+    air-relative speed column; on the pad at t = 0 the vehicle rests on the Earth
+    (Earth-relative speed 0) while its inertial speed is the equator's rotation speed,
+    omega a = 465.1 m/s (WGS84, closed form); with the wind the air-relative speed on the pad
+    is the wind's 30 m/s and the Earth-relative speed is still 0."""
     _, (m_v, t_v) = pair
-    figs, _, _ = _draw([t_v], [m_v], tmp_path)
-    lines = {l.get_label(): l for l in figs["velocity_time.png"].axes[0].get_lines()}
-    legend = [t.get_text() for t in figs["velocity_time.png"].axes[0].get_legend().get_texts()]
-    assert legend == ["vsb30-v07: inertial", "vsb30-v07: Earth-relative",
-                      "vsb30-v07: air-relative"]
-    earth = np.asarray(lines["vsb30-v07: Earth-relative"].get_ydata(), float)
-    air = np.asarray(t_v["speed_air_mps"], float)
-    assert np.allclose(earth, air, rtol=1e-9, atol=1e-9)
-    assert earth[0] == pytest.approx(0.0, abs=1e-6)
+    import tomllib
+
+    from lhvts.io.mission import builtin_path, mission_from_dict
+    raw = tomllib.loads(builtin_path("vsb30-v07").read_text(encoding="utf-8"))
+    raw["environment"]["wind"] = {"altitude_m": [0.0, 300e3], "east_mps": [30.0, 30.0]}
+    m_w = mission_from_dict(raw, source="windy.toml")
+    t_w = simulate(m_w)
+    figs, _, _ = _draw([t_v], [m_v], tmp_path / "calm")
+    ax = figs["velocity_time.png"].axes[0]
+    lines = {l.get_label(): l for l in ax.get_lines()}
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [
+        "vsb30-v07: inertial", "vsb30-v07: Earth- and air-relative (no wind)"]
+    assert "vsb30-v07: Earth- and air-relative (no wind)" in lines
+    assert np.allclose(plots.earth_relative_speed(t_v.columns),
+                       np.asarray(t_v["speed_air_mps"], float), rtol=1e-9, atol=1e-6)
     inertial = np.asarray(lines["vsb30-v07: inertial"].get_ydata(), float)
+    assert plots.earth_relative_speed(t_v.columns)[0] == pytest.approx(0.0, abs=1e-6)
     assert inertial[0] == pytest.approx(7.292115e-5 * 6378137.0, rel=1e-6)
+    figs, _, _ = _draw([t_w], [m_w], tmp_path / "wind")
+    lines = {l.get_label(): l for l in figs["velocity_time.png"].axes[0].get_lines()}
+    earth = np.asarray(lines["vsb30-v07: Earth-relative"].get_ydata(), float)
+    air = np.asarray(lines["vsb30-v07: air-relative"].get_ydata(), float)
+    assert earth[0] == pytest.approx(0.0, abs=1e-6) and air[0] == pytest.approx(30.0, rel=1e-9)
 
 
 def test_mach_altitude_has_altitude_on_the_vertical_axis(pair, tmp_path):

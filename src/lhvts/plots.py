@@ -441,9 +441,15 @@ def _velocity_time(trajs, names, marks):
         c = t.columns
         f.ax.plot(c["time_s"], c["speed_inertial_mps"], color=f"C{k}", lw=_lw(k, n),
                   label=f"{name}: inertial")
-        f.ax.plot(c["time_s"], earth_relative_speed(c), color=f"C{k}", lw=_lw(k, n, 1.3),
-                  ls="-.", label=f"{name}: Earth-relative")
-        f.ax.plot(c["time_s"], c["speed_air_mps"], color=f"C{k}", lw=_lw(k, n, 1.3), ls="--",
+        earth = earth_relative_speed(c)
+        air = np.asarray(c["speed_air_mps"], float)
+        if np.allclose(earth, air, rtol=1e-9, atol=1e-6, equal_nan=True):    # no wind
+            f.ax.plot(c["time_s"], air, color=f"C{k}", lw=_lw(k, n, 1.3), ls="--",
+                      label=f"{name}: Earth- and air-relative (no wind)")
+            continue
+        f.ax.plot(c["time_s"], earth, color=f"C{k}", lw=_lw(k, n, 1.3), ls="-.",
+                  label=f"{name}: Earth-relative")
+        f.ax.plot(c["time_s"], air, color=f"C{k}", lw=_lw(k, n, 1.3), ls="--",
                   label=f"{name}: air-relative")
     f.ax.set_xlim(left=0.0)
     f.ax.set_ylim(bottom=0.0)
