@@ -63,7 +63,7 @@ def test_statistics_split_fitted_and_held_out(table):
 
 def test_docs_and_readme_show_the_generated_table(table):
     text = V.markdown(table)
-    for page in (ROOT / "docs" / "vsb30.md", ROOT / "README.md"):
+    for page in (ROOT / "docs/vsb30.md", ROOT / "README.md"):
         assert text in page.read_text(encoding="utf-8"), (
             f"{page.name} does not show the current validation table: "
             "python -m lhvts.validation --update README.md docs/vsb30.md")
