@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from pathlib import Path
+
+import numpy as np
 
 from lhvts.core import layout as L
 from lhvts.core.earth import G0_MPS2
@@ -11,6 +14,7 @@ from lhvts.core.compile import Compiled, compile_mission
 from lhvts.errors import FlightError, InputError
 from lhvts.spec import launch_site
 from lhvts.spec import Mission
+from lhvts.stacklog import stack_entries
 from lhvts.trajectory import Trajectory, make_trajectory, summary_dict
 
 
@@ -83,22 +87,29 @@ ISP_PLAUSIBLE_S = (100.0, 500.0)     # specific impulses of real rocket motors l
 
 
 def implied_isp_warnings(c: Compiled, P) -> list[str]:
-    """A motor burned in proportion to its impulse implies Isp = impulse / (propellant g0): a
-    value outside ISP_PLAUSIBLE_S means the thrust table and the propellant mass disagree."""
+    """A thrust table burned in proportion to its impulse, or by a table of propellant left,
+    implies Isp = impulse / (propellant burned g0): a value outside ISP_PLAUSIBLE_S means the
+    thrust table and the propellant disagree (an explicit isp_s sets the mass flow itself)."""
     out = []
     for k, name in enumerate(c.stage_names):
         pb, ib = L.stage_p.py_func(k), L.stage_i.py_func(k)
-        if c.I[ib + L.IS_HAS_MOTOR] == 0 or c.I[ib + L.IS_MASS_MODE] != L.MASS_IMPULSE:
+        mode = c.I[ib + L.IS_MASS_MODE]
+        if c.I[ib + L.IS_HAS_MOTOR] == 0 or mode not in (L.MASS_IMPULSE, L.MASS_TABLE):
             continue
-        if c.I[ib + L.IS_THRUST_TAB] < 0 or not P[pb + L.PS_PROP_KG] > 0:
+        if c.I[ib + L.IS_THRUST_TAB] < 0:
+            continue
+        prop, what = P[pb + L.PS_PROP_KG], "propellant"
+        if mode == L.MASS_TABLE:              # what its propellant_remaining table burns
+            left = np.asarray(c.mission.stages[k].motor.propellant_remaining.values, float)
+            prop, what = float(left[0] - max(left.min(), 0.0)), "propellant_remaining table's burn"
+        if not prop > 0:
             continue
         impulse = P[pb + L.PS_THRUST_SCALE] * P[pb + L.PS_TABLE_IMPULSE_NS]
-        isp = impulse / (P[pb + L.PS_PROP_KG] * G0_MPS2)
+        isp = impulse / (prop * G0_MPS2)
         lo, hi = ISP_PLAUSIBLE_S
         if not lo <= isp <= hi:
             out.append(f"stage {name}: the thrust table's impulse ({impulse:.6g} N s) over its "
-                       f"propellant ({P[pb + L.PS_PROP_KG]:g} kg) implies Isp = {isp:.4g} s, "
-                       f"outside {lo:g}-{hi:g} s")
+                       f"{what} ({prop:g} kg) implies Isp = {isp:.4g} s, outside {lo:g}-{hi:g} s")
     return out
 
 
@@ -134,6 +145,7 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     traj = make_trajectory(m.name, rows if record else rows[:0], log_t, log_e, labels, summ,
                            notes=event_notes(c), event_rows=rows,
                            extra_columns=U.state_names(m) if m.routines else ())
+    traj = dataclasses.replace(traj, events=stack_entries(c, P, traj.events, log_e))
     summ["events"] = [dict(e) for e in traj.events]
     if routines and m.routines:
         traj = U.run_after(c, traj, P)

@@ -7,6 +7,8 @@ the field names; angles are in degrees where the name says ``_deg``.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -140,6 +142,8 @@ class Launch:
     latitude_deg: float | None = None     # geodetic; None: 0, the equatorial flight
     longitude_deg: float | None = None    # east positive; None: 0
     azimuth_deg: float | None = None      # from north, clockwise; None: from direction
+    hold_attitude_until_speed_mps: float = 15.0   # the rail's axis held until this Earth-
+                                                  # relative speed (0: released at the rail's end)
 
 
 @dataclass(frozen=True)
@@ -312,6 +316,27 @@ class Mission:
     raw: dict[str, Any] | None = field(default=None, compare=False, repr=False)
 
 
+VERTICAL_START_NOTE = ("the initial velocity has no horizontal component: downrange is measured "
+                       "along heading {az:g} deg (direction = \"{d}\"); give heading_deg to choose "
+                       "another")
+
+
+def start_heading(st: InitialState) -> tuple[float, str | None]:
+    """The heading of an initial state (deg from north, clockwise) and a note when it is the
+    default: heading_deg if given; else, for a velocity given by components, the direction of
+    their horizontal part; else (speed_mps or mach, or a vertical velocity) direction's 90 or
+    270 (a vertical start says so in the note)."""
+    if st.heading_deg is not None:
+        return float(st.heading_deg), None
+    default = 270.0 if st.direction == "west" else 90.0
+    if st.speed_mps is not None or st.mach is not None:
+        return default, None
+    e, n = float(st.velocity_east_mps), float(st.velocity_north_mps)
+    if e != 0.0 or n != 0.0:
+        return math.degrees(math.atan2(e, n)) % 360.0, None
+    return default, VERTICAL_START_NOTE.format(az=default, d=st.direction)
+
+
 def launch_site(m: "Mission") -> dict:
     """Where the flights start: the launch site (or the initial state's position) as
     ``latitude_deg``, ``longitude_deg``, ``altitude_m`` and ``azimuth_deg`` (of the launch, or the
@@ -319,12 +344,17 @@ def launch_site(m: "Mission") -> dict:
     azimuth has the documented defaults: latitude 0, longitude 0, azimuth 90 (east; 270 for
     ``direction = "west"``)."""
     start = m.launch if m.launch is not None else m.initial_state
-    az = getattr(start, "azimuth_deg", None)
-    if az is None:
-        az = getattr(start, "heading_deg", None)
+    note = None
+    if m.launch is None:
+        az, note = start_heading(start)
+    else:
+        az = getattr(start, "azimuth_deg", None)
     if az is None:
         az = 270.0 if getattr(start, "direction", "east") == "west" else 90.0
-    return {"latitude_deg": float(getattr(start, "latitude_deg", None) or 0.0),
-            "longitude_deg": float(getattr(start, "longitude_deg", None) or 0.0),
-            "altitude_m": float(getattr(start, "altitude_m", None) or 0.0),
-            "azimuth_deg": float(az)}
+    out = {"latitude_deg": float(getattr(start, "latitude_deg", None) or 0.0),
+           "longitude_deg": float(getattr(start, "longitude_deg", None) or 0.0),
+           "altitude_m": float(getattr(start, "altitude_m", None) or 0.0),
+           "azimuth_deg": float(az)}
+    if note:
+        out["azimuth_note"] = note
+    return out

@@ -113,9 +113,19 @@ def _isp(impulse, prop):
     return _num(impulse / (prop * G0_MPS2))
 
 
+CUT_OFF_NOTE = ("the Mach number still rises (ascent) or already falls (descent) where q "
+                "crosses 100 Pa: the value is at the q >= 100 Pa cut-off (located), not a peak")
+
+
 def design_summary(out: dict, S, stage_names) -> None:
     """The reasons beside the design figures that do not occur, and the per-stage impulses
     ("stages"), into the summary dict ``out``."""
+    for key in ("max_mach_ascent", "max_mach_descent"):
+        d = out[key]
+        cut = d.get("at_cutoff")
+        d["at_cutoff"] = None if cut is None or d.get("value") is None else bool(cut)
+        if d["at_cutoff"]:
+            d["note"] = CUT_OFF_NOTE
     _with_reason(out["lift_off"], NO_LIFT_OFF)
     for key in ("max_load_factor_axial", "max_load_factor_normal"):
         _with_reason(out[key]["ascent"], NO_ASCENT)

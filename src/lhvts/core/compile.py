@@ -26,7 +26,7 @@ from lhvts.core.earth import (GRAVITY_CODES, WGS84_A_M, WGS84_GM_M3PS2, WGS84_IN
                               WGS84_OMEGA_RADPS)
 from lhvts.core.tables import interp_1d, pack_1d, pack_1d_cum, pack_2d
 from lhvts.errors import InputError
-from lhvts.spec import Action, Condition, Event, Mission, Table, Window
+from lhvts.spec import Action, Condition, Event, Mission, Table, Window, start_heading
 
 DEFAULT_WINDOW = Window(mach_min=6.8, altitude_max_m=30000.0, altitude_min_m=0.0)
 NO_NUMBER = ("rail_exit", "burnout", "ignition", "apogee", "impact")   # conditions without a value
@@ -171,7 +171,7 @@ def _start(m: Mission, P, I, paths):
     ground = m.environment.ground_altitude_m        # NaN: the launch site's altitude (or 0 m)
     P[L.P_GROUND_ALT_M] = ground if ground is not None else np.nan
     for slot in (L.P_RAIL_LENGTH_M, L.P_START_VE_MPS, L.P_START_VN_MPS, L.P_START_VU_MPS,
-                 L.P_START_PITCH_DPS):
+                 L.P_START_PITCH_DPS, L.P_HOLD_SPEED_MPS):
         P[slot] = 0.0
 
 
@@ -483,6 +483,8 @@ def compile_mission(m: Mission) -> Compiled:
                 "guidance": m.guidance,
                 "window": m.window or DEFAULT_WINDOW}
     _fill(P, 0, R.P_GLOBAL, _Sections(sections), paths)
+    if m.initial_state is not None:      # without heading_deg: the horizontal velocity's
+        P[L.P_START_AZ_DEG] = start_heading(m.initial_state)[0]
     _initial_velocity(m, P, paths)
     _stages(m, P, I, tables, paths)
     _events(m, events, n_user, {n: i for i, n in enumerate(names)}, P, I, paths)

@@ -119,13 +119,12 @@ def seen_axis(t, s, air, P, I, T, M):
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def body_specific_force(t, s, air, P, I, T, M):
-    """(axial, normal) specific non-gravitational force (m/s^2) at (t, s) whose environment
-    (``environment.air_state``) is ``air``: stages 2 to 4 of ``evaluate`` without the dynamic
-    model (the monitors of the load factors use it along the flow)."""
+    """(axial, normal, side) specific non-gravitational force (m/s^2) at (t, s) whose
+    environment (``environment.air_state``) is ``air``: stages 2 to 4 of ``evaluate`` without the
+    dynamic model (the monitors of the load factors use it along the flow)."""
     b_x, b_y, b_z, n_x, n_y, n_z = seen_axis(t, s, air, P, I, T, M)
     f = forces(t, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M)
-    c = body_components(f[5], f[6], f[7], b_x, b_y, b_z, n_x, n_y, n_z)
-    return c[0], c[1]
+    return body_components(f[5], f[6], f[7], b_x, b_y, b_z, n_x, n_y, n_z)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)

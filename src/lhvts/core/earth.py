@@ -126,3 +126,14 @@ def turns_now(ang, M):
 __all__ = ["WGS84_A_M", "WGS84_INV_F", "WGS84_GM_M3PS2", "WGS84_OMEGA_RADPS", "WGS84_J2", "G0_MPS2",
            "GRAVITY_CODES", "gravity_radial", "gravity_vector", "gravity", "wrap_angle", "track_angle",
            "earth_relative_velocity"]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def fall_speed(r_m, alt_m, model, gm, a_m, f, g0, ground_m):
+    """The speed a body at rest gains falling from (radius r_m, altitude alt_m) to the ground
+    (m/s): sqrt(2 g0 (h - h_ground)) in constant gravity, else sqrt(2 GM (1/r_min - 1/r)) with
+    r_min the polar radius at the ground's altitude (J2 changes it by about 0.1 %)."""
+    if model == GRAVITY_CONSTANT:
+        return math.sqrt(2.0 * g0 * max(alt_m - ground_m, 0.0))
+    r_min = a_m * (1.0 - f) + min(ground_m, 0.0)
+    return math.sqrt(2.0 * gm * max(1.0 / r_min - 1.0 / r_m, 0.0))

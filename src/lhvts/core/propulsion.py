@@ -192,3 +192,32 @@ def set_burning_flags(tm, I, M):
     for k in range(I[I_N_STAGES]):
         mb = stage_m(k)
         M[mb + MS_BURNING] = 1.0 if (M[mb + MS_IGNITION_T] <= tm and tm < M[mb + MS_BURN_END_T]) else 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def ideal_delta_v(P, I, T):
+    """An upper bound of the speed the motors can add (m/s): per stage, c ln(m0 / (m0 - m_p)),
+    c = impulse / m_p (the curve's scaled impulse plus p_ref A_exit over the burn: its vacuum
+    impulse), m0 the stage with every stage above it full. (The ideal rocket equation; a motor
+    that burns less propellant than m_p adds less, and gravity, drag and lower stages carried
+    along only reduce it.)"""
+    dv = 0.0
+    above = 0.0
+    for k in range(I[I_N_STAGES] - 1, -1, -1):
+        pb = stage_p(k)
+        prop = P[pb + PS_PROP_KG]
+        m0 = above + P[pb + PS_INERT_KG] + P[pb + PS_CASE_KG] + prop
+        above = m0
+        if I[stage_i(k) + IS_HAS_MOTOR] == 0:
+            continue
+        burn = burn_time(k, P, I, T)
+        if I[stage_i(k) + IS_THRUST_TAB] >= 0:
+            impulse = P[pb + PS_TABLE_IMPULSE_NS] * P[pb + PS_THRUST_SCALE]
+        else:
+            impulse = P[pb + PS_CONST_THRUST_N] * P[pb + PS_THRUST_SCALE] * burn
+        impulse += P[pb + PS_REF_PRESSURE_PA] * P[pb + PS_EXIT_AREA_M2] * burn
+        if prop > 0.0 and m0 > prop:
+            dv += impulse / prop * math.log(m0 / (m0 - prop))
+        else:
+            dv += impulse / m0
+    return dv

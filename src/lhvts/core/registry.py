@@ -189,6 +189,11 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
      "guidance.max_pitch_rate_dps"),
     ("P_MAX_ALPHA_DEG", "deg", "A", "guidance: commanded |alpha| at most this (NaN: no limit)",
      "guidance.max_alpha_deg"),
+    # the launch attitude held after the rail (a zero-length launcher): the vehicle keeps moving
+    # along the rail's Earth-fixed axis until its Earth-relative speed reaches this
+    ("P_HOLD_SPEED_MPS", "m/s", "E", "the rail's axis is held (rail exit) until the "
+     "Earth-relative speed reaches this (0: at the rail's end)",
+     "launch.hold_attitude_until_speed_mps"),
 ], extra=1)
 
 P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
@@ -385,6 +390,8 @@ M_GLOBAL = _b("M_", "M_NG", "M, global", [
     ("M_TT_Z", "-", "E", "unit tangent, z"),
     ("M_BANK", "rad", "A", "bank angle in force (lift turned about v_A; positive to the right)"),
     ("M_BANK_T0", "s", "", "start of the bank schedule in force (NaN: the constant M_BANK)"),
+    ("M_SPEED_REACH", "m/s", "I", "speed the flight can reach: the initial inertial speed plus "
+     "the stages' ideal delta-v plus the fall from the start to the ground (the speed guard)"),
 ], extra=1)
 
 M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
@@ -622,14 +629,28 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
      "max_load_factor_axial.descent.value"),
     ("Y_NXD_T", "s", "", "its time", "max_load_factor_axial.descent.time_s"),
     ("Y_NXD_ALT", "m", "", "its altitude", "max_load_factor_axial.descent.altitude_m"),
-    ("Y_NNA_V", "g", "B", "largest normal load factor magnitude, ascent (signed like alpha)",
-     "max_load_factor_normal.ascent.value"),
+    ("Y_NNA_V", "g", "B", "largest normal load factor, ascent: the magnitude of the whole "
+     "specific force normal to the axis (pitch and side components: lift at any bank), signed "
+     "like its pitch component (like alpha)", "max_load_factor_normal.ascent.value"),
     ("Y_NNA_T", "s", "", "its time", "max_load_factor_normal.ascent.time_s"),
     ("Y_NNA_ALT", "m", "", "its altitude", "max_load_factor_normal.ascent.altitude_m"),
-    ("Y_NND_V", "g", "B", "largest normal load factor magnitude, descent (signed like alpha)",
+    ("Y_NND_V", "g", "B", "largest normal load factor, descent (as on ascent)",
      "max_load_factor_normal.descent.value"),
     ("Y_NND_T", "s", "", "its time", "max_load_factor_normal.descent.time_s"),
     ("Y_NND_ALT", "m", "", "its altitude", "max_load_factor_normal.descent.altitude_m"),
+    # the normal load factor's components at its maximum (body axes: toward the top n x b, and
+    # along the right wing n)
+    ("Y_NNA_PITCH", "g", "B", "its pitch component (toward the body's top), ascent",
+     "max_load_factor_normal.ascent.pitch"),
+    ("Y_NNA_SIDE", "g", "B", "its side component (toward the right wing), ascent",
+     "max_load_factor_normal.ascent.side"),
+    ("Y_NND_PITCH", "g", "B", "its pitch component, descent", "max_load_factor_normal.descent.pitch"),
+    ("Y_NND_SIDE", "g", "B", "its side component, descent", "max_load_factor_normal.descent.side"),
+    # a Mach maximum cut by the q >= 100 Pa threshold sits at the located threshold crossing
+    ("Y_MA_CUT", "0/1", "", "max Mach on ascent is at the q = 100 Pa cut-off (Mach still rising "
+     "there), not a peak", "max_mach_ascent.at_cutoff"),
+    ("Y_MD_CUT", "0/1", "", "max Mach on descent is at the q = 100 Pa cut-off, not a peak",
+     "max_mach_descent.at_cutoff"),
 ])
 
 BURNOUT = _y("B_", "B_N", "summary, per stage burnout (base NY_G + k B_N)", [
@@ -682,8 +703,10 @@ MONITOR = _b("MON_", "NMON", "monitors", [
     ("MON_SPEED_RATE", "m/s^2", "E", "d|u_E|/dt (a downward zero is a local max of the speed)"),
     ("MON_LOAD_AXIAL_RATE", "m^2/s^5", "B", "f_axial d(f_axial)/dt along the flow (a downward "
      "zero: a local max of |axial load factor|)"),
-    ("MON_LOAD_NORMAL_RATE", "m^2/s^5", "B", "f_normal d(f_normal)/dt along the flow (a downward "
-     "zero: a local max of |normal load factor|)"),
+    ("MON_LOAD_NORMAL_RATE", "m^2/s^5", "B", "f_perp . d(f_perp)/dt along the flow, f_perp the "
+     "specific force normal to the axis (pitch and side: a downward zero is a local max of the "
+     "normal load factor)"),
+    ("MON_Q_CUT", "Pa", "A", "q - 100 Pa: its zeros are the cut-off of the Mach maxima"),
 ])
 
 BLOCKS = (STATE, P_GLOBAL, P_STAGE, P_EVENT, P_ACTION, I_GLOBAL, I_STAGE, I_EVENT, I_ACTION,
@@ -742,8 +765,10 @@ STATUS = (   # engine status codes: (name, text); ST_OK first
     ("ST_HISTORY_FULL", "internal: the time history needs more rows (the flight is flown again)"),
     ("ST_RAIL_TIME", "the flight reached integrator.max_time_s while still on the rail (after "
                      "lift-off): raise max_time_s"),
-    ("ST_SPEED", "the speed exceeded 3 times the escape speed: the flight is not physical (a lift "
-                 "slope or a tolerance out of range?)"),
+    ("ST_SPEED", "the speed exceeded 3 times the escape speed and 3 times the speed the flight "
+                 "can reach (initial speed + the stages' ideal delta-v + the fall from the start "
+                 "to the ground): the flight is not physical (a lift slope or a tolerance out of "
+                 "range?)"),
 )
 
 WARNINGS = (   # plausibility warning bits of Y_WARN: (name, text)

@@ -115,6 +115,8 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "latitude_deg": _num(_L, "latitude_deg", ">=-90", "<=90"),
         "longitude_deg": _num(_L, "longitude_deg", ">=-180", "<=360"),
         "azimuth_deg": _num(_L, "azimuth_deg", ">=-360", "<=720"),
+        "hold_attitude_until_speed_mps": _num(_L, "hold_attitude_until_speed_mps", ">=0",
+                                              "<=1000"),
     },
     "initial_state": {
         "altitude_m": _num(_I, "altitude_m", ">=0"),
@@ -1445,6 +1447,16 @@ def _check_initial_velocity(st: spec.InitialState, given: set, env: spec.Environ
                 raise ctx.err(f"is {_fmt(st.heading_deg)} deg but velocity_east_mps / "
                               f"velocity_north_mps point to {_fmt(h)} deg (a heading must agree "
                               "with the horizontal velocity)", f"{p}.heading_deg")
+    if "direction" in given and comps and not polar:   # direction is a heading (90 or 270)
+        e, n = st.velocity_east_mps, st.velocity_north_mps
+        want = 270.0 if st.direction == "west" else 90.0
+        if e != 0.0 or n != 0.0:
+            h = math.degrees(math.atan2(e, n)) % 360.0
+            if abs((h - want + 180.0) % 360.0 - 180.0) > 1e-6:
+                raise ctx.err(f"is '{st.direction}' (heading {want:g} deg) but velocity_east_mps / "
+                              f"velocity_north_mps point to {_fmt(h)} deg: leave direction out "
+                              "(the heading is then the horizontal velocity's) or give heading_deg",
+                              f"{p}.direction")
     if "alpha_deg" in given and "elevation_deg" in given:
         raise ctx.err("give either elevation_deg or alpha_deg (the axis above the air-relative "
                       "velocity), not both", f"{p}.alpha_deg")
@@ -1463,6 +1475,27 @@ def _check_launch(launch: spec.Launch, given: set, ctx) -> None:
             raise ctx.err(f"is {_fmt(launch.azimuth_deg)} deg but direction = "
                           f"'{launch.direction}' means azimuth {want:g} deg: give one of them, or "
                           "make them agree", "launch.azimuth_deg")
+
+
+def _check_ground(env: spec.Environment, launch, initial_state, ctx) -> None:
+    """A flight starts at or above the ground (environment.ground_altitude_m): below it, its
+    first instant would already be an impact."""
+    if env.ground_altitude_m is None:
+        return
+    key = "launch.altitude_m" if initial_state is None else "initial_state.altitude_m"
+    start = (launch or spec.Launch()).altitude_m if initial_state is None else initial_state.altitude_m
+    why = ground_violation(start, env.ground_altitude_m, key)
+    if why is not None:
+        raise ctx.err(why, "environment.ground_altitude_m")
+
+
+def ground_violation(start_m: float, ground_m: float, start_key: str) -> str | None:
+    """The message when the start altitude lies below the ground, else None."""
+    if not start_m < ground_m:
+        return None
+    return (f"is {_fmt(ground_m)} m, above the start ({start_key} = {_fmt(start_m)} m): a flight "
+            f"cannot start below the ground (lower environment.ground_altitude_m or raise "
+            f"{start_key})")
 
 
 MAX_STEPS_LIMIT = 2 ** 62      # integrator.max_steps must fit the engine's int64
@@ -1840,10 +1873,14 @@ def _check_spec(m: spec.Mission, ctx) -> None:
         st = m.initial_state
         given = {k for k in ("speed_mps", "mach", "flight_path_angle_deg", "elevation_deg", "alpha_deg")
                  if getattr(st, k) is not None}
-        given |= {k for k in ("velocity_east_mps", "velocity_up_mps") if getattr(st, k) != 0.0}
+        given |= {k for k in ("velocity_east_mps", "velocity_north_mps", "velocity_up_mps")
+                  if getattr(st, k) != 0.0}
+        if st.direction == "west" and st.heading_deg is None:                # not the default: given
+            given.add("direction")
         _check_initial_velocity(st, given, m.environment, ctx)
         if m.initial_state.dynamics == "program" and m.pitch_program is None:
             raise ctx.err("dynamics 'program' needs a pitch_program table", "initial_state.dynamics")
+    _check_ground(m.environment, m.launch, m.initial_state, ctx)
     _spec_section(m.integrator, spec.Integrator, _SCHEMA["integrator"], "integrator", ctx)
     _check_integrator(m.integrator, ctx)
     _spec_section(m.dynamics, spec.Dynamics, _SCHEMA["dynamics"], "dynamics", ctx)
@@ -1964,6 +2001,7 @@ def _build(raw, ctx, source, allow_code=False) -> spec.Mission:
         launch = spec.Launch(**_section(raw.get("launch", {}), _SCHEMA["launch"], "launch", ctx))
         _check_launch(launch, set(raw.get("launch", {})), ctx)
 
+    _check_ground(environment, launch, initial_state, ctx)
     integrator = spec.Integrator(**_section(raw.get("integrator", {}), _SCHEMA["integrator"],
                                             "integrator", ctx))
     _check_integrator(integrator, ctx)
@@ -2399,7 +2437,24 @@ def sample_violations(mission: spec.Mission, values: Mapping[str, Any]) -> np.nd
             if ks.kind == "integer":
                 mark(np.isfinite(x) & (x != np.floor(x)),
                      lambda i: f"{path}: expected a whole number, got {x[i]:.6g}")
+    _ground_samples(mission, arrays, n, mark)
     return reasons
+
+
+def _ground_samples(mission: spec.Mission, arrays, n: int, mark) -> None:
+    """Study samples whose start altitude lies below the ground (``_check_ground``)."""
+    g_key = "environment.ground_altitude_m"
+    s_key = "launch.altitude_m" if mission.initial_state is None else "initial_state.altitude_m"
+    if g_key not in arrays and s_key not in arrays:
+        return
+    ground = mission.environment.ground_altitude_m
+    if g_key not in arrays and ground is None:
+        return
+    start = (mission.launch.altitude_m if mission.initial_state is None
+             else mission.initial_state.altitude_m)
+    g = np.broadcast_to(arrays.get(g_key, np.asarray([ground], float)), (n,))
+    h = np.broadcast_to(arrays.get(s_key, np.asarray([start], float)), (n,))
+    mark(h < g, lambda i: f"{g_key}: {ground_violation(h[i], g[i], s_key)}")
 
 
 def numeric_paths(raw: Mapping) -> dict[str, float]:

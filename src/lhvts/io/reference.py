@@ -104,12 +104,13 @@ KEYS: dict[tuple[str, str], str] = {
     ("environment", "atmosphere"): "Atmosphere model.",
     ("environment", "rho0_kgpm3"): "Sea-level density of the exponential atmosphere.",
     ("environment", "scale_height_m"): "Scale height of the exponential atmosphere.",
-    ("environment", "ground_altitude_m"): "Altitude of the ground where flights end (impact); default: the launch site's `altitude_m`, or 0 m for an `[initial_state]`.",
+    ("environment", "ground_altitude_m"): "Altitude of the ground where flights end (impact: the located crossing of this altitude from above); default: the launch site's `altitude_m`, or 0 m for an `[initial_state]`. A start below it (`launch.altitude_m` or `initial_state.altitude_m` lower) is an input error.",
     ("environment", "wind"): "The wind (air velocity) vs altitude: `{ altitude_m = [...], east_mps = [...] }`, with an optional `north_mps = [...]` column for its north component (or give that as `wind_north`).",
     ("environment", "wind_north"): "North component of the wind (air velocity) vs altitude: `{ altitude_m = [...], north_mps = [...] }`.",
     ("launch", "altitude_m"): "Altitude of the launch site.",
     ("launch", "elevation_deg"): "Rail elevation above the local horizon.",
-    ("launch", "rail_length_m"): "Rail length; 0 leaves the rail at once.",
+    ("launch", "rail_length_m"): "Rail length; 0: a zero-length launcher (the vehicle still moves along the launch axis until `hold_attitude_until_speed_mps`).",
+    ("launch", "hold_attitude_until_speed_mps"): "The launch attitude is held after the rail's end until the Earth-relative speed reaches this: the vehicle keeps moving along the rail's axis, fixed to the Earth, as on a longer rail (no turn), and `rail_exit` (and the switch to the turning manoeuvre) comes when both the rail's end and this speed are reached. With any rail length; 0: at the rail's end whatever the speed (a point-mass gravity turn at low speed tips over at once). A rail exit faster than this (every built-in mission's) is unchanged by it.",
     ("launch", "direction"): "Shorthand for the launch azimuth: `east` = 90 deg, `west` = 270 deg (given with `azimuth_deg`, the two must agree).",
     ("launch", "latitude_deg"): "Geodetic latitude of the launch site on the WGS84 ellipsoid (or the sphere); absent: 0, the equatorial flight.",
     ("launch", "longitude_deg"): "Longitude of the launch site, east positive; absent: 0.",
@@ -119,7 +120,7 @@ KEYS: dict[tuple[str, str], str] = {
     ("initial_state", "velocity_north_mps"): "Initial Earth-relative north velocity.",
     ("initial_state", "latitude_deg"): "Geodetic latitude of the initial position; absent: 0.",
     ("initial_state", "longitude_deg"): "Longitude of the initial position, east positive; absent: 0.",
-    ("initial_state", "heading_deg"): "Azimuth (from north, clockwise) of the Earth-relative horizontal velocity and of the axis, and of the downrange geodesic from the initial sub-point; with velocity components it must agree with them (any heading agrees with a zero horizontal velocity); absent: from `direction`.",
+    ("initial_state", "heading_deg"): "Azimuth (from north, clockwise) of the Earth-relative horizontal velocity and of the axis, and of the downrange geodesic from the initial sub-point; with velocity components it must agree with them (any heading agrees with a zero horizontal velocity); absent: the direction of the horizontal velocity components, or from `direction` when there are none (a vertical start or `speed_mps`/`mach`; a vertical start says so in the summary's `launch_site.azimuth_note`).",
     ("initial_state", "velocity_up_mps"): "Initial Earth-relative up velocity.",
     ("initial_state", "speed_mps"): "Initial Earth-relative speed, with `flight_path_angle_deg` "
                                     "(instead of the velocity components).",
@@ -137,7 +138,7 @@ KEYS: dict[tuple[str, str], str] = {
                                         "zero).",
     ("initial_state", "dynamics"): "The dynamic model the flight starts in.",
     ("initial_state", "pitch_rate_dps"): "Initial pitch rate of free flight (positive nose-up).",
-    ("initial_state", "direction"): "The sense in which downrange and elevation are measured.",
+    ("initial_state", "direction"): "The sense in which downrange and elevation are measured: heading 90 (`east`) or 270 (`west`); given with velocity components that have a horizontal part, it must agree with their direction (absent, that direction is the heading).",
     ("integrator", "method"): "Fixed-step RK4 (the paper's method) or adaptive Dormand-Prince "
                               "5(4).",
     ("integrator", "step_s"): "RK4 step; the initial step of the adaptive method.",
@@ -311,8 +312,11 @@ CONDITION_UNITS = {"time": "s", "altitude_below": "m", "altitude_above": "m", "m
 
 ACTIONS: dict[str, str] = {
     "ignite": "ignite the named stage's motor",
-    "jettison": "drop the named stage (its inert mass leaves; the next stack's aerodynamics "
-                "apply); not the last stage",
+    "jettison": "separate the stack above the named stage: that stage and every stage still "
+                "attached below it leave (their mass leaves; the next stack's aerodynamics "
+                "apply); not the last stage. The event log's entry says what left "
+                "(`jettisoned`: stages and mass); a later action on a stage already gone does "
+                "nothing and a `note` entry says so",
     "dynamics": "switch the dynamic model",
     "pitch_rate_dps": "set the pitch rate of free flight, deg/s, positive nose-up",
     "elevation_deg": "set the axis elevation above the local horizon, deg, in (-180, 180]",
@@ -357,11 +361,17 @@ SUMMARY: dict[str, str] = {
     "max_dynamic_pressure_ascent": "Largest dynamic pressure before apogee, with its time and "
                                    "altitude.",
     "max_dynamic_pressure_descent": "Largest dynamic pressure after apogee (re-entry).",
-    "max_mach_ascent": "Largest Mach number before apogee, counted where q >= 100 Pa only.",
-    "max_mach_descent": "Largest Mach number after apogee, where q >= 100 Pa.",
+    "max_mach_ascent": "Largest Mach number before apogee, counted where q >= 100 Pa only; the "
+                       "crossings of q = 100 Pa are located, and where the maximum is cut by the "
+                       "threshold (the Mach number still rising there) it is at the crossing "
+                       "with `at_cutoff: true` and a `note` (not a peak); else `at_cutoff: "
+                       "false`.",
+    "max_mach_descent": "Largest Mach number after apogee, where q >= 100 Pa (`at_cutoff` as on "
+                        "ascent: true when it is where q rises through 100 Pa).",
     "final": "State at the end of the flight (impact, stop event or max time); velocities "
              "Earth-relative.",
-    "rail_exit": "Time and speed at rail exit.",
+    "rail_exit": "Time and air-relative speed at rail exit (the rail's end, or later at "
+                 "`launch.hold_attitude_until_speed_mps`).",
     "burnouts": "Per stage with a motor (by stage name): the state at its burnout.",
     "window": "Only with a `[window]`: the activation window on descent (its longest "
               "contiguous part: start, end, `duration_s`, top and bottom altitudes; `descent` is "
@@ -395,8 +405,11 @@ SUMMARY: dict[str, str] = {
                              "a part that does not occur is null with `reason`. Located on the "
                              "integrator's step where q >= 100 Pa; step ends (every breakpoint, "
                              "burnouts) are candidates too.",
-    "max_load_factor_normal": "As `max_load_factor_axial`, for the component normal to the "
-                              "body axis, signed like alpha (`load_factor_normal`).",
+    "max_load_factor_normal": "As `max_load_factor_axial`, for the whole specific force normal "
+                              "to the body axis, sqrt(pitch^2 + side^2) / g0 (lift at any bank "
+                              "angle), signed like its pitch component (like alpha), with the "
+                              "components `pitch` (toward the body's top, the history's "
+                              "`load_factor_normal`) and `side` (toward the right wing).",
     "stages": "Per stage (by name): `total_impulse_Ns` of its motor's curve as given (thrust "
               "scale times the exact integral of the piecewise-linear table, or constant thrust "
               "times its burn time), `implied_isp_s` = total impulse / (propellant g0), "
@@ -810,7 +823,9 @@ def _summary_page() -> list[str]:
 
 EVENTS_MEANING = ("The event log (`Trajectory.events`, `events.json`): per entry `time_s`, "
                   "`event` and the state just after the event acted (after a jettison the mass "
-                  "is the remaining stack's), taken at the located instant itself: ")
+                  "is the remaining stack's, and `jettisoned` lists the stages that left with "
+                  "their mass; an action on a stage already gone adds an entry with `event` = "
+                  "`note`), taken at the located instant itself: ")
 
 
 def render() -> str:

@@ -43,6 +43,7 @@ from lhvts.core.layout import (
     Y_NND_ALT, Y_NND_T, Y_NND_V, Y_NXA_ALT, Y_NXA_T, Y_NXA_V, Y_NXD_ALT, Y_NXD_T, Y_NXD_V,
     Y_VMAX_ALT, Y_VMAX_T, Y_VMAX_V, burnout_y, stage_i, stage_m, stage_p,
 )
+from lhvts.core.layout import X_F_SIDE, Y_NNA_PITCH, Y_NNA_SIDE, Y_NND_PITCH, Y_NND_SIDE
 from lhvts.core.propulsion import burn_time, thrust_of
 
 NAN = float("nan")
@@ -74,9 +75,10 @@ def design_rates(y, dy, scratch, air, aux, eps, P, I, T, M, g, want):
         g[MON_LOAD_AXIAL_RATE] = NAN
         g[MON_LOAD_NORMAL_RATE] = NAN
         return
-    f_a, f_n = body_specific_force(aux[X_TIME_S] + eps, scratch, air, P, I, T, M)
+    f_a, f_n, f_s = body_specific_force(aux[X_TIME_S] + eps, scratch, air, P, I, T, M)
     g[MON_LOAD_AXIAL_RATE] = aux[X_F_AXIAL] * (f_a - aux[X_F_AXIAL]) / eps
-    g[MON_LOAD_NORMAL_RATE] = aux[X_F_NORMAL] * (f_n - aux[X_F_NORMAL]) / eps
+    g[MON_LOAD_NORMAL_RATE] = (aux[X_F_NORMAL] * (f_n - aux[X_F_NORMAL])
+                               + aux[X_F_SIDE] * (f_s - aux[X_F_SIDE])) / eps
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -104,17 +106,39 @@ def may_exceed(kind, hs, aux, aux_end, mon, S):
         r0 = mon[0, kind]
         r1 = mon[1, kind]
         best = S[Y_VMAX_V]
+    elif kind == MON_LOAD_AXIAL_RATE:
+        x0 = abs(aux[X_F_AXIAL])
+        x1 = abs(aux_end[X_F_AXIAL])
+        r0 = _rate(mon[0, kind], aux[X_F_AXIAL])
+        r1 = _rate(mon[1, kind], aux_end[X_F_AXIAL])
+        best = abs(S[Y_NXD_V]) * G0_MPS2
     else:
-        slot = X_F_AXIAL if kind == MON_LOAD_AXIAL_RATE else X_F_NORMAL
-        x0 = abs(aux[slot])
-        x1 = abs(aux_end[slot])
-        r0 = _rate(mon[0, kind], aux[slot])
-        r1 = _rate(mon[1, kind], aux_end[slot])
-        best = abs(S[Y_NXD_V if kind == MON_LOAD_AXIAL_RATE else Y_NND_V]) * G0_MPS2
+        x0 = normal_magnitude(aux)
+        x1 = normal_magnitude(aux_end)
+        r0 = _rate(mon[0, kind], x0)
+        r1 = _rate(mon[1, kind], x1)
+        best = abs(S[Y_NND_V]) * G0_MPS2
     bound = max(x0, x1) + hs * max(abs(r0), abs(r1))
     if kind != MON_SPEED_RATE and bound < LOAD_LOCATE_MIN_G * G0_MPS2:
         return False
     return not (bound <= best)
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def normal_magnitude(aux):
+    """|specific force normal to the axis| (m/s^2): pitch and side components together."""
+    return math.sqrt(aux[X_F_NORMAL] * aux[X_F_NORMAL] + aux[X_F_SIDE] * aux[X_F_SIDE])
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def keep_normal(S, i_value, i_pitch, i_side, value, pitch, side, t, alt_m):
+    """The normal load factor's running maximum (``keep_max_abs``) with its two components."""
+    if not (abs(value) <= abs(S[i_value])):
+        S[i_value] = value
+        S[i_value + 1] = t
+        S[i_value + 2] = alt_m
+        S[i_pitch] = pitch
+        S[i_side] = side
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -138,7 +162,10 @@ def design_candidate(t, aux, S):
         S[Y_VMAX_T] = t
         S[Y_VMAX_ALT] = alt
     keep_max_abs(S, Y_NXD_V, Y_NXD_T, Y_NXD_ALT, aux[X_F_AXIAL] / G0_MPS2, t, alt)
-    keep_max_abs(S, Y_NND_V, Y_NND_T, Y_NND_ALT, aux[X_F_NORMAL] / G0_MPS2, t, alt)
+    f_n = normal_magnitude(aux)
+    keep_normal(S, Y_NND_V, Y_NND_PITCH, Y_NND_SIDE,
+                (f_n if aux[X_F_NORMAL] >= 0.0 else -f_n) / G0_MPS2, aux[X_F_NORMAL] / G0_MPS2,
+                aux[X_F_SIDE] / G0_MPS2, t, alt)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -146,8 +173,12 @@ def design_restart(S):
     """A new highest apogee: the load-factor maxima so far are the ascent's, the descent's start
     again (``extrema.restart_descent``)."""
     keep_max_abs(S, Y_NXA_V, Y_NXA_T, Y_NXA_ALT, S[Y_NXD_V], S[Y_NXD_T], S[Y_NXD_ALT])
-    keep_max_abs(S, Y_NNA_V, Y_NNA_T, Y_NNA_ALT, S[Y_NND_V], S[Y_NND_T], S[Y_NND_ALT])
-    for i in (Y_NXD_V, Y_NXD_T, Y_NXD_ALT, Y_NND_V, Y_NND_T, Y_NND_ALT):
+    if not (abs(S[Y_NND_V]) <= abs(S[Y_NNA_V])):
+        for i in range(3):
+            S[Y_NNA_V + i] = S[Y_NND_V + i]
+        S[Y_NNA_PITCH] = S[Y_NND_PITCH]
+        S[Y_NNA_SIDE] = S[Y_NND_SIDE]
+    for i in (Y_NXD_V, Y_NXD_T, Y_NXD_ALT, Y_NND_V, Y_NND_T, Y_NND_ALT, Y_NND_PITCH, Y_NND_SIDE):
         S[i] = NAN
 
 
@@ -156,7 +187,8 @@ def design_finish(P, M, S):
     """The end of the flight (after ``extrema.finish_extrema``): without an apogee there is no
     descent (the normal load factors are signed like alpha: + toward the body's top)."""
     if M[M_APOGEES] == 0.0:
-        for i in (Y_NXD_V, Y_NXD_T, Y_NXD_ALT, Y_NND_V, Y_NND_T, Y_NND_ALT):
+        for i in (Y_NXD_V, Y_NXD_T, Y_NXD_ALT, Y_NND_V, Y_NND_T, Y_NND_ALT, Y_NND_PITCH,
+                  Y_NND_SIDE):
             S[i] = NAN
 
 

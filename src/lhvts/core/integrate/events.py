@@ -27,9 +27,9 @@ from lhvts.core.layout import (
     COND_IMPACT, COND_LIFTOFF, COND_MACH_ABOVE, COND_MACH_BELOW, COND_QUANTITY, COND_RAIL_EXIT,
     COND_TIME, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, IE_COND, IE_INERT, IE_STAGE, I_METHOD,
     I_N_EVENTS, I_START, METHOD_RK4, M_DYN, M_HELD, M_LIFTED, PE_DELAY_S, PE_VALUE,
-    P_RAIL_LENGTH_M, START_RAIL, WARN_RAIL, X_ALT_M, X_FREE_CLIMB, X_GUIDE_G, X_MACH, X_Q_PA,
-    X_RAIL_ACC, X_RAIL_S_M, X_VA_MPS, X_VR_MPS, Y_RAIL_T, Y_RAIL_V, Y_WARN, event_i,
-    event_p,
+    P_HOLD_SPEED_MPS, P_RAIL_LENGTH_M, START_RAIL, WARN_RAIL, X_ALT_M, X_FREE_CLIMB, X_GUIDE_G,
+    X_MACH, X_Q_PA, X_RAIL_ACC, X_RAIL_S_M, X_SPEED_E_MPS, X_VA_MPS, X_VR_MPS, Y_RAIL_T, Y_RAIL_V,
+    Y_WARN, event_i, event_p,
 )
 
 ROOT_TOL = 1e-10         # state-event location tolerance (s)
@@ -42,8 +42,8 @@ NAN = math.nan
 @njit(cache=True, error_model="numpy", _nrt=False)
 def event_g(kind, value, t, y, aux, P, I):
     """Event function of condition ``kind``; its sign change marks the condition."""
-    if kind == COND_RAIL_EXIT:
-        return aux[X_RAIL_S_M] - P[P_RAIL_LENGTH_M]
+    if kind == COND_RAIL_EXIT:       # past the rail's end and at the hold speed: the later one
+        return min(aux[X_RAIL_S_M] - P[P_RAIL_LENGTH_M], aux[X_SPEED_E_MPS] - P[P_HOLD_SPEED_MPS])
     if kind == COND_LIFTOFF:
         return release_acceleration(aux, P)
     if kind == COND_APOGEE:
@@ -112,8 +112,9 @@ def arm_events(P, I, M, ev_state, ev_t):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def lift_off(t, aux, P, I, M, S, ev_state, ev_t):
     """The axial force first exceeds the axial weight at t: the vehicle leaves its rest on the
-    launcher (lift-off events are done). Without a rail (length 0) it leaves the launcher at
-    once: the rail exit is at lift-off, along the launch axis."""
+    launcher (lift-off events are done). Without a rail (length 0) and without an attitude hold
+    (launch.hold_attitude_until_speed_mps = 0) it leaves the launcher at once: the rail exit is at
+    lift-off, along the launch axis; with a hold it moves along the axis until the hold speed."""
     M[M_HELD] = 0.0
     M[M_LIFTED] = 1.0
     record_lift_off(t, aux, P, I, M, S)                  # issue 12 item 7: summary
@@ -121,7 +122,8 @@ def lift_off(t, aux, P, I, M, S, ev_state, ev_t):
         kind = I[event_i(I, e) + IE_COND]
         if kind == COND_LIFTOFF:
             ev_state[e] = EV_DONE
-        elif kind == COND_RAIL_EXIT and P[P_RAIL_LENGTH_M] <= 0.0 and ev_state[e] == EV_ARMED:
+        elif (kind == COND_RAIL_EXIT and P[P_RAIL_LENGTH_M] <= 0.0 and P[P_HOLD_SPEED_MPS] <= 0.0
+              and ev_state[e] == EV_ARMED):
             ev_state[e] = EV_PENDING
             ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
             if not (S[Y_RAIL_T] == S[Y_RAIL_T]):

@@ -38,6 +38,7 @@ from lhvts.core.layout import (
     Y_W_TOP,
 )
 from lhvts.core.integrate.observer import alpha_deg
+from lhvts.core.layout import MON_Q_CUT, Y_MA_CUT, Y_MD_CUT
 
 NAN = float("nan")
 FLOW_EPS_S = 1e-5        # forward-difference step of the rates along the flow (s)
@@ -63,6 +64,7 @@ def monitor_values(y, dy, aux, P, I, T, M, scratch, g, want):
     g[MON_MACH_RATE] = (air[AIR_MACH] - aux[X_MACH]) / FLOW_EPS_S
     g[MON_WINDOW] = window_margin(aux[X_ALT_M], aux[X_MACH], P)
     g[MON_WINDOW_TOP] = aux[X_ALT_M] - P[P_WINDOW_ALT_MAX_M]
+    g[MON_Q_CUT] = aux[X_Q_PA] - MACH_Q_MIN_PA
     if has_nose(P, I):               # issue 14 item 4: heating
         g[MON_HEAT_RATE] = (stagnation_heat_flux(air[AIR_RHO], air[AIR_VA], P, I) - aux[X_HEAT_FLUX]) / FLOW_EPS_S
     else:
@@ -83,6 +85,7 @@ def monitors(y, dy, aux, P, I, T, M, K, g):
         g[MON_WINDOW] = window_margin(aux[X_ALT_M], aux[X_MACH], P)
         g[MON_WINDOW_TOP] = aux[X_ALT_M] - P[P_WINDOW_ALT_MAX_M]
         g[MON_HEAT_RATE] = NAN
+        g[MON_Q_CUT] = aux[X_Q_PA] - MACH_Q_MIN_PA
         no_design_rates(g)                                              # issue 12 item 7
         return
     if turning_split(I, M):
@@ -115,9 +118,20 @@ def candidate(t, aux, S):
     if q > 0.0:
         keep_max(S, Y_QD_V, Y_QD_T, Y_QD_ALT, q, t, alt)
     if aux[X_SOUND_MPS] > 0.0 and q >= MACH_Q_MIN_PA:
-        keep_max(S, Y_MD_V, Y_MD_T, Y_MD_ALT, aux[X_MACH], t, alt)
+        mach_candidate(t, aux, S, 0.0)
     heat_candidate(t, aux, S)
     design_candidate(t, aux, S)                                         # issue 12 item 7
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def mach_candidate(t, aux, S, cut):
+    """A point of the running max Mach since the highest apogee; ``cut`` 1 at a located crossing
+    of the q = MACH_Q_MIN_PA threshold (a maximum there is the cut-off, not a peak)."""
+    if aux[X_SOUND_MPS] > 0.0 and not (aux[X_MACH] <= S[Y_MD_V]):
+        S[Y_MD_V] = aux[X_MACH]
+        S[Y_MD_T] = t
+        S[Y_MD_ALT] = aux[X_ALT_M]
+        S[Y_MD_CUT] = cut
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -197,8 +211,11 @@ def restart_descent(t, aux, S, W, margin):
     """A new highest apogee at t: the maxima so far are the ascent's; the descent (its maxima,
     its window, the Mach at the window top) starts again here."""
     keep_max(S, Y_QA_V, Y_QA_T, Y_QA_ALT, S[Y_QD_V], S[Y_QD_T], S[Y_QD_ALT])
-    keep_max(S, Y_MA_V, Y_MA_T, Y_MA_ALT, S[Y_MD_V], S[Y_MD_T], S[Y_MD_ALT])
-    for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT, Y_W_TOP, Y_W_BOT, Y_W_T0,
+    if not (S[Y_MD_V] <= S[Y_MA_V]):
+        for i in (Y_MA_V, Y_MA_T, Y_MA_ALT):
+            S[i] = S[i - Y_MA_V + Y_MD_V]
+        S[Y_MA_CUT] = S[Y_MD_CUT]
+    for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT, Y_MD_CUT, Y_W_TOP, Y_W_BOT, Y_W_T0,
               Y_W_T1, Y_W_MACH_AT, Y_WQH_MIN, Y_WQH_MAX, Y_WQA_MIN, Y_WQA_MAX, Y_WRE_MIN,
               Y_WRE_MAX):
         S[i] = NAN
@@ -216,5 +233,5 @@ def finish_extrema(t, aux, M, S, W):
     close_window(S, W, t, aux[X_ALT_M])
     if M[M_APOGEES] == 0.0:
         restart_descent(t, aux, S, W, -1.0)
-        for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT):
+        for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT, Y_MD_CUT):
             S[i] = NAN

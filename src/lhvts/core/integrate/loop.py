@@ -35,7 +35,9 @@ from lhvts.core.dynamics import evaluate
 from lhvts.core.guidance import switch as guidance_switch
 from lhvts.core.aerodynamics import recovery_breakpoint
 from lhvts.core.attitude import cross, elevation_axis, set_axis, sincos_deg, unit
-from lhvts.core.earth import earth_relative_velocity, ground_altitude_m, track_angle, turns_now
+from lhvts.core.earth import (
+    earth_relative_velocity, fall_speed, ground_altitude_m, track_angle, turns_now,
+)
 from lhvts.core.environment import wind_vector
 from lhvts.core.geodesy import geodetic_to_ecef
 from lhvts.core.integrate.actions import do_actions, program_start
@@ -85,9 +87,12 @@ from lhvts.core.layout import (
     Y_STEPS, Y_TW_ALT, Y_TW_T, Y_TW_V, Y_WARN, Y_W_MACH_AT, device_m, event_i,
     event_p, stage_m,
 )
+from lhvts.core.layout import I_GRAVITY, M_SPEED_REACH, P_G0_MPS2    # the speed guard
+from lhvts.core.layout import MON_Q_CUT
+from lhvts.core.integrate.extrema import mach_candidate
 from lhvts.core.guidance import start as guidance_start
 from lhvts.core.propulsion import next_breakpoint as propulsion_breakpoint
-from lhvts.core.propulsion import set_burning_flags
+from lhvts.core.propulsion import ideal_delta_v, set_burning_flags
 from lhvts.core.tables import next_breakpoint1
 
 RAD = math.pi / 180.0
@@ -132,6 +137,19 @@ def start(P, I, T, M, y):
     if int(M[M_DYN]) == DYN_PROGRAM:
         program_start(0.0, y, P, I, T, M)
     return P[P_START_VU_MPS] < 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def reachable_speed(y, P, I, T):
+    """An upper bound of the inertial speed the flight can reach from its initial state y: its
+    speed, plus the stages' ideal delta-v, plus the speed of a fall from the start to the ground
+    (energy: sqrt(v^2 + 2 (U_start - U_ground)) <= v + the fall's speed, and thrust adds at most
+    its delta-v to it)."""
+    r = math.sqrt(y[R_X] * y[R_X] + y[R_Y] * y[R_Y] + y[R_Z] * y[R_Z])
+    v = math.sqrt(y[V_X] * y[V_X] + y[V_Y] * y[V_Y] + y[V_Z] * y[V_Z])
+    fall = fall_speed(r, P[P_START_ALT_M], I[I_GRAVITY], P[P_EARTH_GM], P[P_EARTH_A_M],
+                      P[P_EARTH_F], P[P_G0_MPS2], ground_altitude_m(P, I))
+    return v + ideal_delta_v(P, I, T) + fall
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -570,10 +588,31 @@ def watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev
         evaluate(t + c, yev, P, I, T, M, False, K[K_STAGE], aux_c)
         nrhs += n + 7
         S[Y_W_MACH_AT] = aux_c[X_MACH]
+    nrhs += cutoff_mach(t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c)
     candidate(t + hs, aux_end, S)
     if W[W_IN_RUN] != 0.0:
         track_point(W, ynew, aux_end, P, I)
     return nrhs
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def cutoff_mach(t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
+    """Max Mach counts where q >= 100 Pa: a crossing of that threshold inside the step is located
+    (on the one-step map) and its Mach number is a candidate marked as the cut-off, so a maximum
+    cut by the threshold does not depend on where the steps end. Returns RHS calls."""
+    g0 = mon[0, MON_Q_CUT]
+    g1 = mon[1, MON_Q_CUT]
+    if not ((g0 < 0.0 <= g1) or (g0 > 0.0 >= g1)):
+        return 0
+    down = g0 > 0.0
+    a = -g0 if down else g0
+    b = -g1 if down else g1
+    c, n = locate(MON_Q_CUT, 0.0, True, down, a, b, 1e-10, t, y, hs, k1, P, I, T, M, K, yev,
+                  aux_c, mon[2])
+    step(t, y, c, k1, P, I, T, M, K, yev, aux_c)
+    evaluate(t + c, yev, P, I, T, M, False, K[K_STAGE], aux_c)
+    mach_candidate(t + c, aux_c, S, 1.0)
+    return n + (4 if I[I_METHOD] == METHOD_RK4 else 7)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -599,7 +638,8 @@ def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P,
         return hs, h, landing, False, nrhs, ST_NONFINITE
     r2 = ynew[R_X] * ynew[R_X] + ynew[R_Y] * ynew[R_Y] + ynew[R_Z] * ynew[R_Z]
     v2 = ynew[V_X] * ynew[V_X] + ynew[V_Y] * ynew[V_Y] + ynew[V_Z] * ynew[V_Z]
-    if v2 * math.sqrt(r2) > SPEED_ESCAPE_FACTOR ** 2 * 2.0 * P[P_EARTH_GM]:
+    if (v2 * math.sqrt(r2) > SPEED_ESCAPE_FACTOR ** 2 * 2.0 * P[P_EARTH_GM]
+            and v2 > (SPEED_ESCAPE_FACTOR * M[M_SPEED_REACH]) ** 2):
         return hs, h, landing, False, nrhs, ST_SPEED
     hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev, gnew,
                      hloc)
@@ -790,6 +830,7 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
     status = ST_OK
     if start(P, I, T, M, y):
         M[M_APOGEES] = 1.0                        # starting downwards: all of it is descent
+    M[M_SPEED_REACH] = reachable_speed(y, P, I, T)
     arm_events(P, I, M, ev_state, ev_t)
     design_start(P, I, T, S)                      # issue 12 item 7: summary
     t = 0.0
