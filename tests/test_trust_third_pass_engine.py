@@ -183,13 +183,16 @@ def test_a_vertical_start_keeps_heading_90_and_says_so():
     assert "heading_deg" in s["launch_site"]["azimuth_note"]
 
 
-def test_direction_against_the_velocity_is_an_input_error():
-    """Oracle: the rule that a given heading agrees with the horizontal velocity (direction is
-    the heading 90 or 270)."""
+def test_direction_keeps_its_2d_sense():
+    """Oracle: the documented shorthand (the 2-D engine's, tests/test_planar_parity.py): a given
+    direction is the heading along which downrange is measured, whatever the velocity: east
+    with a northward velocity measures downrange east, so it is the great circle's crossrange
+    that carries the flight (negative: to the left of east)."""
     raw = _north()
     raw["initial_state"]["direction"] = "east"
-    with pytest.raises(InputError, match="direction"):
-        mission_from_dict(raw)
+    s = _fly(raw, record=False).summary()
+    assert s["launch_site"]["azimuth_deg"] == 90.0
+    assert s["impact"]["crossrange_m"] < -1e5
 
 
 # ---- item 6: a jettison says what left; actions on stages gone are noted
@@ -197,8 +200,9 @@ def test_direction_against_the_velocity_is_an_input_error():
 def test_jettison_of_a_middle_stage_logs_what_left_and_notes_later_actions():
     """Oracle: the mission file's masses: at t = 5 s jettison:S30 separates the stack above S30,
     so S31 (burning) and S30 leave and the 400 kg payload remains; the mass that left is the
-    history's mass just before the instant minus 400 kg; the later jettison:S31, ignite:S30 and
-    jettison:S30 act on stages gone and each has a note."""
+    history's mass just before the instant minus 400 kg; the later jettison:S31 (at S31's
+    burnout) and ignite:S30 act on stages gone and each has a note (the payload, alone from
+    5 s, lands at 52 s, before the 59 s event)."""
     raw = _raw(V07)
     raw["event"].append({"when": "time:5.0", "do": ["jettison:S30"]})
     tr = _fly(raw)
@@ -212,7 +216,7 @@ def test_jettison_of_a_middle_stage_logs_what_left_and_notes_later_actions():
     notes = [e["note"] for e in tr.events if e["event"] == "note"]
     assert any("jettison:S31 did nothing" in n for n in notes)
     assert any("ignite:S30 did nothing" in n for n in notes)
-    assert any("jettison:S30 did nothing" in n for n in notes)
+    assert len(notes) == 2
 
 
 # ---- item 7: Mach maxima at the q >= 100 Pa cut-off
@@ -326,3 +330,27 @@ def test_normal_load_factor_is_the_whole_normal_force_at_any_bank():
         assert math.hypot(comp["pitch"], comp["side"]) == pytest.approx(got, rel=1e-12)
         if bank == 90.0:
             assert abs(comp["side"]) > 10 * abs(comp["pitch"])
+
+
+def test_max_mach_on_descent_at_the_cut_off_does_not_depend_on_the_integrator():
+    """Oracle: two independent integrators agree, and q at the reported instant is the 100 Pa
+    threshold (read off the 0.05 s RK4 history): a body entering at 3 km/s meets q = 100 Pa near
+    78 km, where the speed of sound grows downward (U.S. 1976: the temperature rises below the
+    mesopause), so its Mach number falls from there: the maximum is the cut-off."""
+    def entry(method):
+        return {"mission": {"name": "entry"},
+                "environment": {"atmosphere": "us1976", "rotation": False},
+                "initial_state": {"altitude_m": 120e3, "speed_mps": 3000.0,
+                                  "flight_path_angle_deg": -30.0, "dynamics": "turning"},
+                "integrator": {"method": method, "max_time_s": 300.0, "output_step_s": 0.05},
+                "stage": [{"name": "body", "inert_mass_kg": 100.0,
+                           "aero": {"reference_area_m2": 0.1,
+                                    "cd": {"mach": [0.0, 30.0], "value": [1.0, 1.0]}}}]}
+    tr = lhvts.simulate(mission_from_dict(entry("rk4")))
+    rk4 = tr.summary()["max_mach_descent"]
+    ad = lhvts.simulate(mission_from_dict(entry("adaptive")), record=False).summary()
+    ad = ad["max_mach_descent"]
+    assert rk4["at_cutoff"] is True and ad["at_cutoff"] is True
+    assert rk4["value"] == pytest.approx(ad["value"], rel=1e-6)
+    t, q = tr["time_s"], tr["dynamic_pressure_Pa"]
+    assert np.interp(rk4["time_s"], t, q) == pytest.approx(100.0, rel=1e-3)

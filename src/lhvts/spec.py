@@ -159,7 +159,9 @@ class InitialState:
     alpha_deg: float | None = None        # axis this far above v_A (instead of elevation_deg)
     dynamics: str = "free"                # "turning" | "free" | "program"
     pitch_rate_dps: float = 0.0
-    direction: str = "east"               # sense in which downrange and elevation are measured
+    direction: str | None = None          # "east" | "west": the heading 90 / 270 along which
+                                          # downrange and elevation are measured; None: the
+                                          # horizontal velocity's direction (east if none)
     velocity_north_mps: float = 0.0       # Earth-relative
     latitude_deg: float | None = None     # geodetic; None: 0
     longitude_deg: float | None = None    # None: 0
@@ -317,24 +319,26 @@ class Mission:
 
 
 VERTICAL_START_NOTE = ("the initial velocity has no horizontal component: downrange is measured "
-                       "along heading {az:g} deg (direction = \"{d}\"); give heading_deg to choose "
+                       "along heading {az:g} deg (east); give heading_deg or direction to choose "
                        "another")
 
 
 def start_heading(st: InitialState) -> tuple[float, str | None]:
     """The heading of an initial state (deg from north, clockwise) and a note when it is the
-    default: heading_deg if given; else, for a velocity given by components, the direction of
-    their horizontal part; else (speed_mps or mach, or a vertical velocity) direction's 90 or
-    270 (a vertical start says so in the note)."""
+    default: heading_deg if given; else direction's 90 or 270 if given (the 2-D sense: downrange
+    measured along it, whatever the velocity); else, for a velocity given by components, the
+    direction of their horizontal part; else 90 (speed_mps or mach build their velocity along
+    it; a vertical start says so in the note)."""
     if st.heading_deg is not None:
         return float(st.heading_deg), None
-    default = 270.0 if st.direction == "west" else 90.0
+    if st.direction is not None:
+        return (270.0 if st.direction == "west" else 90.0), None
     if st.speed_mps is not None or st.mach is not None:
-        return default, None
+        return 90.0, None
     e, n = float(st.velocity_east_mps), float(st.velocity_north_mps)
     if e != 0.0 or n != 0.0:
         return math.degrees(math.atan2(e, n)) % 360.0, None
-    return default, VERTICAL_START_NOTE.format(az=default, d=st.direction)
+    return 90.0, VERTICAL_START_NOTE.format(az=90.0, d="east")
 
 
 def launch_site(m: "Mission") -> dict:

@@ -161,7 +161,7 @@ def _start(m: Mission, P, I, paths):
         st = m.initial_state
         I[L.I_START] = L.START_STATE
         I[L.I_DYN0] = L.DYNAMICS_CODES[st.dynamics]
-        direction = st.direction
+        direction = st.direction or "east"      # None: the velocity's (start_heading)
         if st.dynamics == "program" and m.pitch_program is None:
             raise InputError("dynamics 'program' needs a [pitch_program]", file=m.source,
                              key="initial_state.dynamics")

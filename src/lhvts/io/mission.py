@@ -1447,16 +1447,6 @@ def _check_initial_velocity(st: spec.InitialState, given: set, env: spec.Environ
                 raise ctx.err(f"is {_fmt(st.heading_deg)} deg but velocity_east_mps / "
                               f"velocity_north_mps point to {_fmt(h)} deg (a heading must agree "
                               "with the horizontal velocity)", f"{p}.heading_deg")
-    if "direction" in given and comps and not polar:   # direction is a heading (90 or 270)
-        e, n = st.velocity_east_mps, st.velocity_north_mps
-        want = 270.0 if st.direction == "west" else 90.0
-        if e != 0.0 or n != 0.0:
-            h = math.degrees(math.atan2(e, n)) % 360.0
-            if abs((h - want + 180.0) % 360.0 - 180.0) > 1e-6:
-                raise ctx.err(f"is '{st.direction}' (heading {want:g} deg) but velocity_east_mps / "
-                              f"velocity_north_mps point to {_fmt(h)} deg: leave direction out "
-                              "(the heading is then the horizontal velocity's) or give heading_deg",
-                              f"{p}.direction")
     if "alpha_deg" in given and "elevation_deg" in given:
         raise ctx.err("give either elevation_deg or alpha_deg (the axis above the air-relative "
                       "velocity), not both", f"{p}.alpha_deg")
@@ -1875,7 +1865,7 @@ def _check_spec(m: spec.Mission, ctx) -> None:
                  if getattr(st, k) is not None}
         given |= {k for k in ("velocity_east_mps", "velocity_north_mps", "velocity_up_mps")
                   if getattr(st, k) != 0.0}
-        if st.direction == "west" and st.heading_deg is None:                # not the default: given
+        if st.direction is not None:
             given.add("direction")
         _check_initial_velocity(st, given, m.environment, ctx)
         if m.initial_state.dynamics == "program" and m.pitch_program is None:

@@ -120,7 +120,7 @@ KEYS: dict[tuple[str, str], str] = {
     ("initial_state", "velocity_north_mps"): "Initial Earth-relative north velocity.",
     ("initial_state", "latitude_deg"): "Geodetic latitude of the initial position; absent: 0.",
     ("initial_state", "longitude_deg"): "Longitude of the initial position, east positive; absent: 0.",
-    ("initial_state", "heading_deg"): "Azimuth (from north, clockwise) of the Earth-relative horizontal velocity and of the axis, and of the downrange geodesic from the initial sub-point; with velocity components it must agree with them (any heading agrees with a zero horizontal velocity); absent: the direction of the horizontal velocity components, or from `direction` when there are none (a vertical start or `speed_mps`/`mach`; a vertical start says so in the summary's `launch_site.azimuth_note`).",
+    ("initial_state", "heading_deg"): "Azimuth (from north, clockwise) of the Earth-relative horizontal velocity and of the axis, and of the downrange geodesic from the initial sub-point; with velocity components it must agree with them (any heading agrees with a zero horizontal velocity); absent: from `direction` if given, else the direction of the horizontal velocity components, else 90 (a vertical start says so in the summary's `launch_site.azimuth_note`).",
     ("initial_state", "velocity_up_mps"): "Initial Earth-relative up velocity.",
     ("initial_state", "speed_mps"): "Initial Earth-relative speed, with `flight_path_angle_deg` "
                                     "(instead of the velocity components).",
@@ -138,7 +138,7 @@ KEYS: dict[tuple[str, str], str] = {
                                         "zero).",
     ("initial_state", "dynamics"): "The dynamic model the flight starts in.",
     ("initial_state", "pitch_rate_dps"): "Initial pitch rate of free flight (positive nose-up).",
-    ("initial_state", "direction"): "The sense in which downrange and elevation are measured: heading 90 (`east`) or 270 (`west`); given with velocity components that have a horizontal part, it must agree with their direction (absent, that direction is the heading).",
+    ("initial_state", "direction"): "The sense in which downrange and elevation are measured: heading 90 (`east`) or 270 (`west`), whatever the velocity's direction (the 2-D shorthand); absent: the direction of the horizontal velocity components, or east (90) for a vertical start (with a note) and for `speed_mps` / `mach`.",
     ("integrator", "method"): "Fixed-step RK4 (the paper's method) or adaptive Dormand-Prince "
                               "5(4).",
     ("integrator", "step_s"): "RK4 step; the initial step of the adaptive method.",
