@@ -176,8 +176,10 @@ def test_6_a_zero_length_rail_is_no_rail():
     (the vertical acceleration crosses zero, not only the axial one), leaves the launcher there
     (rail exit = lift-off), never slides backwards or below the ground (before: it slid back,
     the axis swung to 90 deg, range -18.8 km); at zero speed the point-mass gravity turn tips it
-    over at once, which the rail-exit speed warning says."""
-    tr = lhvts.simulate("vsb30-v07", overrides={**FAST, "launch.rail_length_m": 0.0})
+    over at once, which the rail-exit speed warning says (with the attitude hold off: the hold,
+    on by default, keeps the axis to 15 m/s, tests/test_trust_third_pass_engine.py)."""
+    tr = lhvts.simulate("vsb30-v07", overrides={**FAST, "launch.rail_length_m": 0.0,
+                                               "launch.hold_attitude_until_speed_mps": 0.0})
     s = tr.summary()
     assert min(tr["downrange_m"]) >= -1e-6 and min(tr["altitude_m"]) >= -1e-9
     lift = next(e["time_s"] for e in tr.events if e["event"] == "lift-off")
