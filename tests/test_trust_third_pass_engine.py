@@ -354,3 +354,29 @@ def test_max_mach_on_descent_at_the_cut_off_does_not_depend_on_the_integrator():
     assert rk4["value"] == pytest.approx(ad["value"], rel=1e-6)
     t, q = tr["time_s"], tr["dynamic_pressure_Pa"]
     assert np.interp(rk4["time_s"], t, q) == pytest.approx(100.0, rel=1e-3)
+
+
+def test_a_vehicle_that_stops_accelerating_before_the_hold_speed_is_released_there():
+    """Oracle: the hold's definition and its physics: a thrust barely above the weight never
+    reaches 15 m/s; past the end of its 1 m rail (left at 1.4 s, still accelerating) the vehicle
+    is released where it stops accelerating along the axis, i.e. at the largest speed of its
+    ramp phase (read off a 0.01 s history),
+    below 15 m/s, with the rail-exit warning (not held in the air, not 'never leaves the
+    rail')."""
+    raw = {"mission": {"name": "slow"},
+           "launch": {"elevation_deg": 88.0, "rail_length_m": 1.0},
+           "integrator": {"max_time_s": 30.0, "output_step_s": 0.01},
+           "stage": [{"name": "slow", "inert_mass_kg": 300.0,
+                      "motor": {"propellant_mass_kg": 100.0,
+                                "thrust": {"time_s": [0, 0.1, 20], "thrust_N": [4400, 4400, 0]}},
+                      "aero": {"reference_area_m2": 0.05,
+                               "cd": {"mach": [0, 5], "value": [0.4, 0.4]}}}]}
+    tr = lhvts.simulate(mission_from_dict(raw))
+    s = tr.summary()
+    ramp = np.asarray(tr["phase"]) == "ramp"
+    ue = np.sqrt(tr["velocity_east_mps"] ** 2 + tr["velocity_north_mps"] ** 2
+                 + tr["velocity_up_mps"] ** 2)
+    k = np.searchsorted(tr["time_s"], s["rail_exit"]["time_s"])
+    assert ue[k] == pytest.approx(ue[ramp].max(), rel=1e-6)
+    assert ue[k] < 15.0
+    assert any("rail exit speed" in w for w in s["warnings"])

@@ -42,8 +42,9 @@ NAN = math.nan
 @njit(cache=True, error_model="numpy", _nrt=False)
 def event_g(kind, value, t, y, aux, P, I):
     """Event function of condition ``kind``; its sign change marks the condition."""
-    if kind == COND_RAIL_EXIT:       # past the rail's end and at the hold speed: the later one
-        return min(aux[X_RAIL_S_M] - P[P_RAIL_LENGTH_M], aux[X_SPEED_E_MPS] - P[P_HOLD_SPEED_MPS])
+    if kind == COND_RAIL_EXIT:       # past the rail's end, and at the hold speed or no longer
+        return min(aux[X_RAIL_S_M] - P[P_RAIL_LENGTH_M],          # accelerating along the axis
+                   max(aux[X_SPEED_E_MPS] - P[P_HOLD_SPEED_MPS], -aux[X_RAIL_ACC]))
     if kind == COND_LIFTOFF:
         return release_acceleration(aux, P)
     if kind == COND_APOGEE:

@@ -129,6 +129,7 @@ def start(P, I, T, M, y):
     M[M_BANK] = 0.0
     M[M_BANK_T0] = NAN
     site_start(P, I, T, M, y)
+    M[M_SPEED_REACH] = reachable_speed(y, P, I, T)          # the speed guard's bound
     if I[I_START] == START_RAIL:
         M[M_HELD] = 1.0
         return False
@@ -830,7 +831,6 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
     status = ST_OK
     if start(P, I, T, M, y):
         M[M_APOGEES] = 1.0                        # starting downwards: all of it is descent
-    M[M_SPEED_REACH] = reachable_speed(y, P, I, T)
     arm_events(P, I, M, ev_state, ev_t)
     design_start(P, I, T, S)                      # issue 12 item 7: summary
     t = 0.0
