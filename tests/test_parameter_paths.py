@@ -42,6 +42,9 @@ KEYS = ("apogee.altitude_m", "apogee.time_s", "impact.downrange_m", "impact.time
 INERT = {
     "integrator.max_time_s": "the flight impacts near 500 s, long before 3000 s",
     "integrator.max_steps": "a bound the flight never reaches",
+    "launch.hold_attitude_until_speed_mps": "15.15 m/s instead of 15: the VSB-30 leaves its rail "
+                                            "at 31.5 m/s, above the hold speed, so the hold never "
+                                            "acts (docs/model.md, Ramp)",
     "integrator.output_step_s": "the summary is located on the integrator's own steps, never read "
                                 "from output samples (tests/test_trust_numbers.py)",
     "window.altitude_min_m": "0.01 m instead of 0: the window ends near 16.7 km (Mach < 6.8)",

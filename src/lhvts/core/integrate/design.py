@@ -2,7 +2,9 @@
 the largest axial and normal load factors (ascent and descent), and each motor's curve and
 delivered impulse.
 
-- max speed and the load factors are running maxima over every step end and every located
+- max speed and the load factors are running maxima (the normal one: the whole specific force
+  normal to the axis, pitch and side components, so a banked lift counts; its monitor is
+  f_perp . d(f_perp)/dt) over every step end and every located
   maximum inside a step, like max q and Mach (``extrema``): the monitors MON_SPEED_RATE
   (d|u_E|/dt, exact from the full derivative) and MON_LOAD_*_RATE (f df/dt of each body
   component of the specific non-gravitational force, a forward difference along the flow) go
