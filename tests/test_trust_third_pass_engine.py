@@ -308,6 +308,18 @@ def test_isp_warning_for_a_thrust_table_with_almost_no_propellant():
     assert any("S31" in w and "Isp" in w for w in s["warnings"])
 
 
+def test_isp_warning_for_a_propellant_remaining_table_that_burns_almost_nothing():
+    """Oracle: Isp = the table's impulse / (the propellant the propellant_remaining table burns
+    g0): 1.64e6 N s over 0.001 kg is 1.7e11 s; the same table burning the 650 kg is 258 s (in
+    range: no warning)."""
+    for burned, warned in ((0.001, True), (650.0, False)):
+        raw = _raw(V07)
+        raw["stage"][0]["motor"]["propellant_remaining"] = {"time_s": [0.0, 13.5],
+                                                            "mass_kg": [650.0, 650.0 - burned]}
+        s = _fly(raw, record=False).summary()
+        assert any("S31" in w and "Isp" in w for w in s["warnings"]) == warned, burned
+
+
 def test_normal_load_factor_is_the_whole_normal_force_at_any_bank():
     """Oracle: the body-axes force balance recomputed from the history's force columns: drag D
     along -v_A, lift L normal to v_A turned by the bank phi about it, alpha the angle from v_A to
