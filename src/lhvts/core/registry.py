@@ -644,7 +644,8 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
      "max_load_factor_normal.ascent.pitch"),
     ("Y_NNA_SIDE", "g", "B", "its side component (toward the right wing), ascent",
      "max_load_factor_normal.ascent.side"),
-    ("Y_NND_PITCH", "g", "B", "its pitch component, descent", "max_load_factor_normal.descent.pitch"),
+    ("Y_NND_PITCH", "g", "B", "its pitch component, descent",
+     "max_load_factor_normal.descent.pitch"),
     ("Y_NND_SIDE", "g", "B", "its side component, descent", "max_load_factor_normal.descent.side"),
     # a Mach maximum cut by the q >= 100 Pa threshold sits at the located threshold crossing
     ("Y_MA_CUT", "0/1", "", "max Mach on ascent is at the q = 100 Pa cut-off (Mach still rising "

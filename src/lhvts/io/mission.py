@@ -1473,7 +1473,8 @@ def _check_ground(env: spec.Environment, launch, initial_state, ctx) -> None:
     if env.ground_altitude_m is None:
         return
     key = "launch.altitude_m" if initial_state is None else "initial_state.altitude_m"
-    start = (launch or spec.Launch()).altitude_m if initial_state is None else initial_state.altitude_m
+    start = ((launch or spec.Launch()).altitude_m if initial_state is None
+             else initial_state.altitude_m)
     why = ground_violation(start, env.ground_altitude_m, key)
     if why is not None:
         raise ctx.err(why, "environment.ground_altitude_m")

@@ -215,8 +215,8 @@ def restart_descent(t, aux, S, W, margin):
         for i in (Y_MA_V, Y_MA_T, Y_MA_ALT):
             S[i] = S[i - Y_MA_V + Y_MD_V]
         S[Y_MA_CUT] = S[Y_MD_CUT]
-    for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT, Y_MD_CUT, Y_W_TOP, Y_W_BOT, Y_W_T0,
-              Y_W_T1, Y_W_MACH_AT, Y_WQH_MIN, Y_WQH_MAX, Y_WQA_MIN, Y_WQA_MAX, Y_WRE_MIN,
+    for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT, Y_MD_CUT, Y_W_TOP, Y_W_BOT,
+              Y_W_T0, Y_W_T1, Y_W_MACH_AT, Y_WQH_MIN, Y_WQH_MAX, Y_WQA_MIN, Y_WQA_MAX, Y_WRE_MIN,
               Y_WRE_MAX):
         S[i] = NAN
     design_restart(S)                                                   # issue 12 item 7
