@@ -116,6 +116,8 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "latitude_deg": _num(_L, "latitude_deg", ">=-90", "<=90"),
         "longitude_deg": _num(_L, "longitude_deg", ">=-180", "<=360"),
         "azimuth_deg": _num(_L, "azimuth_deg", ">=-360", "<=720"),
+        "hold_attitude_until_speed_mps": _num(_L, "hold_attitude_until_speed_mps", ">=0",
+                                              "<=1000"),
     },
     "initial_state": {
         "altitude_m": _num(_I, "altitude_m", ">=0"),
@@ -1487,6 +1489,28 @@ def _check_launch(launch: spec.Launch, given: set, ctx) -> None:
                           "make them agree", "launch.azimuth_deg")
 
 
+def _check_ground(env: spec.Environment, launch, initial_state, ctx) -> None:
+    """A flight starts at or above the ground (environment.ground_altitude_m): below it, its
+    first instant would already be an impact."""
+    if env.ground_altitude_m is None:
+        return
+    key = "launch.altitude_m" if initial_state is None else "initial_state.altitude_m"
+    start = ((launch or spec.Launch()).altitude_m if initial_state is None
+             else initial_state.altitude_m)
+    why = ground_violation(start, env.ground_altitude_m, key)
+    if why is not None:
+        raise ctx.err(why, "environment.ground_altitude_m")
+
+
+def ground_violation(start_m: float, ground_m: float, start_key: str) -> str | None:
+    """The message when the start altitude lies below the ground, else None."""
+    if not start_m < ground_m:
+        return None
+    return (f"is {_fmt(ground_m)} m, above the start ({start_key} = {_fmt(start_m)} m): a flight "
+            f"cannot start below the ground (lower environment.ground_altitude_m or raise "
+            f"{start_key})")
+
+
 MAX_STEPS_LIMIT = 2 ** 62      # integrator.max_steps must fit the engine's int64
 
 
@@ -1849,10 +1873,14 @@ def _check_spec(m: spec.Mission, ctx) -> None:
         st = m.initial_state
         given = {k for k in ("speed_mps", "mach", "flight_path_angle_deg", "elevation_deg", "alpha_deg")
                  if getattr(st, k) is not None}
-        given |= {k for k in ("velocity_east_mps", "velocity_up_mps") if getattr(st, k) != 0.0}
+        given |= {k for k in ("velocity_east_mps", "velocity_north_mps", "velocity_up_mps")
+                  if getattr(st, k) != 0.0}
+        if st.direction is not None:
+            given.add("direction")
         _check_initial_velocity(st, given, m.environment, ctx)
         if m.initial_state.dynamics == "program" and m.pitch_program is None:
             raise ctx.err("dynamics 'program' needs a pitch_program table", "initial_state.dynamics")
+    _check_ground(m.environment, m.launch, m.initial_state, ctx)
     _spec_section(m.integrator, spec.Integrator, _SCHEMA["integrator"], "integrator", ctx)
     _check_integrator(m.integrator, ctx)
     _spec_section(m.dynamics, spec.Dynamics, _SCHEMA["dynamics"], "dynamics", ctx)
@@ -1973,6 +2001,7 @@ def _build(raw, ctx, source, allow_code=False) -> spec.Mission:
         launch = spec.Launch(**_section(raw.get("launch", {}), _SCHEMA["launch"], "launch", ctx))
         _check_launch(launch, set(raw.get("launch", {})), ctx)
 
+    _check_ground(environment, launch, initial_state, ctx)
     integrator = spec.Integrator(**_section(raw.get("integrator", {}), _SCHEMA["integrator"],
                                             "integrator", ctx))
     _check_integrator(integrator, ctx)
@@ -2437,7 +2466,24 @@ def sample_violations(mission: spec.Mission, values: Mapping[str, Any]) -> np.nd
             if ks.kind == "integer":
                 mark(np.isfinite(x) & (x != np.floor(x)),
                      lambda i: f"{path}: expected a whole number, got {x[i]:.6g}")
+    _ground_samples(mission, arrays, n, mark)
     return reasons
+
+
+def _ground_samples(mission: spec.Mission, arrays, n: int, mark) -> None:
+    """Study samples whose start altitude lies below the ground (``_check_ground``)."""
+    g_key = "environment.ground_altitude_m"
+    s_key = "launch.altitude_m" if mission.initial_state is None else "initial_state.altitude_m"
+    if g_key not in arrays and s_key not in arrays:
+        return
+    ground = mission.environment.ground_altitude_m
+    if g_key not in arrays and ground is None:
+        return
+    start = (mission.launch.altitude_m if mission.initial_state is None
+             else mission.initial_state.altitude_m)
+    g = np.broadcast_to(arrays.get(g_key, np.asarray([ground], float)), (n,))
+    h = np.broadcast_to(arrays.get(s_key, np.asarray([start], float)), (n,))
+    mark(h < g, lambda i: f"{g_key}: {ground_violation(h[i], g[i], s_key)}")
 
 
 def numeric_paths(raw: Mapping) -> dict[str, float]:
