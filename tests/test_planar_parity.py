@@ -37,6 +37,7 @@ from pathlib import Path
 import pytest
 
 from lhvts.flight import simulate
+from lhvts.io.mission import load_mission
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = sorted((ROOT / "tests" / "fixtures" / "planar").glob("*.json"))
@@ -51,6 +52,15 @@ THRUST_REL = 1e-7                # thrust at a located instant (lift-off): the s
                                  # time there, 1e-12 s of location moves it by 1e-8
 ANGLES = ("alpha_deg", "elevation_deg", "flight_path_angle_deg")
 ADAPTIVE_ANGLE_ABS = 1e-2        # deg: alpha is the difference of two nearly equal directions
+
+# The 2-D engine flew the paper's turning manoeuvre (the "air" frame). The default frame is now
+# "weathercock": the same flight, bit for bit, wherever a turning phase starts with the axis on
+# the air-relative velocity (still air after a rail), another one in wind (tables_csv.toml) or
+# from an initial state off that velocity. Parity is with the paper's scheme, so every case
+# flies it (a case that sets its own frame keeps it), and the warning that the paper's frame
+# drifts downwind in wind, which the 2-D engine did not give, is not compared.
+PAPER_FRAME = "dynamics.turning_frame=air"
+NEW_WARNINGS = ("wind with a point mass",)
 
 # Keys not compared, and why: none is a result of the flight's physics.
 IGNORED = {
@@ -186,7 +196,12 @@ def test_planar_summary_matches_the_2d_engine(fixture):
     rec = _load(fixture)
     m = rec["mission"]
     src = m if m in BUILTIN else str(ROOT / m)
-    new = simulate(src, rec["overrides"], allow_code=rec["allow_code"]).summary()
+    overrides = list(rec["overrides"])
+    own = load_mission(src, overrides, allow_code=rec["allow_code"]).dynamics.turning_frame
+    if own == "weathercock":                     # the default, not a frame of its own
+        overrides.insert(0, PAPER_FRAME)
+    new = simulate(src, overrides, allow_code=rec["allow_code"]).summary()
     new = json.loads(json.dumps(new))            # the JSON view the fixture was stored in
+    new["warnings"] = [w for w in new["warnings"] if not w.startswith(NEW_WARNINGS)]
     diffs = compare(rec["summary"], new, adaptive=rec["summary"]["cost"]["method"] == "adaptive")
     assert not diffs, f"{len(diffs)} differences:\n" + "\n".join(diffs[:40])

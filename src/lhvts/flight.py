@@ -5,6 +5,8 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+import numpy as np
+
 from lhvts.core import layout as L
 from lhvts.core.earth import G0_MPS2
 from lhvts.core.compile import Compiled, compile_mission
@@ -79,6 +81,37 @@ def ensure_compiled():
     return fly
 
 
+def _has_wind(env) -> bool:
+    """Whether the mission's atmosphere carries a wind anywhere (a nonzero table value)."""
+    return any(t is not None and np.any(np.asarray(t.values) != 0.0)
+               for t in (env.wind, env.wind_north))
+
+
+def _turns(m) -> bool:
+    """Whether the flight has a point-mass turning phase: the implied one after rail exit, an
+    initial state in it, or a dynamics:turning action."""
+    if m.launch is not None or (m.initial_state is not None
+                                and m.initial_state.dynamics == "turning"):
+        return True
+    return any(a.kind == "dynamics" and a.dynamics == "turning" for e in m.events for a in e.actions)
+
+
+def wind_response_warnings(m) -> list[str]:
+    """A point mass's turning manoeuvre in wind is a bound, not a model of the wind response: in
+    the weathercock frame the axis turns into the wind instantly (a stable rocket lags it), in
+    the others it does not turn into the wind at all."""
+    if not (_has_wind(m.environment) and _turns(m)):
+        return []
+    frame = m.dynamics.turning_frame
+    if frame == "weathercock":
+        return ["wind with a point mass: a point mass weathercocks instantly (turning_frame = "
+                "weathercock), so the wind response is overstated, about 2.5x in the impact "
+                "shift of a stable rocket; a rigid body turns into the wind at a finite rate"]
+    return [f"wind with a point mass: turning_frame = {frame} does not turn the axis into the "
+            "wind, so the impact moves downwind where a stable rocket's moves upwind; "
+            "turning_frame = weathercock bounds the response, a rigid body models it"]
+
+
 ISP_PLAUSIBLE_S = (100.0, 500.0)     # specific impulses of real rocket motors lie well inside
 
 
@@ -122,7 +155,7 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     summ = summary_dict(m.name, S, c.stage_names, m.window is not None, engine_s, m.integrator.method,
                         devices=c.devices)
     summ["launch_site"] = launch_site(m)     # issue 13: where the flight starts
-    summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, P)
+    summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, P) + wind_response_warnings(m)
                         + summ["warnings"]       # the mission file's, its motors', the flight's
                         + deployment_warnings(summ))
     if m.routines:

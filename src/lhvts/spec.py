@@ -178,7 +178,9 @@ class Integrator:
 class Dynamics:
     """Options of the dynamic models (docs/model.md)."""
 
-    turning_frame: str = "air"            # "air": air-relative components frozen; "inertial"; "trim"
+    turning_frame: str = "weathercock"    # "weathercock": the axis along the air-relative velocity
+                                          # (alpha 0); "air": the paper's (air-relative normal
+                                          # components frozen); "inertial"; "trim"
     turning_scheme: str = "paper"         # "paper": RK4 + Eq. 10 rotation between steps; "continuous"
 
 

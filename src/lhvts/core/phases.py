@@ -10,7 +10,11 @@ in force is ``M[M_DYN]`` (DYN_*), switched by ``dynamics:`` actions.
   normal acceleration, w = b x a_perp / u_axial, so both normal components of the velocity in
   body axes stay constant; the velocity is air-relative (FRAME_AIR: Earth-relative minus the
   wind), inertial (FRAME_INERTIAL), or the axis follows v_A at constant alpha (FRAME_TRIM, w the
-  rate of v_A's direction). With the paper's scheme (``split``) only the axial acceleration
+  rate of v_A's direction). The weathercock frame (FRAME_WEATHERCOCK, the default) is the air
+  frame started at alpha 0 (``weathercock_align`` turns the axis onto v_A when the phase
+  starts): with no normal components to keep, the air frame's w = b x a_perp / u_axial is the
+  trim frame's rate of v_A's direction, so the axis stays along v_A (an instantly
+  weathercocking point mass, the bound of a stable rocket's wind response). With the paper's scheme (``split``) only the axial acceleration
   enters dv/dt and the integrator turns the axial velocity with the step's turn of the axis
   afterwards (Eq. 10, ``steppers.eq10``); the continuous form is its limit.
 - free (Eqs. 8, 9): full point-mass dynamics, the axis pitching at a constant rate q about the
@@ -26,17 +30,23 @@ branch in ``dynamics.phase_rates``.
 
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
 from lhvts.core import guidance
-from lhvts.core.attitude import cross, dot, path_rate, pitch_about, turn
+from lhvts.core.attitude import (
+    axis, cross, dot, path_rate, pitch_about, rotate, set_axis, turn, unit,
+)
 from lhvts.core.environment import wind_at
 from lhvts.core.layout import (
-    B_X, B_Y, B_Z, FRAME_INERTIAL, FRAME_TRIM, M_FRAME, M_HELD, M_PITCH_RATE,
+    B_X, B_Y, B_Z, DYN_TURNING, FRAME_INERTIAL, FRAME_TRIM, FRAME_WEATHERCOCK, GUIDE_NONE,
+    M_DYN, M_FRAME, M_GUIDE, M_HELD, M_PITCH_RATE,
     N_X, N_Y, N_Z, P_EARTH_OMEGA, R_X, R_Y, V_X, V_Y, V_Z, X_FREE_CLIMB, X_PITCH_RATE, X_RAIL_ACC,
 )
 
 V_AXIAL_MIN_MPS = 1e-3   # turning: below this axial speed the axis does not turn
+ALIGN_SIN_MIN = 1e-12    # weathercock: below this sine of the total alpha the axis is on v_A
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -156,3 +166,34 @@ def true_rates(s, dy, P, I, T, M, out):
     out[V_X] += dy[B_X] * v_axial
     out[V_Y] += dy[B_Y] * v_axial
     out[V_Z] += dy[B_Z] * v_axial
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def weathercock_align(y, P, I, T, M):
+    """A turning phase in the weathercock frame (not under an attitude command, not held)
+    starts with the axis along the air-relative velocity v_A: (b, n) turned about b x v_A by
+    the total angle of attack (n keeps its place relative to the plane of b and v_A). An axis
+    already on v_A (still air at rail exit: within ALIGN_SIN_MIN) is left exactly as it is."""
+    if (int(M[M_DYN]) != DYN_TURNING or int(M[M_FRAME]) != FRAME_WEATHERCOCK
+            or M[M_GUIDE] != GUIDE_NONE or M[M_HELD] != 0.0):
+        return
+    omega = P[P_EARTH_OMEGA]
+    w_x, w_y, w_z = wind_at(y, P, I, T)
+    u_x, u_y, u_z = unit(y[V_X] + omega * y[R_Y] - w_x, y[V_Y] - omega * y[R_X] - w_y,
+                         y[V_Z] - w_z)
+    if u_x == 0.0 and u_y == 0.0 and u_z == 0.0:      # at rest in the air: nothing to follow
+        return
+    b_x, b_y, b_z, n_x, n_y, n_z = axis(y)
+    k_x, k_y, k_z = cross(b_x, b_y, b_z, u_x, u_y, u_z)
+    s = math.sqrt(k_x * k_x + k_y * k_y + k_z * k_z)
+    c = dot(b_x, b_y, b_z, u_x, u_y, u_z)
+    if s <= ALIGN_SIN_MIN:
+        if c > 0.0:
+            return
+        k_x, k_y, k_z = n_x, n_y, n_z               # flying tail first: half a turn about n
+    else:
+        k_x, k_y, k_z = k_x / s, k_y / s, k_z / s
+    ang = math.atan2(s, c)
+    b_x, b_y, b_z = rotate(b_x, b_y, b_z, k_x, k_y, k_z, ang)
+    n_x, n_y, n_z = rotate(n_x, n_y, n_z, k_x, k_y, k_z, ang)
+    set_axis(y, b_x, b_y, b_z, n_x, n_y, n_z)

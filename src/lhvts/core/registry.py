@@ -717,7 +717,8 @@ CODES: dict[str, dict[str, int]] = {
              "flight_path_deg": 12,
              "bank_deg": 13, "bank_schedule": 14},      # issue 13: bank angle            # issue 14 item 3: the flight-path hold
     "DYN_": {"ramp": 0, "turning": 1, "free": 2, "program": 3},
-    "FRAME_": {"air": 0, "inertial": 1, "trim": 2},
+    "FRAME_": {"air": 0, "inertial": 1, "trim": 2,
+               "weathercock": 3},   # the axis along v_A (alpha 0), the air frame's manoeuvre
     # issue 14 item 3: guidance (attitude commands, M_GUIDE)
     "GUIDE_": {"none": 0, "alpha": 1, "schedule_time": 2, "schedule_mach": 3,
                "routine": 4,     # issue 14: an alpha command from a during-routine

@@ -143,7 +143,8 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "max_steps": _Key("integer", _dflt(_N, "max_steps"), (">0",)),
     },
     "dynamics": {
-        "turning_frame": _choice(spec.Dynamics, "turning_frame", "air", "inertial", "trim"),
+        "turning_frame": _choice(spec.Dynamics, "turning_frame", "weathercock", "air", "inertial",
+                                 "trim"),
         "turning_scheme": _choice(spec.Dynamics, "turning_scheme", "paper", "continuous"),
     },
     "stage": {
@@ -292,7 +293,7 @@ _COND_FORMS = (["time:<s>", "rail_exit", "burnout:<stage>", "ignition:<stage>", 
                + [f"{k}:<quantity>:<value>" for k in _COND_QUANTITY])
 _ACTION_FORMS = ["ignite:<stage>", "jettison:<stage>", "dynamics:<ramp|turning|free|program>",
                  "pitch_rate_dps:<value>", "elevation_deg:<value>",
-                 "turning_frame:<air|inertial|trim>", "stop", "alpha_deg:<value>",
+                 "turning_frame:<weathercock|air|inertial|trim>", "stop", "alpha_deg:<value>",
                  "alpha_schedule", "alpha_routine", "flight_path_deg:<value>",
                  "deploy:<device>", "aero_config:<stage>.<config>",   # issue 12 item 4
                  "bank_deg:<value>", "bank_schedule"]                 # issue 13
@@ -301,7 +302,7 @@ _ACTION_NAMES = ["ignite", "jettison", "dynamics", "pitch_rate_dps", "elevation_
                  "alpha_routine", "flight_path_deg", "bank_deg", "bank_schedule"]
 _ALPHA_RANGE = (">-90", "<90")
 BASE_AERO_CONFIG = "default"     # aero_config:<stage>.default: back to the stage's own [stage.aero]
-_TURNING_FRAMES = ("air", "inertial", "trim")
+_TURNING_FRAMES = ("weathercock", "air", "inertial", "trim")
 _DYNAMICS_MODELS = ("ramp", "turning", "free", "program")
 
 

@@ -148,7 +148,13 @@ KEYS: dict[tuple[str, str], str] = {
     ("integrator", "max_steps"): "Upper bound on the steps of one flight (a failed flight beyond "
                                  "it).",
     ("dynamics", "turning_frame"): "Which velocity components the turning manoeuvre keeps: "
-                                   "air-relative, inertial, or the trimmed lifting point mass.",
+                                   "`weathercock` (default): the air-relative ones, each turning "
+                                   "phase started with the axis on the air-relative velocity "
+                                   "(alpha 0; in wind an instantly weathercocking point mass, an "
+                                   "upper bound on a stable rocket's wind response); `air`: the "
+                                   "paper's manoeuvre, the air-relative components as they are "
+                                   "(in wind it keeps the rail-exit alpha and drifts downwind); "
+                                   "`inertial`; or `trim`, the trimmed lifting point mass.",
     ("dynamics", "turning_scheme"): "RK4 with the paper's Eq. 10 rotation between steps, or its "
                                     "continuous limit (the adaptive method always uses the "
                                     "continuous one).",

@@ -16,16 +16,17 @@ from lhvts.core.layout import (
     ACT_AERO_CONFIG, ACT_ALPHA_DEG, ACT_ALPHA_ROUTINE, ACT_ALPHA_SCHEDULE, ACT_BANK_DEG,
     ACT_BANK_SCHEDULE, ACT_DEPLOY, ACT_DYNAMICS, ACT_ELEVATION_DEG, ACT_FLIGHT_PATH_DEG,
     ACT_IGNITE, ACT_JETTISON, ACT_PITCH_RATE_DPS, ACT_STOP, ACT_TURNING_FRAME, DYN_PROGRAM,
-    GUIDE_ALPHA, GUIDE_FLIGHT_PATH, GUIDE_ROUTINE, IA_ARG, IA_KIND, IA_STAGE, IE_FIRST_ACTION,
+    GUIDE_ALPHA, GUIDE_FLIGHT_PATH, GUIDE_NONE, GUIDE_ROUTINE, IA_ARG, IA_KIND, IA_STAGE, IE_FIRST_ACTION,
     IE_N_ACTIONS, IR_ENABLED, IR_STAGE, IS_HAS_MOTOR, I_N_STAGES, I_RT_ELEV_ADDR, I_SCHEDULE_AXIS,
     MR_DEPLOY_T, MS_AERO_CFG, MS_BURN_END_T, MS_IGNITION_T, M_BANK, M_BANK_T0, M_BOTTOM, M_DYN,
-    M_FRAME, M_HELD, M_PITCH_RATE, M_RT_ALPHA_START, M_RT_ELEV_START, M_STOP, PA_VALUE,
+    M_FRAME, M_GUIDE, M_HELD, M_PITCH_RATE, M_RT_ALPHA_START, M_RT_ELEV_START, M_STOP, PA_VALUE,
     P_MAX_PITCH_RATE_DPS, ST_EMPTY, ST_OK, action_i, action_p, device_i, device_m,
     event_i, stage_i, stage_m,
 )
 from lhvts.core.attitude import set_axis, set_elevation
 from lhvts.core.dynamics import program_axis
 from lhvts.core.environment import air_state
+from lhvts.core.phases import weathercock_align
 from lhvts.core.propulsion import burn_time
 
 RAD = math.pi / 180.0
@@ -60,6 +61,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
     """The actions of event e, in file order, at time t. Returns a status (ST_EMPTY when the
     last stage is jettisoned)."""
     status = ST_OK
+    align = False                # a turning phase (re)starts: the weathercock axis goes to v_A
     ib = event_i(I, e)
     first = I[ib + IE_FIRST_ACTION]
     for a in range(first, first + I[ib + IE_N_ACTIONS]):
@@ -79,9 +81,11 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
                 continue
             guidance.stop(M)
             M[M_DYN] = I[ai + IA_ARG]
+            align = True
             if I[ai + IA_ARG] == DYN_PROGRAM:
                 program_start(t, y, P, I, T, M)
         elif kind == ACT_PITCH_RATE_DPS:
+            align = align or M[M_GUIDE] != GUIDE_NONE   # a command ends
             guidance.stop(M)
             lim = P[P_MAX_PITCH_RATE_DPS]
             if lim == lim:               # the vehicle's limit bounds a commanded rate too
@@ -103,6 +107,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
             M[M_STOP] = 1.0
         elif kind == ACT_TURNING_FRAME:
             M[M_FRAME] = I[ai + IA_ARG]
+            align = True
         elif kind == ACT_DEPLOY:                 # issue 12 item 4: recovery
             deploy(I[ai + IA_ARG], t, I, M)
         elif kind == ACT_AERO_CONFIG:
@@ -112,6 +117,8 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
             M[M_BANK_T0] = math.nan
         elif kind == ACT_BANK_SCHEDULE:          # the bank schedule, from now
             M[M_BANK_T0] = t
+    if align:
+        weathercock_align(y, P, I, T, M)
     return status
 
 

@@ -39,6 +39,7 @@ from lhvts.core.earth import earth_relative_velocity, ground_altitude_m, track_a
 from lhvts.core.environment import wind_vector
 from lhvts.core.geodesy import geodetic_to_ecef
 from lhvts.core.integrate.actions import do_actions, program_start
+from lhvts.core.phases import weathercock_align
 from lhvts.core.position import lat_lon, range_of
 from lhvts.core.userfn import alpha_at, elevation_start
 from lhvts.core.integrate.design import (     # issue 12 item 7: summary
@@ -131,6 +132,7 @@ def start(P, I, T, M, y):
     M[M_RT_ALPHA_START] = 0.0
     if int(M[M_DYN]) == DYN_PROGRAM:
         program_start(0.0, y, P, I, T, M)
+    weathercock_align(y, P, I, T, M)              # a turning start in the weathercock frame
     return P[P_START_VU_MPS] < 0.0
 
 

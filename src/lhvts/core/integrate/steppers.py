@@ -13,7 +13,7 @@ from lhvts.core.dynamics import evaluate, program_axis
 from lhvts.core.environment import air_state, wind_at
 from lhvts.core.guidance import project
 from lhvts.core.layout import (
-    B_X, B_Y, B_Z, DYN_PROGRAM, DYN_TURNING, FRAME_AIR, FRAME_TRIM, GUIDE_NONE, GUIDE_ROUTINE,
+    B_X, B_Y, B_Z, DYN_PROGRAM, DYN_TURNING, FRAME_INERTIAL, FRAME_TRIM, GUIDE_NONE, GUIDE_ROUTINE,
     I_METHOD, I_RT_ELEV_ADDR, I_SCHEME, I_XS_ERR, METHOD_RK4, M_DYN, M_FRAME, M_GUIDE,
     NSTATE, P_ATOL, P_EARTH_OMEGA, P_RTOL, R_X, R_Y, SCHEME_PAPER, V_X, V_Y, V_Z,
 )
@@ -56,7 +56,7 @@ def eq10(y_old, y_new, P, I, T, M):
     """Paper Eq. 10: turn the tangential (axial) velocity with the step's turn of the axis, in
     the frame whose normal components the turning model freezes (air-relative or inertial): the
     axial part u . b_old becomes u . b_old along b_new, the normal part stays."""
-    air = int(M[M_FRAME]) == FRAME_AIR
+    air = int(M[M_FRAME]) != FRAME_INERTIAL     # air and weathercock: air-relative
     omega = P[P_EARTH_OMEGA] if air else 0.0
     o_x, o_y, o_z = unit(y_old[B_X], y_old[B_Y], y_old[B_Z])
     b_x, b_y, b_z = unit(y_new[B_X], y_new[B_Y], y_new[B_Z])
