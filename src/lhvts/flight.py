@@ -90,8 +90,9 @@ def _has_wind(env) -> bool:
 def _turns(m) -> bool:
     """Whether the flight has a point-mass turning phase: the implied one after rail exit, an
     initial state in it, or a dynamics:turning action."""
-    if m.launch is not None or (m.initial_state is not None
-                                and m.initial_state.dynamics == "turning"):
+    if m.initial_state is None and m.dynamics.after_rail == "turning":
+        return True
+    if m.initial_state is not None and m.initial_state.dynamics == "turning":
         return True
     return any(a.kind == "dynamics" and a.dynamics == "turning" for e in m.events for a in e.actions)
 
@@ -106,10 +107,54 @@ def wind_response_warnings(m) -> list[str]:
     if frame == "weathercock":
         return ["wind with a point mass: a point mass weathercocks instantly (turning_frame = "
                 "weathercock), so the wind response is overstated, about 2.5x in the impact "
-                "shift of a stable rocket; a rigid body turns into the wind at a finite rate"]
+                "shift of a stable rocket; fly dynamics.after_rail = rigid (a rigid body turns "
+                "into the wind at a finite rate)"]
     return [f"wind with a point mass: turning_frame = {frame} does not turn the axis into the "
             "wind, so the impact moves downwind where a stable rocket's moves upwind; "
-            "turning_frame = weathercock bounds the response, a rigid body models it"]
+            "turning_frame = weathercock bounds the response, dynamics.after_rail = rigid "
+            "models it"]
+
+
+MARGIN_MIN_CAL = 1.0      # below one calibre a rocket's stability is marginal
+
+
+def _stack_cg(stages, full: bool) -> float:
+    """The centre of mass of a stack (its stages' inert parts, their propellant full or
+    none), aft of the nose tip."""
+    m = mx = 0.0
+    for st in stages:
+        mi = st.inert_mass_kg + (st.motor.case_mass_kg if st.motor is not None
+                                 and not st.motor.motor_case_in_inert else 0.0)
+        m += mi
+        mx += mi * st.mass_properties.cg_m
+        if full and st.motor is not None:
+            m += st.motor.propellant_mass_kg
+            mx += st.motor.propellant_mass_kg * st.motor.propellant_cg_m
+    return mx / m
+
+
+def stability_warnings(m) -> list[str]:
+    """A rigid flight whose stack has a static margin below MARGIN_MIN_CAL (or negative)
+    somewhere on its x_cp table, with its propellant full or burned out: the data say the
+    rocket is marginally stable or unstable (each stack of a rigid flight, from its data)."""
+    from lhvts.core.compile import flies_rigid
+    if not flies_rigid(m):
+        return []
+    out = []
+    for k, st in enumerate(m.stages):
+        ae = st.aero
+        if ae is None or ae.x_cp_m is None:
+            continue
+        d = ae.reference_length_m or float(np.sqrt(4.0 * ae.reference_area_m2 / np.pi))
+        x_cp = np.atleast_1d(np.asarray(getattr(ae.x_cp_m, "values", ae.x_cp_m), float))
+        for full in (True, False):
+            margin = (x_cp.min() - _stack_cg(m.stages[k:], full)) / d
+            if margin < MARGIN_MIN_CAL:
+                what = "negative: the rocket is unstable" if margin < 0 else "below 1 calibre"
+                out.append(f"stage {st.name}: the stack's static margin is {margin:.3g} cal "
+                           f"({what}) with its propellant {'full' if full else 'burned'}, at "
+                           "its most forward x_cp_m")
+    return out
 
 
 ISP_PLAUSIBLE_S = (100.0, 500.0)     # specific impulses of real rocket motors lie well inside
@@ -156,6 +201,7 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
                         devices=c.devices)
     summ["launch_site"] = launch_site(m)     # issue 13: where the flight starts
     summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, P) + wind_response_warnings(m)
+                        + stability_warnings(m)
                         + summ["warnings"]       # the mission file's, its motors', the flight's
                         + deployment_warnings(summ))
     if m.routines:

@@ -49,6 +49,11 @@ class Motor:
     propellant_remaining: Table | None = None  # axes ("time_s",), values in kg
     case_mass_kg: float = 0.0                 # RASP .eng header: total - propellant mass
     motor_case_in_inert: bool = False         # True: inert_mass_kg already holds the case
+    # the rigid model: the propellant's centre of mass (aft of the nose tip) and its inertia
+    # when full, about its own centre of mass (in proportion to the propellant left)
+    propellant_cg_m: float | None = None
+    propellant_inertia_transverse_kgm2: float | None = None
+    propellant_inertia_axial_kgm2: float | None = None
 
 
 @dataclass(frozen=True)
@@ -68,6 +73,13 @@ class Aero:
     nose_radius_m: float | None = None      # stagnation-point radius; None: no heating
     emissivity: float | None = None         # None: no radiative-equilibrium wall temperature
     sutton_graves_k: float | None = None    # None: 1.7415e-4 kg^0.5/m (Earth air)
+    # the rigid model's stability (a number or a table vs Mach): the normal-force slope, the
+    # centre of pressure aft of the nose tip, the pitch/yaw damping per q d / (2 V); the
+    # reference length d (None: the diameter of reference_area_m2)
+    cn_alpha_per_rad: "float | Table | None" = None
+    x_cp_m: "float | Table | None" = None
+    cm_q_per_rad: "float | Table | None" = None
+    reference_length_m: float | None = None
 
 
 # issue 12 item 4: recovery
@@ -113,6 +125,18 @@ class Stage:
     aero: Aero | None = None
     recovery: tuple[Recovery, ...] = ()           # issue 12 item 4
     aero_configs: tuple[AeroConfig, ...] = ()     # issue 12 item 4
+    mass_properties: "MassProperties | None" = None   # the rigid model
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """The stage's inert part (everything but the propellant: case, fins, payload...): its
+    centre of mass aft of the vehicle's nose tip (one datum for all stages) and its inertia
+    about its own centre of mass (the rigid model, docs/model.md)."""
+
+    cg_m: float
+    inertia_transverse_kgm2: float
+    inertia_axial_kgm2: float
 
 
 @dataclass(frozen=True)
@@ -155,6 +179,8 @@ class InitialState:
     alpha_deg: float | None = None        # axis this far above v_A (instead of elevation_deg)
     dynamics: str = "free"                # "turning" | "free" | "program"
     pitch_rate_dps: float = 0.0
+    yaw_rate_dps: float = 0.0             # the rigid model: about b x n (nose toward n)
+    roll_rate_dps: float = 0.0            # the rigid model: about the axis b
     direction: str = "east"               # sense in which downrange and elevation are measured
     velocity_north_mps: float = 0.0       # Earth-relative
     latitude_deg: float | None = None     # geodetic; None: 0
@@ -182,6 +208,8 @@ class Dynamics:
                                           # (alpha 0); "air": the paper's (air-relative normal
                                           # components frozen); "inertial"; "trim"
     turning_scheme: str = "paper"         # "paper": RK4 + Eq. 10 rotation between steps; "continuous"
+    after_rail: str = "turning"           # the model the implied rail-exit switch goes to:
+                                          # "turning" (a point mass) or "rigid"
 
 
 @dataclass(frozen=True)

@@ -118,8 +118,9 @@ def _implied_events(m: Mission) -> tuple[list[tuple[str, Event]], int]:
     on_rail = m.initial_state is None
     if on_rail and not any(e.when.kind == "rail_exit" and any(a.kind == "dynamics" for a in e.actions)
                            for _, e in events):
-        events.append(("default: rail exit -> turning",
-                       Event(Condition("rail_exit"), (Action("dynamics", dynamics="turning"),))))
+        after = m.dynamics.after_rail
+        events.append((f"default: rail exit -> {after}",
+                       Event(Condition("rail_exit"), (Action("dynamics", dynamics=after),))))
     if on_rail:
         events.append(("lift-off", Event(Condition("liftoff"), ())))
     events.append((IMPLIED_APOGEE, Event(Condition("apogee"), ())))
@@ -486,6 +487,7 @@ def compile_mission(m: Mission) -> Compiled:
     _initial_velocity(m, P, paths)
     _stages(m, P, I, tables, paths)
     _events(m, events, n_user, {n: i for i, n in enumerate(names)}, P, I, paths)
+    _rigid(m, events, P, I, tables)
     _recovery(m, {n: i for i, n in enumerate(names)}, P, I, tables, paths)
     P = _routine_parameters(m, P, I, paths)
     return Compiled(m, P, I, tables.array(), paths, tuple(names), tuple(events), n_user,
@@ -520,3 +522,62 @@ class _Sections:
 
     def __init__(self, sections):
         self.__dict__.update(sections)
+
+
+# the rigid model (core/rigidbody.py): stability tables and the data it needs
+
+def flies_rigid(m: Mission, events=None) -> bool:
+    """Whether some phase of the flight is the rigid model."""
+    evs = [e for _, e in events] if events is not None else list(m.events)
+    if m.initial_state is None and m.dynamics.after_rail == "rigid":
+        return True
+    if m.initial_state is not None and m.initial_state.dynamics == "rigid":
+        return True
+    return any(a.kind == "dynamics" and a.dynamics == "rigid" for e in evs for a in e.actions)
+
+
+def _mach_table(v) -> Table | None:
+    """A stability coefficient as a table vs Mach (a number: constant)."""
+    if v is None or isinstance(v, Table):
+        return v
+    return Table(("mach",), (np.array([0.0, 1.0]),), np.array([float(v), float(v)]))
+
+
+def _rigid(m: Mission, events, P, I, tables: _Tables):
+    """The stages' stability tables and reference lengths; a rigid flight without the mass
+    properties or the stability it needs is refused (InputError naming the key)."""
+    rigid = flies_rigid(m, events)
+    for k, s in enumerate(m.stages):
+        pb, ib = L.stage_p.py_func(k), L.stage_i.py_func(k)
+        key = f"stage.{s.name}"
+        if s.aero is not None:
+            ae = s.aero
+            d = ae.reference_length_m
+            P[pb + L.PS_REF_LEN_M] = d if d is not None else math.sqrt(4.0 * ae.reference_area_m2
+                                                                       / math.pi)
+            I[ib + L.IS_CNA_TAB] = tables.add(_mach_table(ae.cn_alpha_per_rad))
+            I[ib + L.IS_XCP_TAB] = tables.add(_mach_table(ae.x_cp_m))
+            I[ib + L.IS_CMQ_TAB] = tables.add(_mach_table(0.0 if ae.cm_q_per_rad is None
+                                                          else ae.cm_q_per_rad))
+        if not rigid:
+            continue
+        if s.mass_properties is None:
+            raise InputError("the rigid model needs the mass properties of every stage: give "
+                             "[stage.mass_properties] cg_m, inertia_transverse_kgm2, "
+                             "inertia_axial_kgm2", file=m.source, key=f"{key}.mass_properties")
+        if s.motor is not None:
+            for name in ("propellant_cg_m", "propellant_inertia_transverse_kgm2",
+                         "propellant_inertia_axial_kgm2"):
+                if getattr(s.motor, name) is None:
+                    raise InputError(f"the rigid model needs the propellant's {name}",
+                                     file=m.source, key=f"{key}.motor.{name}")
+        if s.aero is not None:
+            for name in ("cn_alpha_per_rad", "x_cp_m"):
+                if getattr(s.aero, name) is None:
+                    raise InputError(f"the rigid model needs the stack's {name} (a number or "
+                                     "a table vs Mach)", file=m.source, key=f"{key}.aero.{name}")
+            if s.aero.cl is not None or s.aero.cl_alpha_per_rad != 0.0:
+                raise InputError("the rigid model's normal force is cn_alpha_per_rad; a CL "
+                                 "table or cl_alpha_per_rad would add a second lift: remove it "
+                                 "(or fly the point mass)", file=m.source,
+                                 key=f"{key}.aero.{'cl' if s.aero.cl is not None else 'cl_alpha_per_rad'}")

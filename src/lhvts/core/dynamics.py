@@ -44,16 +44,17 @@ from lhvts.core.environment import (
 )
 from lhvts.core.heating import stagnation_heat_flux
 from lhvts.core.layout import (
-    B_X, DYN_PROGRAM, DYN_RAMP, DYN_TURNING, GUIDE_NONE, GUIDE_ROUTINE, HEAT_LOAD, I_GRAVITY,
+    B_X, DYN_PROGRAM, DYN_RAMP, DYN_RIGID, DYN_TURNING, GUIDE_NONE, GUIDE_ROUTINE, HEAT_LOAD, I_GRAVITY,
     I_N_XSTATE, I_PROGRAM_AZ_TAB, I_PROGRAM_TAB, I_RT_ELEV_ADDR, I_RT_FORCE_ADDR, I_RT_RATE_ADDR,
     M_DYN, M_GUIDE, M_SITE_RHO, M_SITE_Z, M_T_MID, N_Z, P_EARTH_A_M, P_EARTH_GM,
     P_EARTH_J2, P_EARTH_OMEGA, P_G0_MPS2, P_START_AZ_DEG, R_X, R_Y, R_Z, V_X, V_Y, V_Z, X_ALPHA,
     X_BANK, X_DRAG_N, X_F_AXIAL, X_F_NORMAL, X_F_SIDE, X_GUIDE_CMD_RATE, X_GUIDE_FPA_G, X_GUIDE_G,
     X_GUIDE_SAT, X_HEAT_FLUX, X_LIFT_N, X_MASS_KG, X_PITCH_RATE, X_RAIL_S_M, X_SPEED_E_MPS,
-    X_THRUST_N, X_TIME_S,
+    X_THRUST_N, X_TIME_S, W_X, W_Y, W_Z,
 )
 from lhvts.core.guidance import G_IDLE, active, command_axis, following
 from lhvts.core.phases import free, guided, ramp, translate, turning
+from lhvts.core.rigidbody import rigid
 from lhvts.core.tables import interp1, slope1
 from lhvts.core.userfn import alpha_refresh, elevation_rate, extra_force, pitch_rate
 from lhvts.core.userfn import extra_state_rates
@@ -194,13 +195,19 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     dy[R_X] = s[V_X]
     dy[R_Y] = s[V_Y]
     dy[R_Z] = s[V_Z]
+    dy[W_X] = 0.0                 # the body rates: carried outside the rigid model
+    dy[W_Y] = 0.0
+    dy[W_Z] = 0.0
     if active(M):
         dW_x, dW_y, dW_z = wind_rate(s, P, I, T)
         vr = (s[R_X] * s[V_X] + s[R_Y] * s[V_Y] + s[R_Z] * s[V_Z]) / air[AIR_R]
         guided(t, s, a_x, a_y, a_z, air, vr, dW_x, dW_y, dW_z, P, I, T, M, dy, aux)
+    elif int(M[M_DYN]) == DYN_RIGID:
+        rigid(t, s, air, a_x, a_y, a_z, mass, P, I, T, M, dy, aux)
     else:
         phase_rates(t, s, air, a_x, a_y, a_z, b_x, b_y, b_z, n_x, n_y, n_z, split, P, I, T, M,
                     dy, aux)
+    if not active(M):
         aux[X_GUIDE_G] = G_IDLE
         aux[X_GUIDE_CMD_RATE] = math.nan
         aux[X_GUIDE_FPA_G] = G_IDLE           # flight_path_deg: (guidance.hold_rates)

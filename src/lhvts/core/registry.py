@@ -132,6 +132,11 @@ STATE = _b("", "NSTATE", "state vector y", [
      "rotation about n raises the nose), x"),
     ("N_Y", "-", "I", "pitch axis n, y"),
     ("N_Z", "-", "I", "pitch axis n, z"),
+    # the body's angular velocity (the rigid model, core/rigidbody.py; carried with a zero
+    # derivative in the point-mass models, set when the rigid model starts)
+    ("W_X", "rad/s", "I", "body angular velocity w (rigid model), x"),
+    ("W_Y", "rad/s", "I", "body angular velocity w, y"),
+    ("W_Z", "rad/s", "I", "body angular velocity w, z"),
     # issue 14 item 4: heating. Quadratures from here on (integrals along the flight, not
     # kinematics): the steppers integrate them with the state but leave them out of the adaptive
     # error norm and of everything that treats the state as position/velocity/attitude, so they
@@ -189,6 +194,11 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
      "guidance.max_pitch_rate_dps"),
     ("P_MAX_ALPHA_DEG", "deg", "A", "guidance: commanded |alpha| at most this (NaN: no limit)",
      "guidance.max_alpha_deg"),
+    # the rigid model's initial body rates (with P_START_PITCH_DPS about n)
+    ("P_START_YAW_DPS", "deg/s", "B", "initial yaw rate about b x n, nose toward n positive "
+     "(rigid model)", "initial_state.yaw_rate_dps"),
+    ("P_START_ROLL_DPS", "deg/s", "B", "initial roll rate about the axis b (rigid model)",
+     "initial_state.roll_rate_dps"),
 ], extra=1)
 
 P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
@@ -219,6 +229,22 @@ P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
      "temperature)", "aero.emissivity"),
     ("PS_SG_K", "kg^0.5/m", "", "Sutton-Graves constant k of q = k sqrt(rho/R_n) V^3",
      "aero.sutton_graves_k"),
+    # the rigid model: mass properties (positions aft of the vehicle's nose tip) and the
+    # stack's reference length
+    ("PS_CG_M", "m", "B", "centre of mass of the stage's inert part (NaN: not given)",
+     "mass_properties.cg_m"),
+    ("PS_IT_KGM2", "kg m^2", "B", "transverse inertia of the inert part about its centre of mass",
+     "mass_properties.inertia_transverse_kgm2"),
+    ("PS_IA_KGM2", "kg m^2", "B", "axial inertia of the inert part",
+     "mass_properties.inertia_axial_kgm2"),
+    ("PS_PROP_CG_M", "m", "B", "centre of mass of the propellant", "motor.propellant_cg_m"),
+    ("PS_PROP_IT_KGM2", "kg m^2", "B", "transverse inertia of the full propellant about its "
+     "centre of mass (in proportion to the propellant left)",
+     "motor.propellant_inertia_transverse_kgm2"),
+    ("PS_PROP_IA_KGM2", "kg m^2", "B", "axial inertia of the full propellant",
+     "motor.propellant_inertia_axial_kgm2"),
+    ("PS_REF_LEN_M", "m", "", "reference length d of the stack (damping, the static margin)",
+     "aero.reference_length_m"),
 ], path_prefix="stage.{stage}.")
 
 P_EVENT = _b("PE_", "PE_N", "P, per event (after the stages)", [
@@ -304,6 +330,10 @@ I_STAGE = _b("IS_", "IS_N", "I, per stage (base I_NG + k IS_N)", [
     ("IS_CL_KIND", "code", "", "CL table axes (TAB_*)"),
     ("IS_CDP_TAB", "T offset", "", "power-on CD table"),
     ("IS_CDP_KIND", "code", "", "power-on CD table axes (TAB_*)"),
+    # the rigid model's stability tables (vs Mach; -1: not given)
+    ("IS_CNA_TAB", "T offset", "", "normal-force slope CN_alpha (1/rad) vs Mach"),
+    ("IS_XCP_TAB", "T offset", "", "centre of pressure x_cp (m aft of the nose tip) vs Mach"),
+    ("IS_CMQ_TAB", "T offset", "", "pitch/yaw damping Cm_q (per q d / (2 V)) vs Mach"),
 ])
 
 I_EVENT = _b("IE_", "IE_N", "I, per event", [
@@ -460,6 +490,10 @@ AUX = _b("X_", "NX", "aux values of f(t, y)", [
     # issue 12 item 7: summary
     ("X_TIME_S", "s", "", "time of the evaluation (the monitors' flow step needs it)"),
     ("X_SPEED_E_MPS", "m/s", "E", "Earth-relative speed |u_E|"),
+    # the rigid model (NaN in the point-mass models)
+    ("X_XCG_M", "m", "B", "centre of mass of the stack, aft of the nose tip"),
+    ("X_IT_KGM2", "kg m^2", "B", "transverse inertia of the stack about its centre of mass"),
+    ("X_MARGIN_CAL", "cal", "B", "static margin (x_cp - x_cg) / d"),
 ], extra=1)
 
 # ---- the time history (one row per output sample)
@@ -523,6 +557,17 @@ COLUMN_BLOCK = _b("O_", "NCOL", "time-history columns", [
      "(from north, clockwise; NaN when it is zero)"),
     ("O_AXIS_AZ", "deg", "L", "axis_azimuth_deg: azimuth of the axis' horizontal projection"),
     ("O_BANK", "deg", "A", "bank_deg: bank angle of the lift about v_A (positive right)"),
+    # the rigid model (NaN in the point-mass models)
+    ("O_XCG", "m", "B", "x_cg_m: centre of mass of the stack, aft of the nose tip (rigid model; "
+     "NaN otherwise)"),
+    ("O_IT", "kg m^2", "B", "inertia_transverse_kgm2: transverse inertia of the stack about its "
+     "centre of mass (rigid model)"),
+    ("O_MARGIN", "cal", "B", "static_margin_cal: (x_cp - x_cg) / reference length (rigid model)"),
+    ("O_ALPHA_TOTAL", "deg", "A", "alpha_total_deg: total angle of attack, the angle from v_A to "
+     "the axis (0 to 180)"),
+    ("O_ROLL_RATE", "deg/s", "B", "roll_rate_dps: body rate about the axis b (rigid model)"),
+    ("O_YAW_RATE", "deg/s", "B", "yaw_rate_dps: body rate about the bottom b x n, nose toward the "
+     "right wing n positive (rigid model)"),
 ])
 
 # ---- the summary vector S (NaN: does not occur); ``key`` is its place in the JSON summary
@@ -716,7 +761,8 @@ CODES: dict[str, dict[str, int]] = {
              "alpha_routine": 11,               # issue 14: routines
              "flight_path_deg": 12,
              "bank_deg": 13, "bank_schedule": 14},      # issue 13: bank angle            # issue 14 item 3: the flight-path hold
-    "DYN_": {"ramp": 0, "turning": 1, "free": 2, "program": 3},
+    "DYN_": {"ramp": 0, "turning": 1, "free": 2, "program": 3,
+             "rigid": 4},       # the rigid body (core/rigidbody.py)
     "FRAME_": {"air": 0, "inertial": 1, "trim": 2,
                "weathercock": 3},   # the axis along v_A (alpha 0), the air frame's manoeuvre
     # issue 14 item 3: guidance (attitude commands, M_GUIDE)

@@ -125,8 +125,10 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "flight_path_angle_deg": _num(_I, "flight_path_angle_deg", ">=-90", "<=90"),
         "elevation_deg": _num(_I, "elevation_deg", ">-180", "<=180"),
         "alpha_deg": _num(_I, "alpha_deg", ">-90", "<90"),
-        "dynamics": _choice(_I, "dynamics", "turning", "free", "program"),
+        "dynamics": _choice(_I, "dynamics", "turning", "free", "program", "rigid"),
         "pitch_rate_dps": _num(_I, "pitch_rate_dps"),
+        "yaw_rate_dps": _num(_I, "yaw_rate_dps", needs=("dynamics", "rigid")),
+        "roll_rate_dps": _num(_I, "roll_rate_dps", needs=("dynamics", "rigid")),
         "direction": _choice(_I, "direction", "east", "west"),
         "velocity_north_mps": _num(_I, "velocity_north_mps"),
         "latitude_deg": _num(_I, "latitude_deg", ">=-90", "<=90"),
@@ -146,6 +148,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "turning_frame": _choice(spec.Dynamics, "turning_frame", "weathercock", "air", "inertial",
                                  "trim"),
         "turning_scheme": _choice(spec.Dynamics, "turning_scheme", "paper", "continuous"),
+        "after_rail": _choice(spec.Dynamics, "after_rail", "turning", "rigid"),
     },
     "stage": {
         "name": _Key("string", _REQ),
@@ -155,6 +158,12 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         # issue 12 item 4: recovery
         "recovery": _Key("tables"),
         "aero_config": _Key("tables"),
+        "mass_properties": _Key("section"),          # the rigid model
+    },
+    "mass_properties": {
+        "cg_m": _Key("number", _REQ, (">=0",)),
+        "inertia_transverse_kgm2": _Key("number", _REQ, (">=0",)),
+        "inertia_axial_kgm2": _Key("number", _REQ, (">0",)),
     },
     "motor": {
         "thrust": _Key("table"),
@@ -169,6 +178,11 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "isp_g0_mps2": _num(_M, "isp_g0_mps2", ">0", needs=("isp_s", _PRESENT)),
         "thrust_scale": _num(_M, "thrust_scale", ">0"),
         "propellant_remaining": _Key("table"),
+        # the rigid model: the propellant's centre of mass and full inertia
+        "propellant_cg_m": _num(_M, "propellant_cg_m", ">=0"),
+        "propellant_inertia_transverse_kgm2": _num(_M, "propellant_inertia_transverse_kgm2",
+                                                   ">=0"),
+        "propellant_inertia_axial_kgm2": _num(_M, "propellant_inertia_axial_kgm2", ">=0"),
     },
     "aero": {
         "reference_area_m2": _Key("number", _REQ, (">0",)),
@@ -182,6 +196,11 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "nose_radius_m": _num(_A, "nose_radius_m", ">0"),
         "emissivity": _num(_A, "emissivity", ">0", "<=1", needs=("nose_radius_m", _PRESENT)),
         "sutton_graves_k": _num(_A, "sutton_graves_k", ">0", needs=("nose_radius_m", _PRESENT)),
+        # the rigid model's stability: a number or a table vs Mach
+        "cn_alpha_per_rad": _Key("coefficient"),
+        "x_cp_m": _Key("coefficient"),
+        "cm_q_per_rad": _Key("coefficient"),
+        "reference_length_m": _num(_A, "reference_length_m", ">0"),
     },
     # issue 12 item 4: recovery
     "recovery": {
@@ -265,6 +284,9 @@ _TABLES = {
     "cd": _TableKind(_AERO_AXES, "value", 1, True, "{ mach = [...], value = [...] }"),
     "cd_power_on": _TableKind(_AERO_AXES, "value", 1, True, "{ mach = [...], value = [...] }"),
     "cl": _TableKind(_AERO_AXES, "value", 1, False, "{ mach = [...], value = [...] }"),
+    "cn_alpha_per_rad": _TableKind((("mach",),), "value", 1, False, "{ mach = [...], value = [...] }"),
+    "x_cp_m": _TableKind((("mach",),), "value", 1, False, "{ mach = [...], value = [...] }"),
+    "cm_q_per_rad": _TableKind((("mach",),), "value", 1, False, "{ mach = [...], value = [...] }"),
     "wind": _TableKind((("altitude_m",),), "east_mps", 1, False,
                        "{ altitude_m = [...], east_mps = [...] }"),
     "wind_north": _TableKind((("altitude_m",),), "north_mps", 1, False,
@@ -291,7 +313,7 @@ _COND_QUANTITY = ("above", "below")    # issue 14: above:/below:<quantity>:<valu
 _COND_FORMS = (["time:<s>", "rail_exit", "burnout:<stage>", "ignition:<stage>", "apogee", "impact"]
                + [f"{k}:<value>" for k in _COND_NUMBER if k != "time"]
                + [f"{k}:<quantity>:<value>" for k in _COND_QUANTITY])
-_ACTION_FORMS = ["ignite:<stage>", "jettison:<stage>", "dynamics:<ramp|turning|free|program>",
+_ACTION_FORMS = ["ignite:<stage>", "jettison:<stage>", "dynamics:<ramp|turning|free|program|rigid>",
                  "pitch_rate_dps:<value>", "elevation_deg:<value>",
                  "turning_frame:<weathercock|air|inertial|trim>", "stop", "alpha_deg:<value>",
                  "alpha_schedule", "alpha_routine", "flight_path_deg:<value>",
@@ -303,7 +325,7 @@ _ACTION_NAMES = ["ignite", "jettison", "dynamics", "pitch_rate_dps", "elevation_
 _ALPHA_RANGE = (">-90", "<90")
 BASE_AERO_CONFIG = "default"     # aero_config:<stage>.default: back to the stage's own [stage.aero]
 _TURNING_FRAMES = ("weathercock", "air", "inertial", "trim")
-_DYNAMICS_MODELS = ("ramp", "turning", "free", "program")
+_DYNAMICS_MODELS = ("ramp", "turning", "free", "program", "rigid")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -794,7 +816,9 @@ def _motor(d, prefix, ctx) -> spec.Motor:
         reference_pressure_Pa=v["reference_pressure_Pa"],
         isp_s=v["isp_s"], isp_g0_mps2=v["isp_g0_mps2"], thrust_scale=v["thrust_scale"],
         propellant_remaining=remaining, case_mass_kg=case_kg,
-        motor_case_in_inert=v["motor_case_in_inert"])
+        motor_case_in_inert=v["motor_case_in_inert"], propellant_cg_m=v["propellant_cg_m"],
+        propellant_inertia_transverse_kgm2=v["propellant_inertia_transverse_kgm2"],
+        propellant_inertia_axial_kgm2=v["propellant_inertia_axial_kgm2"])
 
 
 def _aero(d, prefix, ctx) -> spec.Aero:
@@ -803,10 +827,31 @@ def _aero(d, prefix, ctx) -> spec.Aero:
         raise ctx.err("missing required key 'cd' (a drag-coefficient table)", f"{prefix}.cd")
     tables = {k: _table(v[k], k, f"{prefix}.{k}", ctx) if v[k] is not None else None
               for k in ("cd", "cl", "cd_power_on")}
+    for k, sign in _STABILITY.items():
+        tables[k] = _coefficient(v[k], k, f"{prefix}.{k}", sign, ctx)
     return spec.Aero(reference_area_m2=v["reference_area_m2"], cd_scale=v["cd_scale"],
                      cl_scale=v["cl_scale"], cl_alpha_per_rad=v["cl_alpha_per_rad"],
                      nose_radius_m=v["nose_radius_m"], emissivity=v["emissivity"],
-                     sutton_graves_k=v["sutton_graves_k"], **tables)
+                     sutton_graves_k=v["sutton_graves_k"],
+                     reference_length_m=v["reference_length_m"], **tables)
+
+
+# the rigid model's stability coefficients: the sign each must have (None: any)
+_STABILITY = {"cn_alpha_per_rad": ">=0", "x_cp_m": ">=0", "cm_q_per_rad": "<=0"}
+
+
+def _coefficient(value, name: str, key: str, rule: str, ctx):
+    """A stability coefficient: a number, or a table vs Mach ``{ mach = [...], value = [...] }``
+    (or a CSV file of those columns); every value finite and of the sign ``rule``."""
+    if value is None:
+        return None
+    if _is_number(value):
+        x = _number(value, key, ctx, (rule,))
+        return float(x)
+    tab = _table(value, name, key, ctx)
+    for x in np.asarray(tab.values, float).ravel():
+        _check_range(float(x), (rule,), f"{key}.value", ctx)
+    return tab
 
 
 def _check_nose(stages, ctx) -> None:
@@ -956,8 +1001,14 @@ def _stages(raw_stages, atmosphere: str, ctx) -> tuple[spec.Stage, ...]:
                           f"are required (the atmosphere is '{atmosphere}')", f"{prefix}.aero")
         recovery = _recoveries(v["recovery"], prefix, ctx)                   # issue 12 item 4
         configs = _aero_configs(v["aero_config"], prefix, aero is not None, ctx)
+        mass_props = None
+        if v["mass_properties"] is not None:             # the rigid model
+            mp = _section(v["mass_properties"], _SCHEMA["mass_properties"],
+                          f"{prefix}.mass_properties", ctx)
+            mass_props = spec.MassProperties(**mp)
         out.append(spec.Stage(name=name, inert_mass_kg=v["inert_mass_kg"], motor=motor, aero=aero,
-                              recovery=recovery, aero_configs=configs))
+                              recovery=recovery, aero_configs=configs,
+                              mass_properties=mass_props))
     _check_nose(out, ctx)
     return tuple(out)
 
@@ -1627,6 +1678,9 @@ def _spec_stages(m: spec.Mission, ctx) -> dict[str, spec.Stage]:
         _spec_stage_name(st.name, i, by_name, ctx)
         prefix = f"stage.{st.name}"
         _spec_section(st, spec.Stage, _SCHEMA["stage"], prefix, ctx, skip=("name",))
+        if st.mass_properties is not None:               # the rigid model
+            _spec_section(st.mass_properties, spec.MassProperties, _SCHEMA["mass_properties"],
+                          f"{prefix}.mass_properties", ctx)
         mo = st.motor
         if mo is not None:
             mp = f"{prefix}.motor"

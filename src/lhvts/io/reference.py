@@ -64,6 +64,10 @@ SECTIONS: dict[str, str] = {
                    "`aero_config:<stage>.<name>` (`aero_config:<stage>.default` switches back to "
                    "`[stage.aero]`'s own). The reference area, `cd_scale`, `cl_scale` and "
                    "`cl_alpha_per_rad` of `[stage.aero]` apply to every configuration.",
+    "mass_properties": "Optional, the rigid model's data of the stage's inert part (everything but "
+                       "the propellant: case, fins, payload...), positions aft of the vehicle's "
+                       "nose tip (one datum for all stages). Required for every stage of a "
+                       "flight with a rigid phase (model page, Rigid body).",
     "event": "Events: a condition and the actions it fires, in file order.",
     "window": "Optional: the activation criteria of a scramjet test. The summary's window is the "
               "longest contiguous part of the descent with Mach >= `mach_min` and `altitude_min_m` "
@@ -137,6 +141,9 @@ KEYS: dict[tuple[str, str], str] = {
                                         "zero).",
     ("initial_state", "dynamics"): "The dynamic model the flight starts in.",
     ("initial_state", "pitch_rate_dps"): "Initial pitch rate of free flight (positive nose-up).",
+    ("initial_state", "yaw_rate_dps"): "The rigid model: initial body rate about b x n (nose "
+                                       "toward the right wing positive).",
+    ("initial_state", "roll_rate_dps"): "The rigid model: initial roll rate about the axis.",
     ("initial_state", "direction"): "The sense in which downrange and elevation are measured.",
     ("integrator", "method"): "Fixed-step RK4 (the paper's method) or adaptive Dormand-Prince "
                               "5(4).",
@@ -155,6 +162,9 @@ KEYS: dict[tuple[str, str], str] = {
                                    "paper's manoeuvre, the air-relative components as they are "
                                    "(in wind it keeps the rail-exit alpha and drifts downwind); "
                                    "`inertial`; or `trim`, the trimmed lifting point mass.",
+    ("dynamics", "after_rail"): "The dynamic model the implied rail-exit switch goes to: "
+                                "`turning` (the point mass) or `rigid` (the rigid body: needs "
+                                "the stages' mass properties and stability).",
     ("dynamics", "turning_scheme"): "RK4 with the paper's Eq. 10 rotation between steps, or its "
                                     "continuous limit (the adaptive method always uses the "
                                     "continuous one).",
@@ -165,6 +175,15 @@ KEYS: dict[tuple[str, str], str] = {
     ("stage", "aero"): "The stack's aerodynamics, `[stage.aero]`.",
     ("stage", "recovery"): "The stage's recovery devices, `[[stage.recovery]]`.",
     ("stage", "aero_config"): "Alternative aerodynamic configurations, `[[stage.aero_config]]`.",
+    ("stage", "mass_properties"): "The inert part's mass properties (the rigid model), "
+                                  "`[stage.mass_properties]`.",
+    ("mass_properties", "cg_m"): "Centre of mass of the stage's inert part, aft of the vehicle's "
+                                 "nose tip.",
+    ("mass_properties", "inertia_transverse_kgm2"): "Transverse (pitch/yaw) moment of inertia "
+                                                    "of the inert part about its own centre of "
+                                                    "mass.",
+    ("mass_properties", "inertia_axial_kgm2"): "Axial (roll) moment of inertia of the inert "
+                                               "part.",
     ("recovery", "name"): "Unique within the stage; no spaces, dots, quotes or `=` (it is used "
                           "in `deploy:` and in parameter paths).",
     ("recovery", "cds_m2"): "Drag area CdS of the fully open device (drag coefficient times its "
@@ -209,6 +228,14 @@ KEYS: dict[tuple[str, str], str] = {
                                "dispersions and calibration.",
     ("motor", "propellant_remaining"): "Explicit remaining propellant vs time since ignition "
                                        "(not with `isp_s`); must not increase.",
+    ("motor", "propellant_cg_m"): "The rigid model: centre of mass of the propellant, aft of the "
+                                  "vehicle's nose tip (fixed while it burns).",
+    ("motor", "propellant_inertia_transverse_kgm2"): "The rigid model: transverse inertia of the "
+                                                     "full propellant about its own centre of "
+                                                     "mass; in proportion to the propellant left.",
+    ("motor", "propellant_inertia_axial_kgm2"): "The rigid model: axial inertia of the full "
+                                                "propellant; in proportion to the propellant "
+                                                "left.",
     ("aero", "reference_area_m2"): "Reference area of the coefficients.",
     ("aero", "cd"): "Drag coefficient (power off). Required.",
     ("aero", "cl"): "Lift coefficient (odd in alpha).",
@@ -217,6 +244,18 @@ KEYS: dict[tuple[str, str], str] = {
     ("aero", "cl_scale"): "Multiplies CL.",
     ("aero", "cl_alpha_per_rad"): "Lift slope added to the CL table: CL += cl_alpha * alpha "
                                   "(alpha in rad).",
+    ("aero", "cn_alpha_per_rad"): "The rigid model: normal-force slope of the stack, N = "
+                                  "CN_alpha alpha_t q S along the body normal; a number or a "
+                                  "table vs Mach `{ mach = [...], value = [...] }`. Not with "
+                                  "`cl` or `cl_alpha_per_rad` in a rigid flight.",
+    ("aero", "x_cp_m"): "The rigid model: centre of pressure of the stack aft of the nose tip; a "
+                        "number or a table vs Mach.",
+    ("aero", "cm_q_per_rad"): "The rigid model: pitch/yaw damping coefficient per q d / (2 V), "
+                              "negative damps (moment Cm_q q S d^2 / (2 V) w); a number or a "
+                              "table vs Mach. Default 0: no pitch damping.",
+    ("aero", "reference_length_m"): "The rigid model: reference length d of the damping and the "
+                                    "static margin. Default: the diameter of "
+                                    "`reference_area_m2`.",
     # issue 14 item 4: heating
     ("aero", "nose_radius_m"): "Stagnation-point nose radius R_n of the stack's nose; only on the "
                                "topmost (last) stage. Turns on the heating outputs: cold-wall "
@@ -512,7 +551,8 @@ def _needs(ks) -> str:
 
 _TYPE = {"number": "number", "integer": "integer", "string": "string", "boolean": "boolean",
          "table": "table", "list": "list of strings", "section": "section",
-         "tables": "array of tables", "numbers": "list of numbers"}
+         "tables": "array of tables", "numbers": "list of numbers",
+         "coefficient": "number or table"}
 
 
 def _cell(text: str) -> str:

@@ -15,7 +15,7 @@ from lhvts.core.integrate.events import arm_after
 from lhvts.core.layout import (
     ACT_AERO_CONFIG, ACT_ALPHA_DEG, ACT_ALPHA_ROUTINE, ACT_ALPHA_SCHEDULE, ACT_BANK_DEG,
     ACT_BANK_SCHEDULE, ACT_DEPLOY, ACT_DYNAMICS, ACT_ELEVATION_DEG, ACT_FLIGHT_PATH_DEG,
-    ACT_IGNITE, ACT_JETTISON, ACT_PITCH_RATE_DPS, ACT_STOP, ACT_TURNING_FRAME, DYN_PROGRAM,
+    ACT_IGNITE, ACT_JETTISON, ACT_PITCH_RATE_DPS, ACT_STOP, ACT_TURNING_FRAME, DYN_PROGRAM, DYN_RIGID,
     GUIDE_ALPHA, GUIDE_FLIGHT_PATH, GUIDE_NONE, GUIDE_ROUTINE, IA_ARG, IA_KIND, IA_STAGE, IE_FIRST_ACTION,
     IE_N_ACTIONS, IR_ENABLED, IR_STAGE, IS_HAS_MOTOR, I_N_STAGES, I_RT_ELEV_ADDR, I_SCHEDULE_AXIS,
     MR_DEPLOY_T, MS_AERO_CFG, MS_BURN_END_T, MS_IGNITION_T, M_BANK, M_BANK_T0, M_BOTTOM, M_DYN,
@@ -27,6 +27,7 @@ from lhvts.core.attitude import set_axis, set_elevation
 from lhvts.core.dynamics import program_axis
 from lhvts.core.environment import air_state
 from lhvts.core.phases import weathercock_align
+from lhvts.core.rigidbody import rigid_start
 from lhvts.core.propulsion import burn_time
 
 RAD = math.pi / 180.0
@@ -80,8 +81,11 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
             if M[M_HELD] != 0.0:         # a vehicle held on its launcher is not released
                 continue
             guidance.stop(M)
+            before = M[M_DYN]
             M[M_DYN] = I[ai + IA_ARG]
             align = True
+            if I[ai + IA_ARG] == DYN_RIGID:
+                rigid_start(y, before, P, M)
             if I[ai + IA_ARG] == DYN_PROGRAM:
                 program_start(t, y, P, I, T, M)
         elif kind == ACT_PITCH_RATE_DPS:

@@ -40,6 +40,7 @@ from lhvts.core.environment import wind_vector
 from lhvts.core.geodesy import geodetic_to_ecef
 from lhvts.core.integrate.actions import do_actions, program_start
 from lhvts.core.phases import weathercock_align
+from lhvts.core.rigidbody import rigid_initial
 from lhvts.core.position import lat_lon, range_of
 from lhvts.core.userfn import alpha_at, elevation_start
 from lhvts.core.integrate.design import (     # issue 12 item 7: summary
@@ -63,7 +64,8 @@ from lhvts.core.integrate.observer import (
 from lhvts.core.integrate.steppers import K_STAGE, project_attitude, step, turning_split
 from lhvts.core.layout import (
     B_N, COND_APOGEE, COND_DYNAMIC_PRESSURE_ABOVE, COND_GUIDANCE, COND_IMPACT, COND_LIFTOFF,
-    COND_MACH_ABOVE, COND_RAIL_EXIT, DYN_PROGRAM, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING,
+    COND_MACH_ABOVE, COND_RAIL_EXIT, DYN_PROGRAM, DYN_RAMP, DYN_RIGID, W_X, W_Y, W_Z,
+    EV_ARMED, EV_DONE, EV_PENDING,
     GUIDE_NONE, GUIDE_ROUTINE, GUIDE_SCHEDULE_TIME, HEAT_LOAD, IE_COND, IE_N_ACTIONS, IE_REPEAT,
     I_BANK_TAB, I_DYN0, I_FRAME, I_MAX_STEPS, I_METHOD, I_N_DEVICES, I_N_EVENTS, I_N_STAGES,
     I_N_XSTATE, I_PROGRAM_TAB, I_SCHEDULE_TAB, I_START, I_XS_INIT_P, METHOD_RK4, MON_HEAT_RATE,
@@ -124,6 +126,7 @@ def start(P, I, T, M, y):
         M[device_m(I, d) + MR_DEPLOY_T] = NAN     # no recovery device deployed
     M[M_BANK] = 0.0
     M[M_BANK_T0] = NAN
+    y[W_X] = y[W_Y] = y[W_Z] = 0.0                # no body rates until the rigid model starts
     site_start(P, I, T, M, y)
     if I[I_START] == START_RAIL:
         M[M_HELD] = 1.0
@@ -133,6 +136,8 @@ def start(P, I, T, M, y):
     if int(M[M_DYN]) == DYN_PROGRAM:
         program_start(0.0, y, P, I, T, M)
     weathercock_align(y, P, I, T, M)              # a turning start in the weathercock frame
+    if int(M[M_DYN]) == DYN_RIGID:                # the initial body rates
+        rigid_initial(y, P)
     return P[P_START_VU_MPS] < 0.0
 
 

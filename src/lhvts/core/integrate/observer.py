@@ -10,7 +10,7 @@ from numba import njit
 
 from lhvts.core.aerodynamics import aero_tables, flow_angles
 from lhvts.core.atmosphere import top_altitude_m
-from lhvts.core.attitude import axis, sincos_deg
+from lhvts.core.attitude import axis, cross, sincos_deg
 from lhvts.core.earth import G0_MPS2, earth_relative_velocity
 from lhvts.core.environment import local_frame
 from lhvts.core.position import lat_lon, range_of
@@ -19,7 +19,8 @@ from lhvts.core.heating import (
     has_nose, nose_wall_temperature_K, total_enthalpy, unit_reynolds,
 )
 from lhvts.core.layout import (
-    B_ALT, B_DR, B_MACH, B_MASS, B_T, B_V, DYN_PROGRAM, GUIDE_FLIGHT_PATH, HEAT_LOAD, I_ATMOSPHERE,
+    B_ALT, B_DR, B_MACH, B_MASS, B_T, B_V, DYN_PROGRAM, DYN_RIGID, O_ALPHA_TOTAL, O_IT, O_MARGIN,
+    O_ROLL_RATE, O_XCG, O_YAW_RATE, W_X, W_Y, W_Z, X_IT_KGM2, X_MARGIN_CAL, X_XCG_M, GUIDE_FLIGHT_PATH, HEAT_LOAD, I_ATMOSPHERE,
     I_N_DEVICES, I_N_STAGES, I_RT_ELEV_ADDR, MR_DEPLOY_T, MS_BURN_END_T, M_BOTTOM, M_DYN, M_GUIDE,
     M_GUIDE_CAPTURE, M_GUIDE_LIMITED, M_GUIDE_VALUE, NCOL, NSTATE, O_ALPHA, O_ALT, O_AXIS_AZ,
     O_BANK, O_CROSSRANGE, O_DOWNRANGE, O_DRAG, O_ELEV, O_FPA_A, O_FPA_I, O_H0, O_HEADING,
@@ -160,8 +161,26 @@ def fill_row(t, y, aux, P, I, M, row):
     row[O_RE_UNIT] = unit_reynolds(aux[X_RHO], v_A, aux[X_TEMP_K])
     row[O_Q_ALPHA] = aux[X_Q_PA] * row[O_ALPHA]
     row[O_PITCH_RATE] = aux[X_PITCH_RATE] / RAD
+    rigid_columns(y, aux, M, row)
     for k in range(NSTATE, y.shape[0]):   # issue 14: the extra states, after the columns
         row[NCOL + k - NSTATE] = y[k]
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def rigid_columns(y, aux, M, row):
+    """The rigid model's columns (mass properties, static margin, body rates about the axis
+    and the bottom b x n; NaN in the point-mass models) and the total angle of attack."""
+    row[O_ALPHA_TOTAL] = abs(row[O_ALPHA])
+    if int(M[M_DYN]) != DYN_RIGID:
+        row[O_XCG] = row[O_IT] = row[O_MARGIN] = row[O_ROLL_RATE] = row[O_YAW_RATE] = NAN
+        return
+    b_x, b_y, b_z, n_x, n_y, n_z = axis(y)
+    d_x, d_y, d_z = cross(b_x, b_y, b_z, n_x, n_y, n_z)
+    row[O_XCG] = aux[X_XCG_M]
+    row[O_IT] = aux[X_IT_KGM2]
+    row[O_MARGIN] = aux[X_MARGIN_CAL]
+    row[O_ROLL_RATE] = (y[W_X] * b_x + y[W_Y] * b_y + y[W_Z] * b_z) / RAD
+    row[O_YAW_RATE] = (y[W_X] * d_x + y[W_Y] * d_y + y[W_Z] * d_z) / RAD
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
