@@ -41,12 +41,33 @@ def test_listed_as_builtins():
         assert path.stem == name and "estimated" in line
 
 
+# the rigid model's data the two files add to vsb30-v07's vehicle (docs/vsb30.md, rigid body):
+# they fly the rigid body after rail exit, the paper's mission stays a point mass
+RIGID_MOTOR = ("propellant_cg_m", "propellant_inertia_transverse_kgm2",
+               "propellant_inertia_axial_kgm2")
+RIGID_AERO = ("cn_alpha_per_rad", "x_cp_m", "cm_q_per_rad")
+
+
+def _point_mass(raw: dict) -> dict:
+    """The file without the rigid model's data, which every stage must carry."""
+    assert raw.pop("dynamics") == {"after_rail": "rigid"}
+    for st in raw["stage"]:
+        assert set(st.pop("mass_properties")) == {"cg_m", "inertia_transverse_kgm2",
+                                                  "inertia_axial_kgm2"}
+        for sec, keys in (("motor", RIGID_MOTOR), ("aero", RIGID_AERO)):
+            if sec in st:
+                for k in keys:
+                    st[sec].pop(k)
+    return raw
+
+
 @pytest.mark.parametrize("name", SITES)
 def test_the_vehicle_is_vsb30_v07(name):
     """Oracle: vsb30-v07.toml. Stages, tables, calibrated values, events, recovery, window and
-    environment are the same values; the launch keeps v07's rail (and, at Alcantara, its
+    environment are the same values (besides the rigid model's data, present in every stage); the launch keeps v07's rail (and, at Alcantara, its
     calibrated elevation); the dispersion table is v07's plus an azimuth row."""
     v07, site = _raw("vsb30-v07"), _raw(name)
+    site = _point_mass(site)
     for key in v07:
         if key not in ("mission", "launch", "dispersion"):
             assert site[key] == v07[key], f"{name}: [{key}] differs from vsb30-v07"

@@ -134,16 +134,17 @@ def _stack_cg(stages, full: bool) -> float:
 
 
 def stability_warnings(m) -> list[str]:
-    """A rigid flight whose stack has a static margin below MARGIN_MIN_CAL (or negative)
-    somewhere on its x_cp table, with its propellant full or burned out: the data say the
-    rocket is marginally stable or unstable (each stack of a rigid flight, from its data)."""
+    """A rigid flight whose powered stack (one with a motor) has a static margin below
+    MARGIN_MIN_CAL (or negative) somewhere on its x_cp table, with its propellant full or
+    burned out: the data say the rocket is marginally stable or unstable. A stack without a
+    motor (a coasting payload) is not checked: its margin is not the powered flight's."""
     from lhvts.core.compile import flies_rigid
     if not flies_rigid(m):
         return []
     out = []
     for k, st in enumerate(m.stages):
         ae = st.aero
-        if ae is None or ae.x_cp_m is None:
+        if ae is None or ae.x_cp_m is None or all(x.motor is None for x in m.stages[k:]):
             continue
         d = ae.reference_length_m or float(np.sqrt(4.0 * ae.reference_area_m2 / np.pi))
         x_cp = np.atleast_1d(np.asarray(getattr(ae.x_cp_m, "values", ae.x_cp_m), float))
