@@ -152,7 +152,8 @@ class Environment:
     rho0_kgpm3: float = 1.225             # exponential atmosphere
     scale_height_m: float = 7200.0        # exponential atmosphere
     wind: Table | None = None
-    wind_north: Table | None = None       # north wind vs altitude (issue 13)             # axes ("altitude_m",), east component in m/s
+    wind_north: Table | None = None       # north wind vs altitude, axes ("altitude_m",), m/s
+    sounding: str | None = None           # the sounding file the wind tables were read from
     ground_altitude_m: float | None = None  # where flights end; None: the launch site's altitude
                                             # ([launch]) or 0 m ([initial_state])
 
@@ -168,6 +169,10 @@ class Launch:
     azimuth_deg: float | None = None      # from north, clockwise; None: from direction
     hold_attitude_until_speed_mps: float = 15.0   # the rail's axis held until this Earth-
                                                   # relative speed (0: released at the rail's end)
+    elevation_min_deg: float | None = None  # the launcher's limits (wind weighting's Go/No-Go);
+    elevation_max_deg: float | None = None  # None: no limit (the elevation stays <= 90)
+    azimuth_min_deg: float | None = None
+    azimuth_max_deg: float | None = None
 
 
 @dataclass(frozen=True)

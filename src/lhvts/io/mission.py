@@ -106,6 +106,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "scale_height_m": _num(_E, "scale_height_m", ">0", needs=("atmosphere", "exponential")),
         "wind": _Key("table"),
         "wind_north": _Key("table"),
+        "sounding": _Key("string"),
         "ground_altitude_m": _num(_E, "ground_altitude_m", ">=-500", "<=9000"),
     },
     "launch": {
@@ -118,6 +119,11 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "azimuth_deg": _num(_L, "azimuth_deg", ">=-360", "<=720"),
         "hold_attitude_until_speed_mps": _num(_L, "hold_attitude_until_speed_mps", ">=0",
                                               "<=1000"),
+        # the launcher's limits (wind weighting's Go/No-Go); they do not change a flight
+        "elevation_min_deg": _num(_L, "elevation_min_deg", ">0", "<=90"),
+        "elevation_max_deg": _num(_L, "elevation_max_deg", ">0", "<=90"),
+        "azimuth_min_deg": _num(_L, "azimuth_min_deg", ">=-360", "<=720"),
+        "azimuth_max_deg": _num(_L, "azimuth_max_deg", ">=-360", "<=720"),
     },
     "initial_state": {
         "altitude_m": _num(_I, "altitude_m", ">=0"),
@@ -2021,6 +2027,23 @@ def mission_from_dict(raw: Mapping, *, source: str | None = None, base_dir: Path
         raise ctx.err(f"invalid mission ({type(exc).__name__}: {exc})") from None
 
 
+def _sounding_wind(name, ctx) -> tuple[spec.Table, spec.Table]:
+    """The east and north wind tables of a sounding file (``lhvts.io.sounding``: CSV or a
+    University of Wyoming listing), relative to the mission's folder."""
+    from lhvts.io.sounding import read_sounding
+    path = Path(name).expanduser()
+    path = path if path.is_absolute() else ctx.base_dir / path
+    if not path.is_file():
+        raise ctx.err(f"sounding file '{name}' not found (looked for {path})", "environment.sounding")
+    s = read_sounding(path)
+    if s.temperature_K is not None or s.pressure_Pa is not None:
+        ctx.warn("the sounding's temperature and pressure are not used: the atmosphere is "
+                 "environment.atmosphere (only the sounding's wind flies)", "environment.sounding")
+    grid = (np.asarray(s.altitude_m, float),)
+    return (spec.Table(("altitude_m",), grid, np.asarray(s.east_mps, float)),
+            spec.Table(("altitude_m",), grid, np.asarray(s.north_mps, float)))
+
+
 def _build(raw, ctx, source, allow_code=False) -> spec.Mission:
     if not isinstance(raw, dict):
         raise ctx.err(f"a mission is a table of sections, got {_what(raw)}")
@@ -2042,6 +2065,11 @@ def _build(raw, ctx, source, allow_code=False) -> spec.Mission:
     elif e["wind_north"] is not None:
         wind_north = _table(e["wind_north"], "wind_north", "environment.wind_north", ctx)
     wind = _table(w_raw, "wind", "environment.wind", ctx) if w_raw is not None else None
+    if e["sounding"] is not None:
+        if wind is not None or wind_north is not None:
+            raise ctx.err("give the wind either as a sounding or as environment.wind, not both",
+                          "environment.sounding")
+        wind, wind_north = _sounding_wind(e["sounding"], ctx)
     environment = spec.Environment(**{**e, "wind": wind, "wind_north": wind_north})
 
     if "launch" in raw and "initial_state" in raw:
@@ -2608,6 +2636,8 @@ def _file_refs(raw: Mapping) -> list[tuple[str, str]]:
     env = raw.get("environment")
     if isinstance(env, dict) and isinstance(env.get("wind"), str):
         refs.append(("environment.wind", env["wind"]))
+    if isinstance(env, dict) and isinstance(env.get("sounding"), str):
+        refs.append(("environment.sounding", env["sounding"]))
     if isinstance(raw.get("pitch_program"), str):
         refs.append(("pitch_program", raw["pitch_program"]))
     stages = raw.get("stage")
