@@ -60,3 +60,39 @@ def test_bad_sounding_names_the_file_and_column(tmp_path, text, key, what):
     with pytest.raises(InputError) as e:
         read_sounding(p)
     assert e.value.key == key and what in e.value.reason and str(p) == e.value.file
+
+
+def _mission_with(tmp_path, env_lines: str):
+    from lhvts.io.mission import builtin_path
+    text = builtin_path("vsb30-v07").read_text()
+    text = text.replace("[environment]\n", "[environment]\n" + env_lines + "\n", 1)
+    p = tmp_path / "m.toml"
+    p.write_text(text)
+    return p
+
+
+def test_a_sounding_flies_as_the_same_wind_table(tmp_path):
+    """Oracle: the mission with the wind as an [environment] wind table (the same levels and
+    values): the same flight, bit for bit."""
+    import lhvts
+    (tmp_path / "s.csv").write_text("altitude_m,speed_mps,direction_deg\n0,5,270\n3000,12,225\n12000,20,180\n")
+    e, n = read_sounding(tmp_path / "s.csv").wind_at([0.0, 3000.0, 12000.0])
+    a = lhvts.simulate(_mission_with(tmp_path, 'sounding = "s.csv"'), overrides={"integrator.method": "adaptive"},
+                       record=False).summary()
+    table = (f"wind = {{ altitude_m = [0.0, 3000.0, 12000.0], east_mps = {[float(x) for x in e]}, "
+             f"north_mps = {[float(x) for x in n]} }}")
+    b = lhvts.simulate(_mission_with(tmp_path, table), overrides={"integrator.method": "adaptive"},
+                       record=False).summary()
+    assert a["impact"]["latitude_deg"] == b["impact"]["latitude_deg"]
+    assert a["impact"]["longitude_deg"] == b["impact"]["longitude_deg"]
+    assert a["impact"]["crossrange_m"] != 0.0
+
+
+def test_sounding_with_wind_or_missing_file_is_refused(tmp_path):
+    import lhvts
+    (tmp_path / "s.csv").write_text("altitude_m,east_mps,north_mps\n0,1,1\n")
+    with pytest.raises(InputError, match="not both"):
+        lhvts.load_mission(_mission_with(tmp_path, 'sounding = "s.csv"\nwind = { altitude_m = [0.0], east_mps = [1.0] }'))
+    with pytest.raises(InputError) as e:
+        lhvts.load_mission(_mission_with(tmp_path, 'sounding = "nope.csv"'))
+    assert e.value.key == "environment.sounding" and "not found" in e.value.reason
