@@ -91,7 +91,7 @@ def function_of(i: int, r: Routine) -> Callable:
                                  "__file__": r.file, "__builtins__": __builtins__}
     try:
         exec(compile(r.source, r.file, "exec"), namespace)
-    except Exception as exc:
+    except USER_FAILURES as exc:
         raise RoutineError(f"{_label(i, r)}: loading the file failed: {_where(exc, r)}") from None
     fn = namespace.get(r.function)
     if not callable(fn):
@@ -104,13 +104,24 @@ def function_of(i: int, r: Routine) -> Callable:
     return fn
 
 
+# What user code may raise that ends its flight with exit 2: any exception, and SystemExit
+# (sys.exit() or exit() in a routine must not end the command with its own code, silently);
+# KeyboardInterrupt stays the user's interrupt.
+USER_FAILURES = (Exception, SystemExit)
+
+
 def _where(exc: BaseException, r: Routine) -> str:
-    """``ValueError: text (line 12)``: the exception and the routine file's innermost line."""
+    """``ValueError: text (line 12 of f.py)``: the exception and the routine file's innermost
+    line (``SystemExit(0) (line 3 of f.py)`` for a bare ``sys.exit()``)."""
     line = None
     for fr in traceback.extract_tb(exc.__traceback__):
         if fr.filename == r.file:
             line = fr.lineno
-    return f"{type(exc).__name__}: {exc}" + (f" (line {line} of {r.file})" if line else "")
+    text = f"{type(exc).__name__}: {exc}" if str(exc) else repr(exc)
+    if isinstance(exc, SystemExit):
+        code = 0 if exc.code is None else exc.code
+        text = f"SystemExit({code!r}): a routine must return, not end the program"
+    return text + (f" (line {line} of {r.file})" if line else "")
 
 
 def _call(i: int, r: Routine, *args):
@@ -119,7 +130,7 @@ def _call(i: int, r: Routine, *args):
         return fn(*args)
     except LhvtsError:
         raise
-    except Exception as exc:
+    except USER_FAILURES as exc:
         raise RoutineError(f"{_label(i, r)} raised {_where(exc, r)}") from None
 
 

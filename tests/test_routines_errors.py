@@ -1,0 +1,76 @@
+"""User code that fails or breaks its contract ends the command with exit 2 and one message
+naming the routine, its file and line, and what it did (docs/routines.md, "Errors").
+
+Oracles, per test: the routine written here does one known wrong thing (sys.exit, an exception,
+a non-finite summary number, a write past its output array, a NaN force), so the message must
+name exactly that routine, that line and that fault; exit code 2 is the CLI's contract for bad
+input; the files a successful run writes (summary.json) must not exist.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from lhvts.cli import main
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "routines"
+BEFORE = EXAMPLES / "payload-geometry.toml"
+AFTER = EXAMPLES / "structural-loads.toml"
+
+
+def _with_routine(tmp_path: Path, mission: Path, file: str, source: str) -> Path:
+    shutil.copy(mission, tmp_path / "m.toml")
+    (tmp_path / file).write_text(source)
+    return tmp_path / "m.toml"
+
+
+def _fails(capsys, argv) -> str:
+    capsys.readouterr()
+    assert main(argv) == 2, argv
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return err
+
+
+@pytest.mark.parametrize("call", ["sys.exit(0)", "sys.exit()", "sys.exit(3)", "exit('bye')",
+                                  "raise SystemExit"])
+def test_before_routine_calling_sys_exit_is_exit_2_for_run_and_sweep(capsys, tmp_path, call):
+    """Oracle: the routine's line 3 calls sys.exit: `lhvts run` and `lhvts sweep` end with exit 2
+    (not the routine's own code, 0 or 3), name routine[0], the file, line 3 and SystemExit, and
+    `run` writes no summary."""
+    m = _with_routine(tmp_path, BEFORE, "payload_geometry.py",
+                      "import sys\ndef payload_mass_and_area(mission, p):\n"
+                      f"    {call}\n")
+    out = tmp_path / "o"
+    for argv in (["run", str(m), "--allow-code", "--no-plots", "--out", str(out)],
+                 ["sweep", str(m), "--allow-code", "--param", "launch.elevation_deg",
+                  "--values", "84:85:1"]):
+        err = _fails(capsys, argv)
+        assert "routine[0]" in err and "payload_geometry.py" in err, err
+        assert "SystemExit" in err and "line 3" in err, err
+    assert not (out / "summary.json").exists()
+
+
+def test_after_routine_calling_sys_exit_is_exit_2(capsys, tmp_path):
+    """Oracle: an after-routine whose line 2 calls sys.exit(0) after the flight: exit 2 naming
+    routine[0], structural_loads.py, line 2 and SystemExit."""
+    m = _with_routine(tmp_path, AFTER, "structural_loads.py",
+                      "import sys\ndef q_alpha(trajectory, p):\n    sys.exit(0)\n")
+    err = _fails(capsys, ["run", str(m), "--allow-code", "--no-plots", "--out",
+                          str(tmp_path / "o")])
+    assert "routine[0]" in err and "structural_loads.py" in err and "line 3" in err
+    assert "SystemExit" in err
+
+
+def test_routine_file_calling_sys_exit_at_import_is_exit_2(capsys, tmp_path):
+    """Oracle: the file's line 2 calls sys.exit while it is loaded (before any function runs):
+    exit 2 naming the routine, line 2 and SystemExit."""
+    m = _with_routine(tmp_path, BEFORE, "payload_geometry.py",
+                      "import sys\nsys.exit(1)\ndef payload_mass_and_area(mission, p):\n"
+                      "    return {}\n")
+    err = _fails(capsys, ["run", str(m), "--allow-code", "--no-plots", "--out",
+                          str(tmp_path / "o")])
+    assert "routine[0]" in err and "line 2" in err and "SystemExit" in err
