@@ -41,20 +41,19 @@ def test_eng_case_already_in_the_inert_mass():
     assert tr["mass_kg"][0] == pytest.approx(12.0, abs=1e-12)
 
 
-def test_propellant_mass_disagreeing_with_the_header_warns(capsys, tmp_path):
-    """Oracle: the header's 2.0 kg: 2.1 kg (+5 %) is a warning naming both numbers, in the
-    summary and on stderr of `lhvts run`; 2.01 kg (+0.5 %) is not."""
-    s = simulate(load_mission(ENG, ["stage.rocket.motor.propellant_mass_kg=2.1"]), record=False).summary()
-    texts = [w for w in s["warnings"] if "RASP header" in w]
-    assert len(texts) == 1 and "2.1 kg" in texts[0] and "2 kg" in texts[0]
-    assert "stage.rocket.motor.propellant_mass_kg" in texts[0] and "eng_case.toml" in texts[0]
-    ok = simulate(load_mission(ENG, ["stage.rocket.motor.propellant_mass_kg=2.01"]), record=False)
-    assert not [w for w in ok.summary()["warnings"] if "RASP header" in w]
+def test_propellant_mass_given_on_purpose_wins_over_the_header_without_a_warning(capsys, tmp_path):
+    """Oracle: the header (propellant 2.0 kg, total 3.5 kg, so a 1.5 kg case): a mission that
+    gives propellant_mass_kg = 2.1 (RocketPy's M1670 case: header and curve disagree) flies
+    10 + 1.5 + 2.1 = 13.6 kg at lift-off and 11.5 kg after burnout, with no warning about the
+    header, neither in the summary nor on stderr of `lhvts run`."""
+    tr = simulate(load_mission(ENG, ["stage.rocket.motor.propellant_mass_kg=2.1"]))
+    assert tr["mass_kg"][0] == pytest.approx(13.6, abs=1e-12)
+    assert tr["mass_kg"][-1] == pytest.approx(11.5, abs=1e-12)
+    assert not [w for w in tr.summary()["warnings"] if "RASP header" in w]
     rc = cli.main(["run", str(ENG), "--set", "stage.rocket.motor.propellant_mass_kg=2.1", "--json",
                    "--out", str(tmp_path / "out")])
     assert rc == 0
-    err = capsys.readouterr().err
-    assert "warning" in err and "2.1 kg" in err and "RASP header" in err
+    assert "RASP header" not in capsys.readouterr().err
 
 
 def test_eng_header_total_below_propellant_is_an_error(tmp_path):

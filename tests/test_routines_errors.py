@@ -74,3 +74,47 @@ def test_routine_file_calling_sys_exit_at_import_is_exit_2(capsys, tmp_path):
     err = _fails(capsys, ["run", str(m), "--allow-code", "--no-plots", "--out",
                           str(tmp_path / "o")])
     assert "routine[0]" in err and "line 2" in err and "SystemExit" in err
+
+
+DURING = EXAMPLES / "drag-skirt.toml"
+
+
+def test_after_routine_returning_inf_is_exit_2_naming_the_key(capsys, tmp_path):
+    """Oracle: the routine returns inf for max_q_alpha_Pa_deg (listed in its summary): exit 2
+    naming routine[0] and that key; NaN for a quantity stays the documented null."""
+    src = ("import math\ndef q_alpha(trajectory, p):\n"
+           "    return {'max_q_alpha_Pa_deg': math.inf, 'max_q_alpha_time_s': 1.0,\n"
+           "            'q_alpha_margin': math.nan}\n")
+    m = _with_routine(tmp_path, AFTER, "structural_loads.py", src)
+    err = _fails(capsys, ["run", str(m), "--allow-code", "--no-plots", "--out",
+                          str(tmp_path / "o")])
+    assert "routine[0]" in err and "max_q_alpha_Pa_deg" in err and "inf" in err
+
+
+def test_during_routine_writing_past_its_outputs_is_refused(capsys, tmp_path):
+    """Oracle: a force routine has 2 outputs (out[0], out[1]); one that writes out[2] is
+    refused with exit 2 naming routine[0] and the size of its output array."""
+    src = ("def skirt_drag(t, y, aux, p, out):\n    out[0] = 0.0\n    out[1] = 0.0\n"
+           "    out[2] = 1.0\n")
+    m = _with_routine(tmp_path, DURING, "drag_skirt.py", src)
+    err = _fails(capsys, ["run", str(m), "--allow-code", "--no-plots", "--out",
+                          str(tmp_path / "o")])
+    assert "routine[0]" in err and "out[1]" in err and "2 outputs" in err
+
+
+@pytest.mark.parametrize("method", ["rk4", "adaptive"])
+def test_nan_force_from_a_routine_names_the_routine_not_the_rail(capsys, tmp_path, method):
+    """Oracle: the routine's force is NaN from t = 0 (on the rail) or from t = 5 s (in flight):
+    the message names routine[0], its file, NaN and the time of the first NaN (the first
+    right-hand-side call at or after t0: within one step), not "never leaves the rail" or
+    "step size underflow"."""
+    for t0, expect in ((-1.0, 0.0), (5.0, 5.0)):
+        src = ("import math\ndef skirt_drag(t, y, aux, p, out):\n"
+               f"    out[0] = math.nan if t >= {t0} else 0.0\n    out[1] = 0.0\n")
+        m = _with_routine(tmp_path, DURING, "drag_skirt.py", src)
+        err = _fails(capsys, ["run", str(m), "--allow-code", "--no-plots", "--set",
+                              f"integrator.method={method}", "--out", str(tmp_path / "o")])
+        assert "routine[0]" in err and "drag_skirt.py" in err and "NaN" in err, err
+        assert "never leaves the rail" not in err and "underflow" not in err.split("failed")[0]
+        t = float(err.split("at t = ")[1].split(" s")[0])
+        assert expect <= t <= expect + 2.0, err       # the first call at or after t0

@@ -50,7 +50,27 @@ def resolve(mission, overrides=(), allow_code: bool = False) -> Mission:
     return load_mission(mission, overrides, allow_code=allow_code)
 
 
+def bad_routine(c: Compiled, S) -> str | None:
+    """The during-routine that returned a non-finite value in this flight (the engine marks
+    the first one, ``userfn.check_outputs``), as a sentence; None if none did."""
+    code = S[L.Y_RT_BAD]
+    if not (code == code) or int(code) == 0:
+        return None
+    hook = next(h for h, k in L.RT_CODES.items() if k == int(code))
+    for i, r in enumerate(c.mission.routines):
+        if r.kind == "during" and r.hook == hook:
+            return (f"routine[{i}] ({r.file}: {r.function}, hook = \"{hook}\") returned a "
+                    f"non-finite value (NaN or inf) at t = {float(S[L.Y_RT_BAD_T]):.6g} s, or "
+                    "failed there (an index past one of its arrays)")
+    return f"a during-routine (hook {hook}) returned a non-finite value"
+
+
 def check_status(c: Compiled, status: int, S) -> None:
+    why = bad_routine(c, S)
+    if status != L.ST_OK and why is not None:    # the routine's fault, not the flight's
+        from lhvts.routines import RoutineError
+        raise RoutineError(f"{why}: the flight cannot use it (it then failed: "
+                           f"{L.STATUS_TEXT.get(int(status), status)})")
     if status != L.ST_OK:
         raise FlightError(L.STATUS_TEXT.get(int(status), f"engine status {status}"),
                           mission=c.mission.name,
@@ -122,9 +142,12 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     summ = summary_dict(m.name, S, c.stage_names, m.window is not None, engine_s, m.integrator.method,
                         devices=c.devices)
     summ["launch_site"] = launch_site(m)     # issue 13: where the flight starts
+    why = bad_routine(c, S)
     summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, P)
                         + summ["warnings"]       # the mission file's, its motors', the flight's
-                        + deployment_warnings(summ))
+                        + deployment_warnings(summ)
+                        + ([f"{why}; the integrator stepped around it (a rejected trial "
+                            "state), but check the routine"] if why else []))
     if m.routines:
         summ["routines"] = U.metadata(c, P, before)
         if U.n_states(m):                           # the extra states' final values
@@ -134,6 +157,7 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     traj = make_trajectory(m.name, rows if record else rows[:0], log_t, log_e, labels, summ,
                            notes=event_notes(c), event_rows=rows,
                            extra_columns=U.state_names(m) if m.routines else ())
+    traj = with_notes(traj, rail_exit_notes(c, traj.events))
     summ["events"] = [dict(e) for e in traj.events]
     if routines and m.routines:
         traj = U.run_after(c, traj, P)
@@ -141,11 +165,14 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
 
 
 DEPLOY_Q_MAX_PA = 50e3     # estimate: parachutes open at a few kPa up to some tens of kPa
+DEPLOY_Q_MIN_PA = 10.0     # below this the air cannot inflate a canopy (a drogue wants ~1 kPa)
 
 
 def deployment_warnings(summary: dict) -> list[str]:
     """A recovery device deployed above DEPLOY_Q_MAX_PA: a real canopy would not survive the
-    opening, the engine's drag assumes it holds (issue 12 item 4)."""
+    opening, the engine's drag assumes it holds (issue 12 item 4); deployed below
+    DEPLOY_Q_MIN_PA: it would not inflate (an event firing where it was not meant to, e.g. a
+    mach_below: drogue near the apogee: give it an ``after`` condition)."""
     out = []
     for key, e in ((summary.get("recovery") or {}).get("devices") or {}).items():
         q = (e.get("deployment") or {}).get("dynamic_pressure_Pa")
@@ -153,7 +180,56 @@ def deployment_warnings(summary: dict) -> list[str]:
             out.append(f"recovery device {key} deployed at a dynamic pressure of {q / 1e3:.4g} kPa, "
                        f"above {DEPLOY_Q_MAX_PA / 1e3:g} kPa: beyond a parachute's opening "
                        "envelope (its drag is computed as if it held)")
+        elif q is not None and q < DEPLOY_Q_MIN_PA:
+            alt = (e.get("deployment") or {}).get("altitude_m")
+            where = f" at {alt / 1e3:.4g} km" if alt is not None else ""
+            out.append(f"recovery device {key} deployed{where} where the dynamic pressure is "
+                       f"{q:.3g} Pa, below {DEPLOY_Q_MIN_PA:g} Pa: a canopy cannot inflate "
+                       "there (did its event fire on the way up? an after = \"apogee\" "
+                       "condition arms it for the descent)")
     return out
+
+
+def rail_exit_notes(c: Compiled, events) -> list[dict]:
+    """A note at rail exit for an attitude command given on the rail (before rail exit): the
+    implied switch to the turning model replaces it (a command given at rail exit itself is
+    kept). Read off the event log: the last command-changing action of the user's events that
+    fired before the rail exit."""
+    from lhvts.core.compile import ATTITUDE_COMMANDS, IMPLIED_RAIL_EXIT
+    t_rail = next((e["time_s"] for e in events if e["event"] == IMPLIED_RAIL_EXIT), None)
+    if t_rail is None:
+        return []
+    labels = {label: ev for label, ev in c.events[:c.n_user_events]}
+    active = None
+    for e in events:
+        ev = labels.get(e["event"])
+        if ev is None or not e["time_s"] < t_rail:
+            continue
+        for a in ev.actions:
+            if a.kind in ATTITUDE_COMMANDS:
+                active = (e["event"], e["time_s"], a)
+            elif a.kind in ("pitch_rate_dps", "elevation_deg"):
+                active = None
+    if active is None:
+        return []
+    label, t, a = active
+    text = a.kind + (f":{a.value:g}" if a.kind in ("alpha_deg", "flight_path_deg") else "")
+    return [{"time_s": t_rail, "event": "note",
+             "note": f"'{text}' of {label} (given on the rail at t = {t:.6g} s) is dropped at "
+                     "rail exit: the implied switch to the turning model replaces it; give it "
+                     "at rail_exit (an action at rail exit is kept) or later"}]
+
+
+def with_notes(traj: Trajectory, notes: list[dict]) -> Trajectory:
+    """The Trajectory with note entries (``"event": "note"``) in its event log, each after the
+    entries of its instant."""
+    if not notes:
+        return traj
+    events = list(traj.events)
+    for n in notes:
+        k = max((j + 1 for j, e in enumerate(events) if e["time_s"] <= n["time_s"]), default=0)
+        events.insert(k, n)
+    return Trajectory(traj.mission_name, traj.columns, tuple(events), traj.summary_data)
 
 
 def event_notes(c: Compiled) -> dict[int, str]:

@@ -196,18 +196,44 @@ def compiled_routine(i: int, r: Routine, n_extra: int = 0):
     ptr = types.CPointer(types.float64)
     sig = types.void(types.float64, ptr, ptr, ptr, ptr)
     try:
-        jf = numba.njit(error_model="numpy")(fn)
+        # bounds checked: an index past an array raises, and the wrapper turns that into NaN
+        # outputs, which the kernel marks (userfn.check_outputs): the flight names the routine
+        jf = numba.njit(error_model="numpy", boundscheck=True)(fn)
 
         @numba.cfunc(sig, error_model="numpy")
         def wrapper(t, y, aux, p, out):          # pragma: no cover - runs compiled
-            jf(t, numba.carray(y, n_y), numba.carray(aux, NX), numba.carray(p, n_par),
-               numba.carray(out, n_out))
+            o = numba.carray(out, n_out)
+            try:
+                jf(t, numba.carray(y, n_y), numba.carray(aux, NX), numba.carray(p, n_par), o)
+            except Exception:
+                for k in range(n_out):
+                    o[k] = np.nan
+        _probe(i, r, jf, n_y, n_par, n_out)
+    except RoutineError:
+        raise
     except Exception as exc:
         text = " ".join(str(exc).split())[:600]
         raise RoutineError(f"{_label(i, r)}: numba cannot compile it for the flight kernel "
                            f"({type(exc).__name__}: {text})") from None
     _CFUNCS[key] = wrapper
     return wrapper
+
+
+def _probe(i: int, r: Routine, jf, n_y: int, n_par: int, n_out: int) -> None:
+    """One call of the compiled routine at a zero state: an index past one of its arrays (a
+    write past its outputs, most often) is refused here with the arrays' sizes, before it
+    could corrupt the kernel's values. Other failures depend on the state and are left to the
+    flight (which names the routine when its outputs are not finite)."""
+    from lhvts.core.layout import NX
+    try:
+        jf(0.0, np.zeros(n_y), np.zeros(NX), np.zeros(n_par), np.zeros(n_out))
+    except IndexError:
+        raise RoutineError(f"{_label(i, r)} indexes past one of its arrays: it may write "
+                           f"out[0] .. out[{n_out - 1}] ({n_out} output{'s' if n_out > 1 else ''}"
+                           f" for hook = \"{r.hook}\"), read y[0] .. y[{n_y - 1}], "
+                           f"aux[0] .. aux[{NX - 1}] and p[0] .. p[{n_par - 1}]") from None
+    except Exception:
+        pass
 
 
 def bind(c, I: np.ndarray | None = None) -> np.ndarray:
@@ -407,6 +433,9 @@ def run_after(c, traj, P: np.ndarray | None = None):
                                        f"routine's summary = [...] (it lists "
                                        f"{list(r.summary) or 'none'})")
                 x = None if v is None else float(v)
+                if x is not None and math.isinf(x):        # NaN, like None: does not occur
+                    raise RoutineError(f"{where} = {x}: a summary quantity is a finite number, "
+                                       "or None (or NaN) for one that does not occur")
                 user[name] = x if x is not None and math.isfinite(x) else None
             else:
                 raise RoutineError(f"{where}: expected a column (array) or a number, got "

@@ -197,7 +197,8 @@ class Guidance:
 @dataclass(frozen=True)
 class Condition:
     kind: str            # time | rail_exit | burnout | ignition | apogee | impact | altitude_below |
-                         # altitude_above | mach_below | mach_above | dynamic_pressure_below | dynamic_pressure_above
+                         # altitude_above | height_below | height_above (above ground_altitude_m) |
+                         # mach_below | mach_above | dynamic_pressure_below | dynamic_pressure_above
     value: float = 0.0   # time, altitude, Mach or pressure where the kind takes one
     stage: str | None = None
     quantity: str | None = None   # above | below: the named aux value (docs/routines.md)
@@ -206,20 +207,36 @@ class Condition:
 @dataclass(frozen=True)
 class Action:
     kind: str            # ignite | jettison | dynamics | pitch_rate_dps | elevation_deg | stop |
-                         # turning_frame | alpha_deg | alpha_schedule | deploy | aero_config
-                         # | flight_path_deg
+                         # turning_frame | alpha_deg | alpha_schedule | deploy | release |
+                         # aero_config | flight_path_deg
     stage: str | None = None
     value: float = 0.0
     dynamics: str | None = None   # ramp | turning | free | program (kind "dynamics");
                                   # air | inertial | trim (kind "turning_frame")
-    target: str | None = None     # the device (deploy) or configuration (aero_config) of ``stage``
+    target: str | None = None     # the device (deploy, release) or configuration (aero_config)
+                                  # of ``stage``
 
 
 @dataclass(frozen=True)
 class Event:
-    when: Condition
+    """``when``: one condition, or a tuple of level conditions (a compound condition: it holds
+    where all of them hold, and the event fires at the located instant the last of them becomes
+    true). ``after``: an arming condition: the event is armed only once it has fired (a crossing
+    condition then fires at its next crossing)."""
+
+    when: Condition | tuple[Condition, ...]
     actions: tuple[Action, ...]
     delay_s: float = 0.0
+    after: Condition | None = None
+
+    @property
+    def conditions(self) -> tuple[Condition, ...]:
+        """The condition(s) of ``when`` as a tuple."""
+        return self.when if isinstance(self.when, tuple) else (self.when,)
+
+    @property
+    def compound(self) -> bool:
+        return isinstance(self.when, tuple)
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,8 @@ from numba import njit
 from lhvts.core.layout import (
     IC_CDP_KIND, IC_CDP_TAB, IC_CD_KIND, IC_CD_TAB, IC_CL_KIND, IC_CL_TAB, IR_ENABLED, IR_REEF_TAB,
     IR_STAGE, IS_CDP_KIND, IS_CDP_TAB, IS_CD_KIND, IS_CD_TAB, IS_CL_KIND, IS_CL_TAB, IS_HAS_AERO,
-    I_BANK_TAB, I_NEEDS_ALPHA, I_N_DEVICES, MR_DEPLOY_T, MS_AERO_CFG, M_BANK, M_BANK_T0, M_BOTTOM,
+    I_BANK_TAB, I_NEEDS_ALPHA, I_N_DEVICES, MR_DEPLOY_T, MR_RELEASE_T, MS_AERO_CFG, M_BANK,
+    M_BANK_T0, M_BOTTOM,
     M_T_MID, PR_CDS_M2, PR_INFLATION_S, PS_CD_SCALE, PS_CL_ALPHA, PS_CL_SCALE, PS_SREF_M2,
     TAB_ALPHA, TAB_MACH, TAB_MACH_ALPHA, config_i, device_i, device_m, device_p,
     stage_i, stage_m, stage_p,
@@ -182,6 +183,8 @@ def recovery_drag(t, q_Pa, P, I, T, M):
         t_d = M[device_m(I, d) + MR_DEPLOY_T]
         if I[ib + IR_STAGE] < bottom or not (t_d == t_d):
             continue
+        if M[device_m(I, d) + MR_RELEASE_T] == M[device_m(I, d) + MR_RELEASE_T]:
+            continue                                # released (cut away): no drag
         pb = device_p(I, d)
         drag += q_Pa * drag_area(t - t_d, M[M_T_MID] - t_d, P[pb + PR_CDS_M2],
                                  P[pb + PR_INFLATION_S], T, I[ib + IR_REEF_TAB])
@@ -194,6 +197,8 @@ def recovery_breakpoint(t, tb, P, I, T, M, tol):
     for d in range(I[I_N_DEVICES]):
         t_d = M[device_m(I, d) + MR_DEPLOY_T]
         if not (t_d == t_d) or I[device_i(I, d) + IR_ENABLED] == 0:
+            continue
+        if M[device_m(I, d) + MR_RELEASE_T] == M[device_m(I, d) + MR_RELEASE_T]:
             continue
         pb = device_p(I, d)
         inflation = P[pb + PR_INFLATION_S]

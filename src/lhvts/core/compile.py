@@ -29,12 +29,14 @@ from lhvts.errors import InputError
 from lhvts.spec import Action, Condition, Event, Mission, Table, Window
 
 DEFAULT_WINDOW = Window(mach_min=6.8, altitude_max_m=30000.0, altitude_min_m=0.0)
-NO_NUMBER = ("rail_exit", "burnout", "ignition", "apogee", "impact")   # conditions without a value
+NO_NUMBER = ("rail_exit", "burnout", "ignition", "apogee", "impact", "liftoff", "guidance",
+             "all")     # conditions without a value
 # actions with a value; the attitude commands (``guidance``)
 ACTION_NUMBERS = ("pitch_rate_dps", "elevation_deg", "alpha_deg", "flight_path_deg", "bank_deg")
 ATTITUDE_COMMANDS = ("alpha_deg", "alpha_schedule", "alpha_routine", "flight_path_deg")
 IMPLIED_APOGEE = "apogee"        # the implied apogee event: every apogee is logged
 IMPLIED_GUIDANCE = "guidance"    # the implied guidance switches (pitch-rate limit, catch-up)
+IMPLIED_RAIL_EXIT = "default: rail exit -> turning"
 REPEATING = (IMPLIED_APOGEE, IMPLIED_GUIDANCE)
 SCHEDULE_AXES = {"time_s": L.GUIDE_SCHEDULE_TIME, "mach": L.GUIDE_SCHEDULE_MACH}
 TABLE_KINDS = {(): L.TAB_NONE, ("mach",): L.TAB_MACH, ("alpha_deg",): L.TAB_ALPHA,
@@ -49,8 +51,8 @@ class Compiled:
     T: np.ndarray
     paths: dict           # parameter path -> index into P
     stage_names: tuple
-    events: tuple         # (label, Event) per compiled event, user events first
-    n_user_events: int
+    events: tuple         # (label, Event) per compiled event, user events first, then the
+    n_user_events: int    # implied ones, then the levels and after conditions of user events
     devices: tuple = ()   # (stage name, Recovery) per recovery device, in engine order
 
 
@@ -116,10 +118,10 @@ def _implied_events(m: Mission) -> tuple[list[tuple[str, Event]], int]:
         events.append(("default: first stage ignites at t = 0",
                        Event(Condition("time", 0.0), (Action("ignite", stage=names[0]),))))
     on_rail = m.initial_state is None
-    if on_rail and not any(e.when.kind == "rail_exit" and any(a.kind == "dynamics" for a in e.actions)
+    if on_rail and not any(_at_rail_exit(e) and any(a.kind == "dynamics" for a in e.actions)
                            for _, e in events):
-        events.append(("default: rail exit -> turning",
-                       Event(Condition("rail_exit"), (Action("dynamics", dynamics="turning"),))))
+        events.append((IMPLIED_RAIL_EXIT,          # keeps a command given at rail exit
+                       Event(Condition("rail_exit"), (Action("turning_at_rail_exit"),))))
     if on_rail:
         events.append(("lift-off", Event(Condition("liftoff"), ())))
     events.append((IMPLIED_APOGEE, Event(Condition("apogee"), ())))
@@ -127,6 +129,32 @@ def _implied_events(m: Mission) -> tuple[list[tuple[str, Event]], int]:
         events.append((IMPLIED_GUIDANCE, Event(Condition("guidance"), ())))
     events.append(("impact", Event(Condition("impact"), (Action("stop"),))))
     return events, n_user
+
+
+def _at_rail_exit(e: Event) -> bool:
+    """The event fires at rail exit (a rail_exit condition, not compound, not waiting)."""
+    return not e.compound and e.after is None and e.when.kind == "rail_exit"
+
+
+def _hidden_events(m: Mission, first: int) -> list[tuple[str, Event, int, int]]:
+    """The entries after the user's and the implied events (from index ``first``): the levels
+    of each compound condition (label, Event, -1, the event they belong to) and each after
+    condition (label, Event, the event it arms, -1)."""
+    out = []
+    for i, ev in enumerate(m.events):
+        if ev.compound:
+            out += [(f"event[{i}].when[{k}]", Event(c, ()), -1, i) for k, c in enumerate(ev.when)]
+        if ev.after is not None:
+            out.append((f"event[{i}] armed (after)", Event(ev.after, ()), i, -1))
+    return out
+
+
+def _conditions(m: Mission):
+    """Every condition the user's events name (levels of compound ones, after conditions)."""
+    for ev in m.events:
+        yield from ev.conditions
+        if ev.after is not None:
+            yield ev.after
 
 
 def _environment(m: Mission, P, I, tables: _Tables, paths):
@@ -254,7 +282,7 @@ def _integrator_window(m: Mission, P, I):
     I[L.I_XS_ERR] = 0
     # issue 13: alpha formed at every call where a during-routine or a condition may read it
     reads = any(r.kind == "during" for r in m.routines) or any(
-        e.when.kind in ("above", "below") for e in m.events)
+        c.kind in ("above", "below") for c in _conditions(m))
     I[L.I_NEEDS_ALPHA] = 1 if reads else 0
 
 
@@ -374,14 +402,14 @@ def _inert(m: Mission, ev) -> bool:
     """Whether every action of the event deploys a disabled device (it then does nothing, and is
     not flown at all: its crossing is not located, so the flight is the one without it)."""
     enabled = {(st, r.name): r.enabled for st, r in _devices(m)}
-    return bool(ev.actions) and all(a.kind == "deploy" and not enabled[(a.stage, a.target)]
-                                    for a in ev.actions)
+    return bool(ev.actions) and all(a.kind in ("deploy", "release")
+                                    and not enabled[(a.stage, a.target)] for a in ev.actions)
 
 
 def _action_target(m: Mission, a) -> int:
     """IA_ARG of deploy: (the device index) and aero_config: (the configuration index + 1; 0:
     the stage's own [stage.aero])."""
-    if a.kind == "deploy":
+    if a.kind in ("deploy", "release"):
         return next(d for d, (st, r) in enumerate(_devices(m)) if st == a.stage and r.name == a.target)
     if a.target == "default":
         return 0
@@ -395,17 +423,19 @@ def _events(m: Mission, events, n_user, index, P, I, paths):
     I[L.I_N_USER_EVENTS] = n_user
     a_next = 0
     for e, (label, ev) in enumerate(events):
-        c = ev.when
+        c = Condition("all") if ev.compound else ev.when
         ie = L.I_NG + len(m.stages) * L.IS_N + e * L.IE_N
         pe = L.P_NG + len(m.stages) * L.PS_N + e * L.PE_N
         I[ie + L.IE_COND] = condition_code(c, _state_names(m))
         I[ie + L.IE_STAGE] = index[c.stage] if c.stage is not None else -1
+        I[ie + L.IE_ARMS] = I[ie + L.IE_PART_OF] = -1
+        I[ie + L.IE_FIRST_PART] = I[ie + L.IE_N_PARTS] = -1
         I[ie + L.IE_FIRST_ACTION] = a_next
         I[ie + L.IE_N_ACTIONS] = len(ev.actions)
         I[ie + L.IE_REPEAT] = 1 if label in REPEATING else 0
         I[ie + L.IE_INERT] = 1 if _inert(m, ev) else 0                    # issue 12 item 4
         user = e < n_user
-        _fill(P, pe, R.P_EVENT, ev, paths, register=False)
+        _fill(P, pe, R.P_EVENT, _Filled(c, ev.delay_s), paths, register=False)
         if user:
             paths[R.P_EVENT.path("PE_DELAY_S", event=e)] = pe + L.PE_DELAY_S
             if c.kind not in NO_NUMBER:
@@ -415,6 +445,38 @@ def _events(m: Mission, events, n_user, index, P, I, paths):
             if user and a.kind in ACTION_NUMBERS:
                 paths[R.P_ACTION.path("PA_VALUE", event=e, action=j)] = _action_p(m, events, a_next)
             a_next += 1
+
+
+@dataclass(frozen=True)
+class _Filled:
+    """What the event block's slots read (``when.value``, ``delay_s``): the entry's own
+    condition (a compound event's is COND_ALL, its levels are entries of their own)."""
+
+    when: Condition
+    delay_s: float
+
+
+def _event_links(m: Mission, first: int, hidden, I, paths):
+    """The links of the levels and after conditions (entries from ``first``) to the user's
+    events, and their parameter paths: ``event.<i>.when.<k>.value``, ``event.<i>.after.value``."""
+    parts: dict[int, list[int]] = {}
+    for j, (_, ev, arms, part_of) in enumerate(hidden):
+        e = first + j
+        ie = int(L.event_i.py_func(I, e))
+        pe = int(L.event_p.py_func(I, e))
+        I[ie + L.IE_ARMS] = arms
+        I[ie + L.IE_PART_OF] = part_of
+        if part_of >= 0:
+            parts.setdefault(part_of, []).append(e)
+            if ev.when.kind not in NO_NUMBER:
+                k = len(parts[part_of]) - 1
+                paths[f"event.{part_of}.when.{k}.value"] = pe + L.PE_VALUE
+        elif ev.when.kind not in NO_NUMBER:
+            paths[f"event.{arms}.after.value"] = pe + L.PE_VALUE
+    for i, entries in parts.items():
+        ie = L.event_i.py_func(I, i)
+        I[ie + L.IE_FIRST_PART] = entries[0]
+        I[ie + L.IE_N_PARTS] = len(entries)
 
 
 def quantity_names() -> dict[str, int]:
@@ -452,7 +514,7 @@ def _action(m: Mission, label, a, n, index, P, I):
     I[ia + L.IA_STAGE] = index[a.stage] if a.stage is not None else -1
     if a.kind == "turning_frame":
         I[ia + L.IA_ARG] = L.FRAME_CODES[a.dynamics]
-    elif a.kind in ("deploy", "aero_config"):                               # issue 12 item 4
+    elif a.kind in ("deploy", "release", "aero_config"):
         I[ia + L.IA_ARG] = _action_target(m, a)
     else:
         I[ia + L.IA_ARG] = L.DYNAMICS_CODES[a.dynamics] if a.dynamics else -1
@@ -466,6 +528,8 @@ def compile_mission(m: Mission) -> Compiled:
     """The flat arrays (P, I, T) of a validated mission, with its parameter paths."""
     names = [s.name for s in m.stages]
     events, n_user = _implied_events(m)
+    hidden = _hidden_events(m, len(events))
+    events = events + [(label, ev) for label, ev, _, _ in hidden]
     na = sum(len(ev.actions) for _, ev in events)
     np_, ni = L.sizes(len(m.stages), len(events), na, len(_devices(m)), len(_configs(m)))
     P = np.full(np_, np.nan)
@@ -486,6 +550,7 @@ def compile_mission(m: Mission) -> Compiled:
     _initial_velocity(m, P, paths)
     _stages(m, P, I, tables, paths)
     _events(m, events, n_user, {n: i for i, n in enumerate(names)}, P, I, paths)
+    _event_links(m, len(events) - len(hidden), hidden, I, paths)
     _recovery(m, {n: i for i, n in enumerate(names)}, P, I, tables, paths)
     P = _routine_parameters(m, P, I, paths)
     return Compiled(m, P, I, tables.array(), paths, tuple(names), tuple(events), n_user,

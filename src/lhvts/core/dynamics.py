@@ -43,6 +43,7 @@ from lhvts.core.environment import (
     AIR_VA_X, AIR_VA_Y, AIR_VA_Z, air_state, store_air, wind_rate,
 )
 from lhvts.core.heating import stagnation_heat_flux
+from lhvts.core.layout import RT_FORCE, RT_PITCH_RATE, X_USER_F_A, X_USER_F_N, X_USER_RATE
 from lhvts.core.layout import (
     B_X, DYN_PROGRAM, DYN_RAMP, DYN_TURNING, GUIDE_NONE, GUIDE_ROUTINE, HEAT_LOAD, I_GRAVITY,
     I_N_XSTATE, I_PROGRAM_AZ_TAB, I_PROGRAM_TAB, I_RT_ELEV_ADDR, I_RT_FORCE_ADDR, I_RT_RATE_ADDR,
@@ -56,7 +57,7 @@ from lhvts.core.guidance import G_IDLE, active, command_axis, following
 from lhvts.core.phases import free, guided, ramp, translate, turning
 from lhvts.core.tables import interp1, slope1
 from lhvts.core.userfn import alpha_refresh, elevation_rate, extra_force, pitch_rate
-from lhvts.core.userfn import extra_state_rates
+from lhvts.core.userfn import check_outputs, extra_state_rates
 
 RAD = math.pi / 180.0
 
@@ -153,6 +154,7 @@ def phase_rates(t, s, air, a_x, a_y, a_z, b_x, b_y, b_z, n_x, n_y, n_z, split, P
         if I[I_RT_RATE_ADDR] != 0:  # issue 14: a during-routine commands the pitch rate
             translate(a_x, a_y, a_z, dy)
             pitch_about(s, pitch_rate(t, s, P, I, aux), dy, aux)
+            check_outputs(RT_PITCH_RATE, t, aux[X_USER_RATE], 0.0, M)
         else:
             free(s, a_x, a_y, a_z, M, dy, aux)
 
@@ -188,6 +190,7 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
         f_x += u_x                  # values stored above)
         f_y += u_y
         f_z += u_z
+        check_outputs(RT_FORCE, t, aux[X_USER_F_A], aux[X_USER_F_N], M)
     a_x = f_x + g_x
     a_y = f_y + g_y
     a_z = f_z + g_z
@@ -217,4 +220,4 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     aux[X_HEAT_FLUX] = heat_flux
     # 6. issue 14 items 2, 5: a states routine's extra states (after every aux value is set)
     if I[I_N_XSTATE] > 0:
-        extra_state_rates(t, s, P, I, aux, dy)
+        extra_state_rates(t, s, P, I, M, aux, dy)

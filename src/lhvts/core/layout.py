@@ -22,6 +22,7 @@ ACTION_CODES = dict(_R.CODES["ACT_"])
 DYNAMICS_CODES = dict(_R.CODES["DYN_"])
 DYNAMICS_NAMES = {v: k for k, v in DYNAMICS_CODES.items()}
 FRAME_CODES = dict(_R.CODES["FRAME_"])
+RT_CODES = dict(_R.CODES["RT_"])         # during-routine hooks (a non-finite output)
 SCHEME_CODES = dict(_R.CODES["SCHEME_"])
 METHOD_CODES = dict(_R.CODES["METHOD_"])
 STATUS_TEXT = {i: text for i, (_, text) in enumerate(_R.STATUS) if i != 0}

@@ -315,6 +315,13 @@ I_EVENT = _b("IE_", "IE_N", "I, per event", [
     # issue 12 item 4: recovery
     ("IE_INERT", "0/1", "", "every action deploys a disabled device: never armed nor located, "
      "so it cannot change the flight"),
+    # arming (``after``) and compound conditions (a list of levels, COND_ALL)
+    ("IE_ARMS", "index", "", "the event this one arms when it fires (its ``after`` condition), "
+     "-1 if none"),
+    ("IE_PART_OF", "index", "", "the compound event this entry is a level of (never fires "
+     "itself), -1 if none"),
+    ("IE_FIRST_PART", "index", "", "COND_ALL: the event entry of its first level"),
+    ("IE_N_PARTS", "-", "", "COND_ALL: the number of its levels (consecutive entries)"),
 ])
 
 I_ACTION = _b("IA_", "IA_N", "I, per action", [
@@ -385,6 +392,10 @@ M_GLOBAL = _b("M_", "M_NG", "M, global", [
     ("M_TT_Z", "-", "E", "unit tangent, z"),
     ("M_BANK", "rad", "A", "bank angle in force (lift turned about v_A; positive to the right)"),
     ("M_BANK_T0", "s", "", "start of the bank schedule in force (NaN: the constant M_BANK)"),
+    # a during-routine's output that is not finite (the flight reports the routine)
+    ("M_RT_BAD", "code", "", "first during-routine hook (RT_*) that returned a non-finite "
+     "value, 0: none"),
+    ("M_RT_BAD_T", "s", "", "the time of that call"),
 ], extra=1)
 
 M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
@@ -399,6 +410,7 @@ M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
 # issue 12 item 4: recovery
 M_RECOVERY = _b("MR_", "MR_N", "M, per recovery device (after the stages)", [
     ("MR_DEPLOY_T", "s", "", "deployment time (NaN: not deployed)"),
+    ("MR_RELEASE_T", "s", "", "release time (release:; NaN: attached): no drag from then on"),
 ])
 
 # ---- aux: what one right-hand-side call computed besides the derivative
@@ -574,6 +586,9 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
     ("Y_FAIL_T", "s", "", "time of a failure", None),
     ("Y_FAIL_CODE", "code", "", "failure status (ST_*)", None),
     ("Y_FAIL_PHASE", "code", "", "dynamic model at the failure", None),
+    ("Y_RT_BAD", "code", "", "M_RT_BAD at the end: a during-routine hook (RT_*) that returned a "
+     "non-finite value", None),
+    ("Y_RT_BAD_T", "s", "", "the time of its first non-finite output", None),
     ("Y_WARN", "bits", "", "plausibility warnings (WARN_*)", None),
     # issue 14 item 4: heating (NaN where the topmost stage has no nose radius)
     ("Y_QH_V", "W/m^2", "A", "max stagnation-point heat flux (the whole flight)",
@@ -707,7 +722,11 @@ CODES: dict[str, dict[str, int]] = {
               "guidance": 13,  # internal (issue 14 item 3): a switch of the attitude command
               # issue 14: routines -- above:/below:<quantity>:<value> on a named aux value;
               # the engine's code is quantity + 2 k (+1 for above) for aux slot k
-              "below": 14, "above": 15, "quantity": 64},
+              "below": 14, "above": 15,
+              # above environment.ground_altitude_m (altitude_* are above the ellipsoid)
+              "height_below": 16, "height_above": 17,
+              "all": 18,       # internal: a compound condition (every level of its parts holds)
+              "quantity": 64},
     "ACT_": {"ignite": 0, "jettison": 1, "dynamics": 2, "pitch_rate_dps": 3, "elevation_deg": 4,
              "stop": 5, "turning_frame": 6,
              # issue 14 item 3: guidance
@@ -715,7 +734,11 @@ CODES: dict[str, dict[str, int]] = {
              "deploy": 9, "aero_config": 10,    # issue 12 item 4: recovery
              "alpha_routine": 11,               # issue 14: routines
              "flight_path_deg": 12,
-             "bank_deg": 13, "bank_schedule": 14},      # issue 13: bank angle            # issue 14 item 3: the flight-path hold
+             "bank_deg": 13, "bank_schedule": 14,
+             "release": 15,                     # a recovery device cut away: its drag stops
+             # internal: the implied rail-exit switch to the turning model, which keeps an
+             # attitude command given at the same instant (an explicit action wins)
+             "turning_at_rail_exit": 16},      # issue 13: bank angle            # issue 14 item 3: the flight-path hold
     "DYN_": {"ramp": 0, "turning": 1, "free": 2, "program": 3},
     "FRAME_": {"air": 0, "inertial": 1, "trim": 2},
     # issue 14 item 3: guidance (attitude commands, M_GUIDE)
@@ -727,7 +750,10 @@ CODES: dict[str, dict[str, int]] = {
     "START_": {"rail": 0, "state": 1},
     "MASS_": {"impulse": 0, "isp": 1, "table": 2},
     "TAB_": {"none": 0, "mach": 1, "alpha": 2, "mach_alpha": 3},
-    "EV_": {"armed": 0, "pending": 1, "done": 2},        # event states in the flight loop
+    "EV_": {"armed": 0, "pending": 1, "done": 2,         # event states in the flight loop
+            "waiting": 3},                                # not armed yet: its after condition
+    # the during-routine hooks, for M_RT_BAD (a non-finite output)
+    "RT_": {"none": 0, "force": 1, "pitch_rate": 2, "elevation": 3, "alpha": 4, "states": 5},
 }
 
 STATUS = (   # engine status codes: (name, text); ST_OK first

@@ -24,7 +24,9 @@ from lhvts.core.environment import air_state, store_air
 from lhvts.core.layout import (
     I_RT_ALPHA_ADDR, I_RT_ALPHA_P, I_RT_ELEV_ADDR, I_RT_ELEV_P,
     I_RT_FORCE_ADDR, I_RT_FORCE_FRAME, I_RT_FORCE_P, I_RT_RATE_ADDR, I_RT_RATE_P, I_RT_STATES_ADDR,
-    I_RT_STATES_P, M_GUIDE_RATE, M_GUIDE_VALUE, M_RT_ELEV_START, M_T_MID, NSTATE, P_MAX_PITCH_RATE_DPS, X_TIME_S, X_T_MID, X_USER_ALPHA, X_USER_ALPHA_RATE,
+    I_RT_STATES_P, M_GUIDE_RATE, M_GUIDE_VALUE, M_RT_BAD, M_RT_BAD_T, M_RT_ELEV_START, M_T_MID,
+    NSTATE, P_MAX_PITCH_RATE_DPS, RT_ALPHA, RT_ELEVATION, RT_STATES, X_TIME_S, X_T_MID,
+    X_USER_ALPHA, X_USER_ALPHA_RATE,
     X_USER_ELEV, X_USER_ELEV_RATE, X_USER_F_A, X_USER_F_N, X_USER_RATE,
 )
 
@@ -56,6 +58,16 @@ def call_routine(addr, t, y, aux, P, p_off, out_off):
     """Call the C function at ``addr`` with (t, y, aux, P + p_off, aux + out_off): its outputs
     land in aux slots."""
     call_routine_into(addr, t, y, aux, P, p_off, aux, out_off)
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def check_outputs(hook, t, a, b, M):
+    """A during-routine's outputs a, b: the first non-finite one marks its hook (RT_*) and the
+    time in M, so that the flight names the routine instead of the failure it causes (a vehicle
+    that never leaves the rail, a step size underflow)."""
+    if not (math.isfinite(a) and math.isfinite(b)) and M[M_RT_BAD] == 0.0:
+        M[M_RT_BAD] = hook
+        M[M_RT_BAD_T] = t
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -97,6 +109,7 @@ def elevation_command(t, s, P, I, M, aux):
     slope is that interval's, as the built-in pitch program's is)."""
     aux[X_T_MID] = M[M_T_MID]
     call_routine(I[I_RT_ELEV_ADDR], t, s, aux, P, I[I_RT_ELEV_P], X_USER_ELEV)
+    check_outputs(RT_ELEVATION, t, aux[X_USER_ELEV], aux[X_USER_ELEV_RATE], M)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -131,6 +144,7 @@ def alpha_refresh(t, s, P, I, M, aux):
     guidance reads them as M[M_GUIDE_VALUE], M[M_GUIDE_RATE] (GUIDE_ROUTINE in
     ``guidance.alpha_command``)."""
     call_routine(I[I_RT_ALPHA_ADDR], t, s, aux, P, I[I_RT_ALPHA_P], X_USER_ALPHA)
+    check_outputs(RT_ALPHA, t, aux[X_USER_ALPHA], aux[X_USER_ALPHA_RATE], M)
     M[M_GUIDE_VALUE] = aux[X_USER_ALPHA]
     M[M_GUIDE_RATE] = aux[X_USER_ALPHA_RATE]
 
@@ -147,12 +161,14 @@ def alpha_at(t, y, P, I, T, M, aux):
 # issue 14 items 2 and 5: extra states (hook "states"), their derivatives into dy[NSTATE:]
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def extra_state_rates(t, s, P, I, aux, dy):
+def extra_state_rates(t, s, P, I, M, aux, dy):
     """The states routine's derivatives of the extra states, into dy[NSTATE:] (it sees the
     whole state and every aux value of this right-hand-side call). Unbound (address 0: the
     arrays of ``compile_mission`` flown without ``routines.bind``) they stay constant."""
     if I[I_RT_STATES_ADDR] != 0:
         call_routine_into(I[I_RT_STATES_ADDR], t, s, aux, P, I[I_RT_STATES_P], dy, NSTATE)
+        for k in range(NSTATE, dy.shape[0]):
+            check_outputs(RT_STATES, t, dy[k], 0.0, M)
     else:
         for k in range(NSTATE, dy.shape[0]):
             dy[k] = 0.0

@@ -143,6 +143,9 @@ NO_HISTORY_NOTE = ("no history recorded (a summary-only flight): the ground trac
                    "out; the events, the impact and the range-safety area are written")
 
 
+NOTE = "note"       # the event log's entries that note something (no state of their own)
+
+
 def trajectory_features(traj, events: Iterable[Mapping] | None = None, range_safety=None,
                         notes: list | None = None) -> list[GeoFeature]:
     """A flight's features: the ground track from the history's ``latitude_deg``,
@@ -164,7 +167,7 @@ def trajectory_features(traj, events: Iterable[Mapping] | None = None, range_saf
     for e in (traj.events if events is None else events):
         e = dict(e)
         name = str(e.pop("event", "event"))
-        if name == "impact" and has_impact:
+        if (name == "impact" and has_impact) or name == NOTE:   # a note is no place
             continue
         if "when" in e:                  # a mission file's own event: what it fired on and did
             do = e.get("do", [])

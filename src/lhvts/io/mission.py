@@ -201,7 +201,8 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "cd_power_on": _Key("table"),
     },
     "event": {
-        "when": _Key("string", _REQ),
+        "when": _Key("list", _REQ),          # a condition string, or a list of level conditions
+        "after": _Key("string"),             # the arming condition
         "delay_s": _Key("number", 0.0, (">=0",)),
         "do": _Key("list", _REQ),
     },
@@ -284,9 +285,13 @@ _TABLES = {
 _COND_PLAIN = ("rail_exit", "apogee", "impact")
 _COND_STAGE = ("burnout", "ignition")
 _COND_NUMBER = {"time": (">=0",), "altitude_below": (), "altitude_above": (),
+                "height_below": (), "height_above": (),        # above environment.ground_altitude_m
                 "mach_below": (">=0",), "mach_above": (">=0",),
                 "dynamic_pressure_below": (">=0",), "dynamic_pressure_above": (">=0",)}
 _COND_QUANTITY = ("above", "below")    # issue 14: above:/below:<quantity>:<value>
+# the conditions that are states (a level above or below a value): the elements of a compound
+# condition; the others are instants (time:, burnout:, apogee ...) and go into `after`
+_COND_LEVEL = tuple(k for k in _COND_NUMBER if k != "time") + _COND_QUANTITY
 _COND_FORMS = (["time:<s>", "rail_exit", "burnout:<stage>", "ignition:<stage>", "apogee", "impact"]
                + [f"{k}:<value>" for k in _COND_NUMBER if k != "time"]
                + [f"{k}:<quantity>:<value>" for k in _COND_QUANTITY])
@@ -295,10 +300,10 @@ _ACTION_FORMS = ["ignite:<stage>", "jettison:<stage>", "dynamics:<ramp|turning|f
                  "turning_frame:<air|inertial|trim>", "stop", "alpha_deg:<value>",
                  "alpha_schedule", "alpha_routine", "flight_path_deg:<value>",
                  "deploy:<device>", "aero_config:<stage>.<config>",   # issue 12 item 4
-                 "bank_deg:<value>", "bank_schedule"]                 # issue 13
+                 "bank_deg:<value>", "bank_schedule", "release:<device>"]
 _ACTION_NAMES = ["ignite", "jettison", "dynamics", "pitch_rate_dps", "elevation_deg",
                  "turning_frame", "stop", "alpha_deg", "alpha_schedule", "deploy", "aero_config",
-                 "alpha_routine", "flight_path_deg", "bank_deg", "bank_schedule"]
+                 "alpha_routine", "flight_path_deg", "bank_deg", "bank_schedule", "release"]
 _ALPHA_RANGE = (">-90", "<90")
 BASE_AERO_CONFIG = "default"     # aero_config:<stage>.default: back to the stage's own [stage.aero]
 _TURNING_FRAMES = ("air", "inertial", "trim")
@@ -764,13 +769,7 @@ def _motor(d, prefix, ctx) -> spec.Motor:
         remaining = _table(v["propellant_remaining"], "propellant_remaining", rkey, ctx)
         if np.any(np.diff(remaining.values) > 0):
             raise ctx.err("remaining propellant must not increase with time", f"{rkey}.mass_kg")
-    propellant = v["propellant_mass_kg"]
-    if propellant is not None and eng_propellant is not None and eng_propellant > 0 \
-            and abs(propellant - eng_propellant) > 0.01 * eng_propellant:
-        ctx.warn(f"{_fmt(propellant)} kg differs from the propellant mass {_fmt(eng_propellant)} kg "
-                 f"in the RASP header of '{v['thrust']}' by more than 1 % "
-                 f"({100 * (propellant / eng_propellant - 1):+.1f} %); {_fmt(propellant)} kg is used",
-                 f"{prefix}.propellant_mass_kg")
+    propellant = v["propellant_mass_kg"]     # given: it wins over a .eng header's, silently
     if propellant is None:
         if eng_propellant is not None:
             propellant = eng_propellant
@@ -1084,9 +1083,9 @@ def _action(text, stages, last_stage, has_program, key, ctx, has_schedule=False)
             raise ctx.err(f"'{kind}' needs a value: '{kind}:<value>'", key)
         ranges = _action_ranges(kind)
         return spec.Action(kind, value=_arg_number(arg, f"'{text}'", ranges, key, ctx))
-    if kind == "deploy":                                                    # issue 12 item 4
-        st, dev = _device_ref(arg or "", text, stages, key, ctx)
-        return spec.Action("deploy", stage=st, target=dev)
+    if kind in ("deploy", "release"):        # a recovery device opens / is cut away
+        st, dev = _device_ref(arg or "", text, stages, key, ctx, kind)
+        return spec.Action(kind, stage=st, target=dev)
     if kind == "aero_config":
         st, cfg = _config_ref(arg or "", text, stages, key, ctx)
         return spec.Action("aero_config", stage=st, target=cfg)
@@ -1102,13 +1101,15 @@ def _action_ranges(kind: str) -> tuple[str, ...]:
             "flight_path_deg": _ALPHA_RANGE, "bank_deg": (">=-180", "<=180")}.get(kind, ())
 
 
-def _device_ref(arg: str, text: str, stages: dict[str, spec.Stage], key, ctx) -> tuple[str, str]:
+def _device_ref(arg: str, text: str, stages: dict[str, spec.Stage], key, ctx,
+                verb: str = "deploy") -> tuple[str, str]:
     """(stage, device) of ``deploy:<device>`` (a name one stage has) or
-    ``deploy:<stage>.<device>``."""
+    ``deploy:<stage>.<device>`` (``verb``: deploy or release)."""
     every = [f"{s.name}.{r.name}" for s in stages.values() for r in s.recovery]
     listed = f" (devices: {', '.join(every)})" if every else " (the mission has no [[stage.recovery]])"
     if not arg:
-        raise ctx.err(f"'{text}' needs a device: 'deploy:<device>' or 'deploy:<stage>.<device>'", key)
+        raise ctx.err(f"'{text}' needs a device: '{verb}:<device>' or '{verb}:<stage>.<device>'",
+                      key)
     if "." in arg:
         st, _, dev = arg.partition(".")
         _stage_ref(st, text, stages, key, ctx)
@@ -1124,7 +1125,7 @@ def _device_ref(arg: str, text: str, stages: dict[str, spec.Stage], key, ctx) ->
                       f"{listed}", key)
     if len(owners) > 1:
         raise ctx.err(f"'{text}': stages {', '.join(owners)} each have a device '{arg}'; write "
-                      f"'deploy:<stage>.{arg}' (e.g. 'deploy:{owners[0]}.{arg}')", key)
+                      f"'{verb}:<stage>.{arg}' (e.g. '{verb}:{owners[0]}.{arg}')", key)
     return owners[0], arg
 
 
@@ -1159,7 +1160,9 @@ def _events(raw_events, stages: tuple[spec.Stage, ...], has_rail, has_program, c
         if not isinstance(d, dict):
             raise ctx.err(f"expected a table, got {_what(d)}; write [[event]] sections", prefix)
         v = _section(d, _SCHEMA["event"], prefix, ctx)
-        when = _condition(v["when"], by_name, has_rail, f"{prefix}.when", ctx)
+        when = _when(v["when"], by_name, has_rail, f"{prefix}.when", ctx)
+        after = (None if v["after"] is None
+                 else _condition(v["after"], by_name, has_rail, f"{prefix}.after", ctx))
         do = v["do"]
         if isinstance(do, str):
             do = [do]
@@ -1170,8 +1173,52 @@ def _events(raw_events, stages: tuple[spec.Stage, ...], has_rail, has_program, c
             raise ctx.err("an event needs at least one action", f"{prefix}.do")
         actions = tuple(_action(a, by_name, stages[-1].name, has_program, f"{prefix}.do", ctx,
                                 has_schedule) for a in do)
-        out.append(spec.Event(when=when, actions=actions, delay_s=v["delay_s"]))
+        ev = spec.Event(when=when, actions=actions, delay_s=v["delay_s"], after=after)
+        _check_event_form(ev, prefix, ctx)
+        out.append(ev)
     return tuple(out)
+
+
+def _when(v, stages, has_rail, key, ctx) -> spec.Condition | tuple[spec.Condition, ...]:
+    """``when``: one condition string, or a list of them (a compound condition)."""
+    if not isinstance(v, list):
+        return _condition(v, stages, has_rail, key, ctx)
+    return tuple(_condition(c, stages, has_rail, f"{key}[{k}]", ctx) for k, c in enumerate(v))
+
+
+def _check_event_form(ev: spec.Event, prefix: str, ctx) -> None:
+    """The rules of a compound condition and of an arming condition, the same for a mission
+    file and a Mission built in Python: a compound condition lists at least one level condition
+    (altitude, height, Mach, dynamic pressure, above:/below:), each a state; an instant
+    (time:, burnout:, apogee ...) cannot be a state and belongs in ``after``; ``after`` is one
+    condition."""
+    if ev.compound:
+        if not ev.when:
+            raise ctx.err("a list of conditions needs at least one, such as "
+                          "[\"altitude_below:5000\", \"mach_below:0.9\"]", f"{prefix}.when")
+        for k, c in enumerate(ev.when):
+            if not isinstance(c, spec.Condition):
+                raise ctx.err(f"expected a lhvts.spec.Condition, got {type(c).__name__}",
+                              f"{prefix}.when[{k}]")
+            if c.kind not in _COND_LEVEL:
+                raise ctx.err(f"'{_condition_text(c)}' is an instant, not a state: the elements "
+                              f"of a list of conditions are levels ({', '.join(_COND_LEVEL)}), "
+                              "all holding when the event fires; write an instant as "
+                              f"after = \"{_condition_text(c)}\"", f"{prefix}.when[{k}]")
+    if ev.after is not None and not isinstance(ev.after, spec.Condition):
+        raise ctx.err(f"expected one condition (a lhvts.spec.Condition), got "
+                      f"{type(ev.after).__name__}", f"{prefix}.after")
+
+
+def _condition_text(c: spec.Condition) -> str:
+    """The mission file's words for a condition (messages)."""
+    if c.kind in _COND_STAGE:
+        return f"{c.kind}:{c.stage}"
+    if c.kind in _COND_NUMBER:
+        return f"{c.kind}:{_fmt(c.value)}"
+    if c.kind in _COND_QUANTITY:
+        return f"{c.kind}:{c.quantity}:{_fmt(c.value)}"
+    return c.kind
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1701,23 +1748,14 @@ def _spec_events(m: spec.Mission, by_name: dict[str, spec.Stage], ctx) -> None:
         if not isinstance(ev, spec.Event):
             raise ctx.err(f"expected a lhvts.spec.Event, got {type(ev).__name__}", prefix)
         _scalar(_spec_value(ev.delay_s), _SCHEMA["event"]["delay_s"], f"{prefix}.delay_s", ctx)
-        c, key = ev.when, f"{prefix}.when"
-        if not isinstance(c, spec.Condition):
-            raise ctx.err(f"expected a lhvts.spec.Condition, got {type(c).__name__}", key)
-        if c.kind in _COND_STAGE:
-            _stage_ref(c.stage or "", f"{c.kind}:{c.stage}", by_name, key, ctx, motor=True)
-        elif c.kind in _COND_NUMBER:
-            _scalar(_spec_value(c.value), _Key("number", ranges=_COND_NUMBER[c.kind]), f"{key} ({c.kind})", ctx)
-        elif c.kind in _COND_QUANTITY:
-            _quantity(str(c.quantity), key, ctx)
-            _scalar(_spec_value(c.value), _Key("number"), f"{key} ({c.kind})", ctx)
-        elif c.kind == "rail_exit" and m.launch is None:
-            raise ctx.err("'rail_exit' never happens: the mission starts from an initial state, "
-                          "not on a rail", key)
-        elif c.kind not in _COND_PLAIN:
-            raise ctx.err(_unknown(c.kind, list(_COND_PLAIN) + list(_COND_STAGE) + list(_COND_NUMBER)
-                                   + list(_COND_QUANTITY),
-                                   "condition"), key)
+        _check_event_form(ev, prefix, ctx)
+        if ev.compound:
+            for k, c in enumerate(ev.when):
+                _spec_condition(c, by_name, m.launch is not None, f"{prefix}.when[{k}]", ctx)
+        else:
+            _spec_condition(ev.when, by_name, m.launch is not None, f"{prefix}.when", ctx)
+        if ev.after is not None:
+            _spec_condition(ev.after, by_name, m.launch is not None, f"{prefix}.after", ctx)
         key = f"{prefix}.do"
         for a in ev.actions:      # no actions: a marker event (logged), allowed in Python
             if not isinstance(a, spec.Action):
@@ -1750,15 +1788,36 @@ def _spec_events(m: spec.Mission, by_name: dict[str, spec.Stage], ctx) -> None:
                 if not any(r.kind == "during" and r.hook == "alpha" for r in m.routines):
                     raise ctx.err("'alpha_routine' needs a [[routine]] with kind = \"during\" "
                                   "and hook = \"alpha\"", key)
-            elif a.kind == "deploy":                                        # issue 12 item 4
-                _device_ref(f"{a.stage}.{a.target}", f"deploy:{a.stage}.{a.target}", by_name,
-                            key, ctx)
+            elif a.kind in ("deploy", "release"):
+                _device_ref(f"{a.stage}.{a.target}", f"{a.kind}:{a.stage}.{a.target}", by_name,
+                            key, ctx, a.kind)
             elif a.kind == "aero_config":
                 _config_ref(f"{a.stage}.{a.target}", f"aero_config:{a.stage}.{a.target}",
                             by_name, key, ctx)
             elif a.kind != "stop":
                 raise ctx.err(_unknown(a.kind, _ACTION_NAMES, "action"), key)
     _check_guidance(m.events, m.guidance, ctx)
+
+
+def _spec_condition(c, by_name: dict[str, spec.Stage], has_rail: bool, key: str, ctx) -> None:
+    """One condition of a Mission built in Python (``when``, an element of a compound ``when``,
+    or ``after``)."""
+    if not isinstance(c, spec.Condition):
+        raise ctx.err(f"expected a lhvts.spec.Condition, got {type(c).__name__}", key)
+    if c.kind in _COND_STAGE:
+        _stage_ref(c.stage or "", f"{c.kind}:{c.stage}", by_name, key, ctx, motor=True)
+    elif c.kind in _COND_NUMBER:
+        _scalar(_spec_value(c.value), _Key("number", ranges=_COND_NUMBER[c.kind]),
+                f"{key} ({c.kind})", ctx)
+    elif c.kind in _COND_QUANTITY:
+        _quantity(str(c.quantity), key, ctx)
+        _scalar(_spec_value(c.value), _Key("number"), f"{key} ({c.kind})", ctx)
+    elif c.kind == "rail_exit" and not has_rail:
+        raise ctx.err("'rail_exit' never happens: the mission starts from an initial state, "
+                      "not on a rail", key)
+    elif c.kind not in _COND_PLAIN:
+        raise ctx.err(_unknown(c.kind, list(_COND_PLAIN) + list(_COND_STAGE) + list(_COND_NUMBER)
+                               + list(_COND_QUANTITY), "condition"), key)
 
 
 def _check_guidance(events, guidance: spec.Guidance, ctx) -> None:
@@ -2163,15 +2222,28 @@ class _InText:
         self.holder[self.index] = f"{self._parts()[0]}:{text}"
 
 
+def _has_number(text) -> bool:
+    return isinstance(text, str) and (_split(text)[0] in _COND_NUMBER
+                                      or _split(text)[0] in _COND_QUANTITY)
+
+
 def _event_number_slots(i: int, ev: dict) -> Iterator[_Slot]:
-    """``event.<i>.value`` (the number of a time:/altitude_below:/... condition) and
-    ``event.<i>.do.<j>`` (the value of a pitch_rate_dps:/elevation_deg: action), where the
-    event's strings take one."""
+    """``event.<i>.value`` (the number of a time:/altitude_below:/... condition; of a list of
+    conditions: ``event.<i>.when.<k>.value``), ``event.<i>.after.value`` (of the arming
+    condition) and ``event.<i>.do.<j>`` (the value of a pitch_rate_dps:/elevation_deg:
+    action), where the event's strings take one."""
     when = ev.get("when")
-    if isinstance(when, str) and (_split(when)[0] in _COND_NUMBER
-                                  or _split(when)[0] in _COND_QUANTITY):
+    if _has_number(when):
         c = _InText(ev, "when")
         yield _Slot(f"event.{i}.value", "value", _TEXT_NUMBER, lambda create, c=c: c, False)
+    for k, part in enumerate(when if isinstance(when, list) else ()):
+        if _has_number(part):
+            c = _InText(when, k)
+            yield _Slot(f"event.{i}.when.{k}.value", "value", _TEXT_NUMBER,
+                        lambda create, c=c: c, False)
+    if _has_number(ev.get("after")):
+        c = _InText(ev, "after")
+        yield _Slot(f"event.{i}.after.value", "value", _TEXT_NUMBER, lambda create, c=c: c, False)
     do = ev.get("do")
     if isinstance(do, str):             # a single action may be written without the list
         places = [(ev, "do")]
@@ -2224,7 +2296,7 @@ def _slots(raw: Mapping) -> Iterator[_Slot]:
     if isinstance(events, list):
         for i, ev in enumerate(events):
             if isinstance(ev, dict):
-                for key in ("when", "delay_s"):
+                for key in ("when", "after", "delay_s"):
                     yield _Slot(f"event.{i}.{key}", key, _SCHEMA["event"][key],
                                 lambda create, ev=ev: ev, True)
                 yield from _event_number_slots(i, ev)
@@ -2350,11 +2422,25 @@ def path_rule(mission: spec.Mission, path: str) -> _Key | None:
         if i >= len(mission.events):
             return None
         ev = mission.events[i]
-        if parts[2] == "value" and len(parts) == 3:
-            return _Key("number", ranges=_COND_NUMBER.get(ev.when.kind, ()))
+        c = _path_condition(ev, parts[2:])
+        if c is not None:
+            return _Key("number", ranges=_COND_NUMBER.get(c.kind, ()))
         if parts[2] == "do" and len(parts) == 4 and parts[3].isdigit() and int(parts[3]) < len(ev.actions):
             a = ev.actions[int(parts[3])]
             return _Key("number", ranges=_action_ranges(a.kind))
+    return None
+
+
+def _path_condition(ev: spec.Event, rest: list[str]) -> spec.Condition | None:
+    """The condition whose number the path's tail names: ``value`` (a single ``when``),
+    ``when.<k>.value`` (an element of a compound one), ``after.value``."""
+    if rest == ["value"] and not ev.compound:
+        return ev.when
+    if len(rest) == 3 and rest[0] == "when" and rest[1].isdigit() and rest[2] == "value" \
+            and ev.compound and int(rest[1]) < len(ev.when):
+        return ev.when[int(rest[1])]
+    if rest == ["after", "value"]:
+        return ev.after
     return None
 
 

@@ -406,6 +406,8 @@ EVENT_COLUMNS = (   # (summary key, header, scale, digits)
 def _event_label(e) -> str:
     """An event's label, with the mission file's condition and actions when known."""
     label = str(_get(e, "event"))
+    if label == "note":                   # a note of the event log: its text
+        return f"note: {_get(e, 'note')}"
     when, do = _get(e, "when"), _get(e, "do")
     if when is not None:
         label += f": {when}"

@@ -195,7 +195,8 @@ KEYS: dict[tuple[str, str], str] = {
                                       "the motor case; otherwise the header's total minus "
                                       "propellant mass is added to the inert mass.",
     ("motor", "propellant_mass_kg"): "Propellant mass. Required, unless a `.eng` header or a "
-                                     "`propellant_remaining` table gives it.",
+                                     "`propellant_remaining` table gives it; when given it "
+                                     "replaces a `.eng` header's value (no warning).",
     ("motor", "isp_s"): "Specific impulse: mass flow = thrust / (isp_s * isp_g0_mps2). Without "
                         "it the propellant burns in proportion to the impulse delivered.",
     ("motor", "isp_g0_mps2"): "The g0 of the specific impulse.",
@@ -221,7 +222,12 @@ KEYS: dict[tuple[str, str], str] = {
                             "equilibrium wall temperature (sigma eps T^4 = q).",
     ("aero", "sutton_graves_k"): "Sutton-Graves constant k in kg^0.5/m. Default 1.7415e-4 (Earth "
                                  "air; Sutton & Graves 1971, NASA TR R-376).",
-    ("event", "when"): "The condition (see Events below).",
+    ("event", "when"): "The condition (see Events below): one condition string, or a list of "
+                       "levels that must all hold (`[\"altitude_below:5000\", "
+                       "\"mach_below:0.9\"]`; see Compound conditions).",
+    ("event", "after"): "An arming condition (any condition string): the event is armed only "
+                        "once it has fired; a crossing condition then fires at its next "
+                        "crossing (see Arming).",
     ("event", "delay_s"): "The actions fire this long after the condition.",
     ("event", "do"): "The actions, in order (a single string is accepted too).",
     ("guidance", "max_pitch_rate_dps"): "The axis turns no faster than this (inertial pitch "
@@ -292,9 +298,12 @@ CONDITIONS: dict[str, str] = {
     "burnout": "the named stage's motor burns out",
     "ignition": "the named stage's motor ignites",
     "apogee": "the radial velocity changes sign from up to down",
-    "impact": "the altitude descends through 0",
-    "altitude_below": "the altitude descends through the value",
-    "altitude_above": "the altitude rises through the value",
+    "impact": "the altitude descends through the ground (`environment.ground_altitude_m`)",
+    "altitude_below": "the altitude above the ellipsoid (or sphere) descends through the value",
+    "altitude_above": "the altitude above the ellipsoid (or sphere) rises through the value",
+    "height_below": "the height above the ground (altitude minus "
+                    "`environment.ground_altitude_m`) descends through the value",
+    "height_above": "the height above the ground rises through the value",
     "mach_below": "the Mach number falls through the value",
     "mach_above": "the Mach number rises through the value",
     "dynamic_pressure_below": "the dynamic pressure falls through the value",
@@ -305,7 +314,8 @@ CONDITIONS: dict[str, str] = {
     "below": "the named quantity falls through the value",
 }
 
-CONDITION_UNITS = {"time": "s", "altitude_below": "m", "altitude_above": "m", "mach_below": "-",
+CONDITION_UNITS = {"time": "s", "altitude_below": "m", "altitude_above": "m", "height_below": "m",
+                   "height_above": "m", "mach_below": "-",
                    "mach_above": "-", "dynamic_pressure_below": "Pa",
                    "dynamic_pressure_above": "Pa"}
 
@@ -337,7 +347,10 @@ ACTIONS: dict[str, str] = {
                        "`alpha_deg:` is (model page, Guidance)",
     "deploy": "open a recovery device: `deploy:<name>` when one stage has a device of that name, "
               "else `deploy:<stage>.<name>`; nothing happens if the device is disabled, "
-              "already deployed, or its stage was jettisoned",
+              "already deployed or released, or its stage was jettisoned",
+    "release": "cut a recovery device away (a drogue when the main opens): its drag stops from "
+               "this instant; named as in `deploy:`; a device released before it opened never "
+               "opens",
     "bank_deg": "from now on turn the lift about the air-relative velocity by the value (deg, "
                 "in [-180, 180]; positive to the right of the flight, toward the pitch axis: a "
                 "lifting vehicle turns right and gains cross-range); held until the next "
@@ -660,7 +673,8 @@ def _tables_page() -> list[str]:
         "(a header row naming the same columns, `#` starts a comment line; a 2-D table in long "
         "form, columns `mach,alpha_deg,value`, one row per grid point). A thrust curve may also "
         "be a RASP `.eng` file (the first motor of the file; its header's propellant mass is used "
-        "when `propellant_mass_kg` is not given, a warning when that differs by more than 1 %; "
+        "when `propellant_mass_kg` is not given (a given `propellant_mass_kg` wins, without a "
+        "warning: the header's is often the loaded motor's nominal mass, not the curve's); "
         "its case mass, total minus propellant, is added to the stage's inert mass unless "
         "`motor_case_in_inert = true`). A CSV file of two numeric columns without a header row "
         "is read as (first breakpoint column, value column), with a warning. A thrust table "
@@ -697,7 +711,30 @@ def _events_page() -> list[str]:
         "an event ignites it; rail exit switches the ramp to the turning manoeuvre unless a "
         "`rail_exit` event sets the dynamics; the flight stops at impact or at `max_time_s`; "
         "with an attitude command, `guidance` logs each located switch under the pitch-rate "
-        "limit (the limit reached, the command caught up).",
+        "limit (the limit reached, the command caught up). An explicit action at an implied "
+        "event wins: `rail_exit -> alpha_deg:0` holds alpha 0 from rail exit (the implied "
+        "switch to the turning manoeuvre keeps a command given at that instant); a command "
+        "given earlier, on the rail, is replaced at rail exit, with a note in the event log.",
+        "",
+        "Arming: `after = \"apogee\"` (any condition) arms the event only once that "
+        "condition has fired (logged as `event[<i>] armed (after)`); a crossing condition then "
+        "fires at its next crossing, not at once because it already holds: "
+        "`when = \"mach_below:0.8\"` with `after = \"apogee\"` fires on the way down, not "
+        "near the apogee on the way up (where q is near 0: a device deployed where q < 10 Pa "
+        "gets a warning). A `time:` event armed after its time fires at once; an ignition or "
+        "burnout already past never fires.",
+        "",
+        "Compound conditions: `when` as a list of levels (`altitude_*`, `height_*`, `mach_*`, "
+        "`dynamic_pressure_*`, `above:`/`below:`), each read as a state (`altitude_below:5000` "
+        "holds below 5 km): the event fires at the located instant they all hold, where the "
+        "last one becomes true (not at the start, or at arming, if they all hold already). "
+        "Instants (`time:`, `burnout:`, `apogee` ...) are not states: write them as `after`. "
+        "The numbers of a list are the parameter paths `event.<i>.when.<k>.value`; of an "
+        "`after` condition `event.<i>.after.value`.",
+        "",
+        "Notes: the event log (`events.json`, the summary's `events`) also holds entries "
+        "`\"event\": \"note\"` with a `note` text, beside the events they concern (an "
+        "attitude command dropped at rail exit).",
         "",
         "### Conditions (`when`)",
         "",
@@ -764,7 +801,9 @@ def _paths_page() -> list[str]:
         "`environment.<key>`, `integrator.<key>`, `dynamics.<key>`, `window.<key>`, "
         "`mission.<key>`, `stage.<name>.<key>`, `stage.<name>.motor.<key>`, "
         "`stage.<name>.aero.<key>`, `stage.<name>.recovery.<device>.<key>`, `event.<i>.when`, "
-        "`event.<i>.delay_s` (the *path* column "
+        "`event.<i>.after`, `event.<i>.delay_s`, the numbers inside event strings "
+        "(`event.<i>.value`, `event.<i>.when.<k>.value`, `event.<i>.after.value`, "
+        "`event.<i>.do.<j>`) (the *path* column "
         "above). A path addresses the value written in the file or, where the key is absent from "
         "a section that applies, its default (`stage.S31.motor.thrust_scale` is 1.0 when not "
         "written). `--set PATH=VALUE` takes any of them (the value is read as TOML: numbers, "

@@ -1,7 +1,7 @@
 """Action dispatch: what an event does when it fires (ignite, jettison, switch the dynamic
 model, set the pitch rate or the axis elevation, set the turning frame, stop, start an attitude
-command: alpha_deg:, alpha_schedule, flight_path_deg:; see ``guidance``; deploy a recovery
-device, switch a stage's aerodynamic configuration). A new action is an ACT_ code in the
+command: alpha_deg:, alpha_schedule, flight_path_deg:; see ``guidance``; deploy or release a
+recovery device, switch a stage's aerodynamic configuration). A new action is an ACT_ code in the
 registry and a branch in ``do_actions``."""
 
 from __future__ import annotations
@@ -14,7 +14,9 @@ from lhvts.core import guidance
 from lhvts.core.integrate.events import arm_after
 from lhvts.core.layout import (
     ACT_AERO_CONFIG, ACT_ALPHA_DEG, ACT_ALPHA_ROUTINE, ACT_ALPHA_SCHEDULE, ACT_BANK_DEG,
-    ACT_BANK_SCHEDULE, ACT_DEPLOY, ACT_DYNAMICS, ACT_ELEVATION_DEG, ACT_FLIGHT_PATH_DEG,
+    ACT_BANK_SCHEDULE, ACT_DEPLOY, ACT_DYNAMICS, ACT_RELEASE, ACT_TURNING_AT_RAIL_EXIT,
+    ACT_ELEVATION_DEG, ACT_FLIGHT_PATH_DEG, DYN_TURNING, GUIDE_NONE, MR_RELEASE_T, M_GUIDE,
+    M_GUIDE_T0, M_GUIDE_VALUE,
     ACT_IGNITE, ACT_JETTISON, ACT_PITCH_RATE_DPS, ACT_STOP, ACT_TURNING_FRAME, DYN_PROGRAM,
     GUIDE_ALPHA, GUIDE_FLIGHT_PATH, GUIDE_ROUTINE, IA_ARG, IA_KIND, IA_STAGE, IE_FIRST_ACTION,
     IE_N_ACTIONS, IR_ENABLED, IR_STAGE, IS_HAS_MOTOR, I_N_STAGES, I_RT_ELEV_ADDR, I_SCHEDULE_AXIS,
@@ -105,6 +107,12 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
             M[M_FRAME] = I[ai + IA_ARG]
         elif kind == ACT_DEPLOY:                 # issue 12 item 4: recovery
             deploy(I[ai + IA_ARG], t, I, M)
+        elif kind == ACT_RELEASE:                # the device is cut away: no drag from t on
+            mb = device_m(I, I[ai + IA_ARG])
+            if not (M[mb + MR_RELEASE_T] == M[mb + MR_RELEASE_T]):
+                M[mb + MR_RELEASE_T] = t
+        elif kind == ACT_TURNING_AT_RAIL_EXIT:
+            turning_at_rail_exit(t, y, P, I, T, M)
         elif kind == ACT_AERO_CONFIG:
             M[stage_m(st) + MS_AERO_CFG] = I[ai + IA_ARG]
         elif kind == ACT_BANK_DEG:               # issue 13: the lift turned about v_A
@@ -116,11 +124,29 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
+def turning_at_rail_exit(t, y, P, I, T, M):
+    """The implied switch to the turning model at rail exit. An attitude command given at
+    this same instant (an explicit rail_exit event's alpha_deg:, flight_path_deg: ...) wins:
+    it is started again under the turning model (on the rail it only recorded its value);
+    a command given earlier, on the rail, is replaced (the flight's event log notes it)."""
+    if M[M_HELD] != 0.0:
+        return
+    keep = M[M_GUIDE] != GUIDE_NONE and M[M_GUIDE_T0] == t
+    guide = int(M[M_GUIDE])
+    value = M[M_GUIDE_VALUE]
+    guidance.stop(M)
+    M[M_DYN] = DYN_TURNING
+    if keep:
+        guidance.start(guide, value, t, y, P, I, T, M)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def deploy(d, t, I, M):
-    """Deploy recovery device d at t: only an enabled device, not deployed yet, of an attached
-    stage (a disabled device, or one jettisoned with its stage, does nothing)."""
+    """Deploy recovery device d at t: only an enabled device, not deployed yet nor released, of
+    an attached stage (a disabled device, or one jettisoned with its stage, does nothing)."""
     ib = device_i(I, d)
     mb = device_m(I, d)
     if (I[ib + IR_ENABLED] != 0 and I[ib + IR_STAGE] >= int(M[M_BOTTOM])
+            and not (M[mb + MR_RELEASE_T] == M[mb + MR_RELEASE_T])
             and not (M[mb + MR_DEPLOY_T] == M[mb + MR_DEPLOY_T])):
         M[mb + MR_DEPLOY_T] = t

@@ -22,14 +22,17 @@ from lhvts.core.roots import illinois   # also the flight-path hold's solve (fpa
 from lhvts.core.integrate.steppers import K_STAGE, step
 from lhvts.core.layout import NSTATE, NX
 from lhvts.core.layout import (
-    COND_ALTITUDE_ABOVE, COND_ALTITUDE_BELOW, COND_APOGEE, COND_BURNOUT,
-    COND_DYNAMIC_PRESSURE_ABOVE, COND_DYNAMIC_PRESSURE_BELOW, COND_GUIDANCE, COND_IGNITION,
+    COND_ALL, COND_ALTITUDE_ABOVE, COND_ALTITUDE_BELOW, COND_APOGEE, COND_BURNOUT,
+    COND_DYNAMIC_PRESSURE_ABOVE, COND_DYNAMIC_PRESSURE_BELOW, COND_GUIDANCE, COND_HEIGHT_ABOVE,
+    COND_HEIGHT_BELOW, COND_IGNITION,
     COND_IMPACT, COND_LIFTOFF, COND_MACH_ABOVE, COND_MACH_BELOW, COND_QUANTITY, COND_RAIL_EXIT,
-    COND_TIME, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, IE_COND, IE_INERT, IE_STAGE, I_METHOD,
+    COND_TIME, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, EV_WAITING, IE_ARMS, IE_COND,
+    IE_FIRST_PART, IE_INERT, IE_N_PARTS, IE_PART_OF, IE_STAGE, I_METHOD, MS_BURN_END_T,
+    MS_IGNITION_T,
     I_N_EVENTS, I_START, METHOD_RK4, M_DYN, M_HELD, M_LIFTED, PE_DELAY_S, PE_VALUE,
     P_RAIL_LENGTH_M, START_RAIL, WARN_RAIL, X_ALT_M, X_FREE_CLIMB, X_GUIDE_G, X_MACH, X_Q_PA,
     X_RAIL_ACC, X_RAIL_S_M, X_VA_MPS, X_VR_MPS, Y_RAIL_T, Y_RAIL_V, Y_WARN, event_i,
-    event_p,
+    event_p, stage_m,
 )
 
 ROOT_TOL = 1e-10         # state-event location tolerance (s)
@@ -41,7 +44,38 @@ NAN = math.nan
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def event_g(kind, value, t, y, aux, P, I):
-    """Event function of condition ``kind``; its sign change marks the condition."""
+    """Event function of condition ``kind``; its sign change marks the condition. For a
+    compound condition (COND_ALL) ``value`` is the event's index (``g_value``)."""
+    if kind == COND_ALL:
+        return all_g(int(value), t, y, aux, P, I)
+    return level_g(kind, value, t, y, aux, P, I)
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def g_value(P, I, e):
+    """The ``value`` argument of event e's function: its number, or its index (COND_ALL)."""
+    if I[event_i(I, e) + IE_COND] == COND_ALL:
+        return float(e)
+    return P[event_p(I, e) + PE_VALUE]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def all_g(e, t, y, aux, P, I):
+    """A compound condition: the smallest of its levels' functions, each oriented to be >= 0
+    where its level holds; >= 0 where all hold, crossing 0 upward where the last one becomes
+    true."""
+    ie = event_i(I, e)
+    g = math.inf
+    for k in range(I[ie + IE_FIRST_PART], I[ie + IE_FIRST_PART] + I[ie + IE_N_PARTS]):
+        kind = I[event_i(I, k) + IE_COND]
+        gk = level_g(kind, P[event_p(I, k) + PE_VALUE], t, y, aux, P, I)
+        g = min(g, -gk if downward(kind) else gk)
+    return g
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def level_g(kind, value, t, y, aux, P, I):
+    """Event function of a simple condition."""
     if kind == COND_RAIL_EXIT:
         return aux[X_RAIL_S_M] - P[P_RAIL_LENGTH_M]
     if kind == COND_LIFTOFF:
@@ -52,6 +86,8 @@ def event_g(kind, value, t, y, aux, P, I):
         return aux[X_ALT_M] - ground_altitude_m(P, I)
     if kind == COND_ALTITUDE_BELOW or kind == COND_ALTITUDE_ABOVE:
         return aux[X_ALT_M] - value
+    if kind == COND_HEIGHT_BELOW or kind == COND_HEIGHT_ABOVE:
+        return aux[X_ALT_M] - ground_altitude_m(P, I) - value
     if kind == COND_MACH_BELOW or kind == COND_MACH_ABOVE:
         return aux[X_MACH] - value
     if kind == COND_DYNAMIC_PRESSURE_BELOW or kind == COND_DYNAMIC_PRESSURE_ABOVE:
@@ -85,6 +121,7 @@ def is_state_event(kind):
 def downward(kind):
     """Conditions that fire when g crosses zero downwards."""
     return (kind == COND_APOGEE or kind == COND_IMPACT or kind == COND_ALTITUDE_BELOW
+            or kind == COND_HEIGHT_BELOW
             or kind == COND_MACH_BELOW or kind == COND_DYNAMIC_PRESSURE_BELOW
             or kind == COND_GUIDANCE
             or (kind >= COND_QUANTITY and (kind - COND_QUANTITY) % 2 == 0))
@@ -107,6 +144,40 @@ def arm_events(P, I, M, ev_state, ev_t):
             ev_t[e] = P[pe + PE_VALUE] + P[pe + PE_DELAY_S]
         if kind == COND_RAIL_EXIT and I[I_START] != START_RAIL:
             ev_state[e] = EV_DONE                 # no rail: never happens
+        if I[event_i(I, e) + IE_PART_OF] >= 0:    # a level of a compound event: never fires
+            ev_state[e] = EV_DONE
+    for e in range(I[I_N_EVENTS]):                # an event with an after condition waits
+        target = I[event_i(I, e) + IE_ARMS]
+        if target >= 0 and ev_state[target] != EV_DONE:
+            ev_state[target] = EV_WAITING
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def arm_target(e, t, P, I, M, ev_state, ev_t):
+    """Event e (an after condition) fired at t: the event it arms is armed now. A state event
+    then fires at its next crossing (its g, kept up to date while it waited, is the reference);
+    a time: event becomes pending at its time (at once if that has passed); an ignition or
+    burnout event of a motor already ignited becomes pending at its instant if that is still to
+    come, else it never fires."""
+    target = I[event_i(I, e) + IE_ARMS]
+    if target < 0 or ev_state[target] != EV_WAITING:
+        return
+    it = event_i(I, target)
+    kind = I[it + IE_COND]
+    delay = P[event_p(I, target) + PE_DELAY_S]
+    ev_state[target] = EV_ARMED
+    if kind == COND_TIME:
+        ev_state[target] = EV_PENDING
+        ev_t[target] = max(t, P[event_p(I, target) + PE_VALUE] + delay)
+    elif kind == COND_IGNITION or kind == COND_BURNOUT:
+        mb = stage_m(I[it + IE_STAGE])
+        if M[mb + MS_IGNITION_T] == M[mb + MS_IGNITION_T]:      # ignited already
+            when = M[mb + MS_IGNITION_T] if kind == COND_IGNITION else M[mb + MS_BURN_END_T]
+            if when >= t:
+                ev_state[target] = EV_PENDING
+                ev_t[target] = when + delay
+            else:
+                ev_state[target] = EV_DONE
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -192,7 +263,7 @@ def detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev
             continue
         if (kind == COND_RAIL_EXIT or kind == COND_LIFTOFF) and not on_ramp:
             continue
-        val = P[event_p(I, e) + PE_VALUE]
+        val = g_value(P, I, e)
         g1 = event_g(kind, val, t + hs, ynew, aux_end, P, I)
         gnew[e] = g1
         g0 = gprev[e]

@@ -46,8 +46,8 @@ from lhvts.core.integrate.design import (     # issue 12 item 7: summary
 )
 from lhvts.core.integrate.events import (
     EVENT_ARM, RAIL_SPEED_MIN_MPS, carried_g,
-    ROOT_TOL, arm_events, detect, event_g, illinois, is_state_event, lift_off, locate,
-    release_acceleration,
+    ROOT_TOL, arm_events, arm_target, detect, event_g, g_value, illinois, is_state_event,
+    lift_off, locate, release_acceleration,
 )
 from lhvts.core.integrate.extrema import (
     candidate, close_window, finish_extrema, monitor_value, monitors, open_window, restart_descent,
@@ -63,6 +63,7 @@ from lhvts.core.integrate.steppers import K_STAGE, project_attitude, step, turni
 from lhvts.core.layout import (
     B_N, COND_APOGEE, COND_DYNAMIC_PRESSURE_ABOVE, COND_GUIDANCE, COND_IMPACT, COND_LIFTOFF,
     COND_MACH_ABOVE, COND_RAIL_EXIT, DYN_PROGRAM, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING,
+    EV_WAITING, MR_RELEASE_T, M_RT_BAD, M_RT_BAD_T, Y_RT_BAD, Y_RT_BAD_T,
     GUIDE_NONE, GUIDE_ROUTINE, GUIDE_SCHEDULE_TIME, HEAT_LOAD, IE_COND, IE_N_ACTIONS, IE_REPEAT,
     I_BANK_TAB, I_DYN0, I_FRAME, I_MAX_STEPS, I_METHOD, I_N_DEVICES, I_N_EVENTS, I_N_STAGES,
     I_N_XSTATE, I_PROGRAM_TAB, I_SCHEDULE_TAB, I_START, I_XS_INIT_P, METHOD_RK4, MON_HEAT_RATE,
@@ -121,6 +122,7 @@ def start(P, I, T, M, y):
         M[stage_m(k) + MS_AERO_CFG] = 0.0         # each stage's own [stage.aero]
     for d in range(I[I_N_DEVICES]):
         M[device_m(I, d) + MR_DEPLOY_T] = NAN     # no recovery device deployed
+        M[device_m(I, d) + MR_RELEASE_T] = NAN    # nor released
     M[M_BANK] = 0.0
     M[M_BANK_T0] = NAN
     site_start(P, I, T, M, y)
@@ -222,6 +224,7 @@ def fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog):
                 st = do_actions(e, t, y, P, I, T, M, ev_state, ev_t)
                 if st != ST_OK:
                     status = st
+                arm_target(e, t, P, I, M, ev_state, ev_t)    # an after condition fired
     return nlog, status, any_fired
 
 
@@ -398,7 +401,10 @@ def fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gpr
     fired = False
     for e in range(I[I_N_EVENTS]):
         kind = I[event_i(I, e) + IE_COND]
-        if ev_state[e] != EV_ARMED or not is_state_event(kind):
+        if not is_state_event(kind) or (ev_state[e] != EV_ARMED and ev_state[e] != EV_WAITING):
+            continue
+        if ev_state[e] == EV_WAITING:       # not armed yet: its g follows the flight, the
+            gprev[e] = event_g(kind, g_value(P, I, e), t, y, aux, P, I)   # reference once armed
             continue
         if hloc[e] == hloc[e] and hloc[e] <= hs + ROOT_TOL:
             if kind == COND_APOGEE and not (aux[X_ALT_M] <= S[Y_APO_ALT]):   # the highest
@@ -431,15 +437,14 @@ def fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gpr
                 log_t[nlog] = t                 # logged now, armed for the next one
                 log_e[nlog] = e
                 nlog += 1
-                gprev[e] = event_g(kind, P[event_p(I, e) + PE_VALUE], t, y, aux, P, I)
+                gprev[e] = event_g(kind, g_value(P, I, e), t, y, aux, P, I)
             else:
                 ev_state[e] = EV_PENDING
                 ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
         elif gnew[e] == gnew[e] and not truncated:
             gprev[e] = carried_g(kind, gprev[e], gnew[e])   # computed at this state in detect
         else:
-            gprev[e] = carried_g(kind, gprev[e],
-                                 event_g(kind, P[event_p(I, e) + PE_VALUE], t, y, aux, P, I))
+            gprev[e] = carried_g(kind, gprev[e], event_g(kind, g_value(P, I, e), t, y, aux, P, I))
     return fired, nlog
 
 
@@ -699,6 +704,8 @@ def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
         S[Y_FAIL_T] = t
         S[Y_FAIL_CODE] = status
         S[Y_FAIL_PHASE] = M[M_DYN]
+    S[Y_RT_BAD] = M[M_RT_BAD]                     # a during-routine's non-finite output
+    S[Y_RT_BAD_T] = M[M_RT_BAD_T]
     return status
 
 
@@ -714,7 +721,7 @@ def finite_state(y):
 def initial_g(t, y, aux, P, I, gprev):
     """Every event function at the start (crossings are sign changes from there)."""
     for e in range(I[I_N_EVENTS]):
-        gprev[e] = event_g(I[event_i(I, e) + IE_COND], P[event_p(I, e) + PE_VALUE], t, y, aux, P, I)
+        gprev[e] = event_g(I[event_i(I, e) + IE_COND], g_value(P, I, e), t, y, aux, P, I)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
