@@ -23,14 +23,17 @@ import pytest
 import lhvts
 from lhvts.errors import InputError
 from lhvts.io.mission import builtin_path, check_mission, mission_from_dict
-from lhvts.spec import Condition, Event
+from lhvts.spec import Condition
 
 G0 = 9.80665
 
 
-def _v07_with_drogue(event: dict) -> dict:
-    """vsb30-v07 with a drogue on the payload and one more event."""
+def _v07_with_drogue(event: dict, main: bool = False) -> dict:
+    """vsb30-v07 with a drogue on the payload and one more event (event[4]); ``main``: its main
+    parachute enabled (deployed at 5 km on the way down: the payload, still at Mach 3 there,
+    only then becomes subsonic)."""
     raw = tomllib.loads(builtin_path("vsb30-v07").read_text())
+    raw["stage"][-1]["recovery"][0]["enabled"] = main
     raw["stage"][-1]["recovery"].append({"name": "drogue", "cds_m2": 1.5, "inflation_s": 1.0})
     raw["event"].append(event)
     return raw
@@ -49,19 +52,19 @@ def test_mach_below_drogue_fires_on_the_way_up_unless_armed_after_apogee():
     near the apogee (above 200 km, before the located apogee time) where q is below 10 Pa: the
     summary warns. With after = "apogee" it fires after the apogee, on the way down, where the
     Mach number falls through 0.8 (from above: Mach 0.8 in the history there, and higher just
-    before), and the warning is gone."""
-    up = _fly(_v07_with_drogue({"when": "mach_below:0.8", "do": ["deploy:drogue"]}))
+    before; below the main's 5 km), and the warning is gone."""
+    up = _fly(_v07_with_drogue({"when": "mach_below:0.8", "do": ["deploy:drogue"]}, True))
     s = up.summary()
     (e,) = _entry(up, "event[4]")
     assert e["altitude_m"] > 200e3 and e["time_s"] < s["apogee"]["time_s"]
     assert any("drogue" in w and "10 Pa" in w for w in s["warnings"]), s["warnings"]
     down = _fly(_v07_with_drogue({"when": "mach_below:0.8", "after": "apogee",
-                                  "do": ["deploy:drogue"]}))
+                                  "do": ["deploy:drogue"]}, True))
     s = down.summary()
     (armed,) = _entry(down, "event[4] armed (after)")
     (e,) = _entry(down, "event[4]")
     assert armed["time_s"] == pytest.approx(s["apogee"]["time_s"], abs=1e-9)
-    assert e["time_s"] > s["apogee"]["time_s"] and e["altitude_m"] < 50e3
+    assert e["time_s"] > s["apogee"]["time_s"] and e["altitude_m"] < 5000.0
     assert e["mach"] == pytest.approx(0.8, abs=1e-6)
     t, mach = down["time_s"], down["mach"]
     before = mach[(t < e["time_s"]) & (t > e["time_s"] - 2.0)]
@@ -82,41 +85,46 @@ def test_after_crossing_condition_waits_for_its_next_crossing():
 
 def test_compound_condition_fires_where_the_last_level_becomes_true():
     """Oracle: every level holds at the logged instant and the later one is exactly at its
-    value: altitude below 60 km and Mach below 3 on the descent (armed after the apogee). Each
-    alone fires elsewhere (the other level is not held there), and the compound fires at the
-    later of the two single-level instants."""
-    both = _fly(_v07_with_drogue({"when": ["altitude_below:60000", "mach_below:3"],
+    value: altitude below 100 km and Mach above 6 on the descent (armed after the apogee). Each
+    alone fires at its own crossing, and the compound fires at the later of the two."""
+    both = _fly(_v07_with_drogue({"when": ["altitude_below:100000", "mach_above:6"],
                                   "after": "apogee", "do": ["deploy:drogue"]}), record=False)
-    alt = _fly(_v07_with_drogue({"when": "altitude_below:60000", "after": "apogee",
+    alt = _fly(_v07_with_drogue({"when": "altitude_below:100000", "after": "apogee",
                                  "do": ["deploy:drogue"]}), record=False)
-    mach = _fly(_v07_with_drogue({"when": "mach_below:3", "after": "apogee",
+    mach = _fly(_v07_with_drogue({"when": "mach_above:6", "after": "apogee",
                                   "do": ["deploy:drogue"]}), record=False)
     (e,) = _entry(both, "event[4]")
     (ea,) = _entry(alt, "event[4]")
     (em,) = _entry(mach, "event[4]")
-    assert e["altitude_m"] < 60000.0 + 1e-3 and e["mach"] < 3.0 + 1e-6
+    assert ea["time_s"] != pytest.approx(em["time_s"], abs=1.0)     # the levels differ
+    assert e["altitude_m"] < 100000.0 + 1e-3 and e["mach"] > 6.0 - 1e-6
     last = max(ea, em, key=lambda d: d["time_s"])
     assert e["time_s"] == pytest.approx(last["time_s"], abs=1e-6)
     if last is ea:
-        assert e["altitude_m"] == pytest.approx(60000.0, abs=1e-3)
+        assert e["altitude_m"] == pytest.approx(100000.0, abs=1e-3)
     else:
-        assert e["mach"] == pytest.approx(3.0, abs=1e-6)
+        assert e["mach"] == pytest.approx(6.0, abs=1e-6)
 
 
 def test_compound_parameter_paths_move_the_levels():
     """Oracle: the same flight written in the file: the parameter path event.<i>.when.<k>.value
-    sets the k-th level's number; with the altitude level moved to 5 km (where the payload is
-    long subsonic) the event fires at the 5 km crossing, as the file with 5000 written does."""
-    raw = _v07_with_drogue({"when": ["altitude_below:60000", "mach_below:3"],
+    sets the k-th level's number; with the altitude level moved to 50 km the event fires where
+    the file with 50000 written fires (later than with 100 km), both levels holding there and
+    one of them at its value."""
+    raw = _v07_with_drogue({"when": ["altitude_below:100000", "mach_above:6"],
                             "after": "apogee", "do": ["deploy:drogue"]})
     from lhvts.io.mission import numeric_paths
-    assert numeric_paths(raw)["event.4.when.1.value"] == 3.0
-    tr = lhvts.simulate(mission_from_dict(raw), overrides=["event.4.when.0.value=5000"],
+    assert numeric_paths(raw)["event.4.when.1.value"] == 6.0
+    (e0,) = _entry(_fly(raw, record=False), "event[4]")
+    tr = lhvts.simulate(mission_from_dict(raw), overrides=["event.4.when.0.value=50000"],
                         record=False)
     (e,) = _entry(tr, "event[4]")
-    assert e["altitude_m"] == pytest.approx(5000.0, abs=1e-3)
+    assert e["time_s"] > e0["time_s"] + 1.0
+    assert e["altitude_m"] <= 50000.0 + 1e-3 and e["mach"] >= 6.0 - 1e-6
+    assert (e["altitude_m"] == pytest.approx(50000.0, abs=1e-3)
+            or e["mach"] == pytest.approx(6.0, abs=1e-6))
     written = copy.deepcopy(raw)
-    written["event"][4]["when"][0] = "altitude_below:5000"
+    written["event"][4]["when"][0] = "altitude_below:50000"
     (w,) = _entry(_fly(written, record=False), "event[4]")
     assert w["time_s"] == e["time_s"]
 
