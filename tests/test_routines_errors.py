@@ -106,8 +106,8 @@ def test_during_routine_writing_past_its_outputs_is_refused(capsys, tmp_path):
 def test_nan_force_from_a_routine_names_the_routine_not_the_rail(capsys, tmp_path, method):
     """Oracle: the routine's force is NaN from t = 0 (on the rail) or from t = 5 s (in flight):
     the message names routine[0], its file, NaN and the time of the first NaN (the first
-    right-hand-side call at or after t0: within one step), not "never leaves the rail" or
-    "step size underflow"."""
+    right-hand-side call at or after t0: within one step) as the cause, not "never leaves the
+    rail" or "step size underflow" (those may follow as what the NaN then did)."""
     for t0, expect in ((-1.0, 0.0), (5.0, 5.0)):
         src = ("import math\ndef skirt_drag(t, y, aux, p, out):\n"
                f"    out[0] = math.nan if t >= {t0} else 0.0\n    out[1] = 0.0\n")
@@ -115,6 +115,7 @@ def test_nan_force_from_a_routine_names_the_routine_not_the_rail(capsys, tmp_pat
         err = _fails(capsys, ["run", str(m), "--allow-code", "--no-plots", "--set",
                               f"integrator.method={method}", "--out", str(tmp_path / "o")])
         assert "routine[0]" in err and "drag_skirt.py" in err and "NaN" in err, err
-        assert "never leaves the rail" not in err and "underflow" not in err.split("failed")[0]
+        cause = err.split("then failed")[0]          # the failure it caused comes after
+        assert "never leaves the rail" not in cause and "underflow" not in cause, err
         t = float(err.split("at t = ")[1].split(" s")[0])
         assert expect <= t <= expect + 2.0, err       # the first call at or after t0
