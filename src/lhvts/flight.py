@@ -185,8 +185,9 @@ def deployment_warnings(summary: dict) -> list[str]:
             where = f" at {alt / 1e3:.4g} km" if alt is not None else ""
             out.append(f"recovery device {key} deployed{where} where the dynamic pressure is "
                        f"{q:.3g} Pa, below {DEPLOY_Q_MIN_PA:g} Pa: a canopy cannot inflate "
-                       "there (did its event fire on the way up? an after = \"apogee\" "
-                       "condition arms it for the descent)")
+                       "there (an event that fired high up, near the apogee? after = "
+                       "\"apogee\" arms it for the descent, a level such as "
+                       "dynamic_pressure_above: keeps it where the air can open it)")
     return out
 
 

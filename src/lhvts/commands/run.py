@@ -43,7 +43,7 @@ def _events(traj, mission) -> list[dict]:
         if m and isinstance(raw_events, list) and int(m.group(1)) < len(raw_events):
             ev = raw_events[int(m.group(1))]
             if isinstance(ev, dict):
-                for key in ("when", "delay_s", "do"):
+                for key in ("when", "after", "delay_s", "do"):
                     if key in ev:
                         d[key] = ev[key]
         if "note" in e:                    # e.g. a deploy of a disabled device (issue 12 item 4)

@@ -22,7 +22,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from lhvts.io.output import atomic_open, dumps, jsonable
+from lhvts.io.output import atomic_open, dumps, jsonable, when_text
 
 STYLES = {   # KML colours (aabbggrr) and widths per feature style
     "track": ("ff0000ff", 2.5), "event": ("ff00ffff", 1.0), "impact": ("ff00aaff", 0.6),
@@ -171,7 +171,8 @@ def trajectory_features(traj, events: Iterable[Mapping] | None = None, range_saf
             continue
         if "when" in e:                  # a mission file's own event: what it fired on and did
             do = e.get("do", [])
-            name += f": {e['when']} -> " + ", ".join([do] if isinstance(do, str) else map(str, do))
+            name += (f": {when_text(e['when'], e.get('after'))} -> "
+                     + ", ".join([do] if isinstance(do, str) else map(str, do)))
         points.append({"name": name, "latitude_deg": e.pop("latitude_deg", None),
                        "longitude_deg": e.pop("longitude_deg", None), **e})
     out = track_features(lat, lon, alt, points, name=f"{traj.mission_name} ground track")

@@ -403,6 +403,13 @@ EVENT_COLUMNS = (   # (summary key, header, scale, digits)
 )
 
 
+def when_text(when, after=None) -> str:
+    """A mission file's ``when`` (a string, or a list of levels joined by ``&``) and its
+    ``after`` condition, as one text."""
+    text = " & ".join(map(str, when)) if isinstance(when, list) else str(when)
+    return text + (f" (after {after})" if after else "")
+
+
 def _event_label(e) -> str:
     """An event's label, with the mission file's condition and actions when known."""
     label = str(_get(e, "event"))
@@ -410,7 +417,7 @@ def _event_label(e) -> str:
         return f"note: {_get(e, 'note')}"
     when, do = _get(e, "when"), _get(e, "do")
     if when is not None:
-        label += f": {when}"
+        label += f": {when_text(when, _get(e, 'after'))}"
         if do:
             label += " -> " + ", ".join(str(x) for x in (do if isinstance(do, list) else [do]))
     return label
