@@ -23,7 +23,7 @@ import pytest
 import lhvts
 from lhvts.errors import InputError
 from lhvts.io.mission import builtin_path, check_mission, mission_from_dict
-from lhvts.spec import Condition
+from lhvts.spec import Condition, Event
 
 G0 = 9.80665
 
@@ -234,3 +234,22 @@ def test_alpha_given_on_the_rail_is_dropped_at_rail_exit_with_a_note():
     assert "event[4]" in notes[0]["note"] and "alpha_deg:2" in notes[0]["note"]
     labels = [e["event"] for e in tr.summary()["events"]]
     assert labels.index("note") == labels.index("default: rail exit -> turning") + 1
+
+
+def test_python_built_compound_and_after_fly_as_the_mission_file():
+    """Oracle: the same event written in the other form: a Mission built in Python with
+    Event(when=(Condition, Condition), after=Condition) and release: fires where the mission
+    file's [[event]] fires, bit for bit."""
+    from lhvts.spec import Action
+    raw = _v07_with_drogue({"when": ["altitude_below:100000", "mach_above:6"],
+                            "after": "apogee", "do": ["deploy:drogue", "release:drogue"]})
+    filed = _fly(raw, record=False)
+    base = mission_from_dict(_v07_with_drogue({"when": "apogee", "do": ["deploy:drogue"]}))
+    ev = Event(when=(Condition("altitude_below", 100000.0), Condition("mach_above", 6.0)),
+               actions=(Action("deploy", stage="payload", target="drogue"),
+                        Action("release", stage="payload", target="drogue")),
+               after=Condition("apogee"))
+    built = dataclasses.replace(base, events=base.events[:4] + (ev,), raw=None)
+    flown = lhvts.simulate(built, record=False)
+    assert _entry(flown, "event[4]")[0]["time_s"] == _entry(filed, "event[4]")[0]["time_s"]
+    assert flown.summary()["impact"] == filed.summary()["impact"]

@@ -1802,6 +1802,9 @@ def _spec_events(m: spec.Mission, by_name: dict[str, spec.Stage], ctx) -> None:
 def _spec_condition(c, by_name: dict[str, spec.Stage], has_rail: bool, key: str, ctx) -> None:
     """One condition of a Mission built in Python (``when``, an element of a compound ``when``,
     or ``after``)."""
+    if isinstance(c, list):
+        raise ctx.err("a list of conditions is a tuple of lhvts.spec.Condition in Python "
+                      "(Event(when=(Condition(...), Condition(...)), ...))", key)
     if not isinstance(c, spec.Condition):
         raise ctx.err(f"expected a lhvts.spec.Condition, got {type(c).__name__}", key)
     if c.kind in _COND_STAGE:
