@@ -6,6 +6,12 @@ of an attitude command under its limits: ``guidance``) fires where
 its g changes sign over a step; the crossing is located by an Illinois root search, re-taking
 the step with the shorter length, to ROOT_TOL. Timed conditions (time:, ignition, burnout) are
 breakpoints: they become pending with a time and the integrator lands on it.
+
+An event with an ``after`` condition waits (EV_WAITING) until that condition, compiled as an
+entry of its own (IE_ARMS), has fired; its g follows the flight while it waits, so once armed it
+fires at its next crossing. A compound condition (COND_ALL) is the smallest of its levels'
+functions (entries IE_FIRST_PART .. + IE_N_PARTS, which never fire themselves), each signed to
+be >= 0 where its level holds: its upward crossing is where the last level becomes true.
 """
 
 from __future__ import annotations
