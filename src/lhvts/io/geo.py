@@ -26,7 +26,7 @@ import numpy as np
 
 from lhvts import geography as GEO
 from lhvts.geography import check_polygon, near_longitude, ring_vertices, signed_area
-from lhvts.io.output import atomic_open, dumps, jsonable
+from lhvts.io.output import atomic_open, dumps, jsonable, when_text
 
 STYLES = {   # KML colours (aabbggrr) and widths per feature style
     "track": ("ff0000ff", 2.5), "event": ("ff00ffff", 1.0), "impact": ("ff00aaff", 0.6),
@@ -145,6 +145,9 @@ NO_HISTORY_NOTE = ("no history recorded (a summary-only flight): the ground trac
                    "out; the events, the impact and the range-safety area are written")
 
 
+NOTE = "note"       # the event log's entries that note something (no state of their own)
+
+
 def trajectory_features(traj, events: Iterable[Mapping] | None = None, range_safety=None,
                         notes: list | None = None) -> list[GeoFeature]:
     """A flight's features: the ground track from the history's ``latitude_deg``,
@@ -166,11 +169,12 @@ def trajectory_features(traj, events: Iterable[Mapping] | None = None, range_saf
     for e in (traj.events if events is None else events):
         e = dict(e)
         name = str(e.pop("event", "event"))
-        if name == "impact" and has_impact:
+        if (name == "impact" and has_impact) or name == NOTE:   # a note is no place
             continue
         if "when" in e:                  # a mission file's own event: what it fired on and did
             do = e.get("do", [])
-            name += f": {e['when']} -> " + ", ".join([do] if isinstance(do, str) else map(str, do))
+            name += (f": {when_text(e['when'], e.get('after'))} -> "
+                     + ", ".join([do] if isinstance(do, str) else map(str, do)))
         points.append({"name": name, "latitude_deg": e.pop("latitude_deg", None),
                        "longitude_deg": e.pop("longitude_deg", None), **e})
     out = track_features(lat, lon, alt, points, name=f"{traj.mission_name} ground track")
