@@ -26,18 +26,26 @@ from pathlib import Path
 
 PR_SET_PDEATHSIG = 1          # linux/prctl.h
 
-try:                          # resolved here, in the parent: the child only makes the call
-    _prctl = ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True).prctl
+try:                          # resolved here, in the parent: the child only makes the calls
+    _libc = ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True)
+    _prctl = _libc.prctl
     _prctl.argtypes = [ctypes.c_int, ctypes.c_ulong, ctypes.c_ulong, ctypes.c_ulong,
                        ctypes.c_ulong]
+    _signal = _libc.signal
+    _signal.argtypes = [ctypes.c_int, ctypes.c_void_p]
+    _signal.restype = ctypes.c_void_p
 except (OSError, AttributeError):   # not Linux: the fixture's teardown alone ends them
-    _prctl = None
+    _prctl = _signal = None
 
 
 def _die_with_parent() -> None:
-    """preexec_fn: SIGKILL this child when the thread that started it (pytest's) ends."""
+    """preexec_fn: SIGKILL this child when the thread that started it (pytest's) ends; and
+    SIGINT back to its default action, so that the child's Python turns a Ctrl-C into
+    KeyboardInterrupt even when pytest itself runs with SIGINT ignored (a background job of a
+    non-interactive shell: the disposition is inherited)."""
     if _prctl is not None:
         _prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        _signal(signal.SIGINT, None)          # SIG_DFL
 
 
 def spawn(argv, *, stdout=None, stderr=None, cwd=None, env=None) -> subprocess.Popen:
