@@ -13,7 +13,14 @@ README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
 def test_first_lines_are_the_two_commands():
     first = [ln.strip() for ln in README.splitlines()[:2]]
     assert first[0].endswith("pip install . && lhvts run")
-    assert first[1].endswith('pip install ".[test]" && python -m pytest')
+    assert first[1].endswith('pip install ".[test]" && python -m pytest -n auto --dist loadgroup')
+
+
+def test_ci_runs_the_readmes_test_command():
+    """Oracle: the README's second line. .ci/run runs the same test command (pip quiet)."""
+    ci = (Path(__file__).resolve().parents[1] / ".ci" / "run").read_text()
+    readme_test = README.splitlines()[1].strip()
+    assert readme_test.replace("pip install ", "pip install -q ", 1) in ci.splitlines()
 
 
 def test_python_api_block_runs():

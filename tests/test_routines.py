@@ -277,14 +277,16 @@ def test_after_routine_contract_errors(tmp_path):
 
 # --- Dask ----------------------------------------------------------------------------------
 
-def test_dask_montecarlo_with_routines_sends_the_code_by_value(tmp_path):
+def test_dask_montecarlo_with_routines_sends_the_code_by_value(tmp_path, processes):
     """Oracles: the same study run locally (bit-identical per-flight table); the routine files
     are deleted before the study, so the workers can only have the code by value (the text
-    and sha256 read at validation)."""
+    and sha256 read at validation). The scheduler and worker end with the test (the
+    ``processes`` fixture, tests/procs.py)."""
     import subprocess
     import sys
 
-    from procs import free_port, stop, wait_for_port
+    import pandas as pd
+
     from lhvts.studies.api import montecarlo
 
     for f in ("payload-geometry.toml", "payload_geometry.py", "structural-loads.toml",
@@ -295,29 +297,16 @@ def test_dask_montecarlo_with_routines_sends_the_code_by_value(tmp_path):
     local = [montecarlo(m, 8, seed=2).to_pandas() for m in ms]
     for f in ("payload_geometry.py", "structural_loads.py", "drag_skirt.py"):
         (tmp_path / f).unlink()
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    sched = worker = None
-    logs = open(tmp_path / "dask.log", "w")
-
-    def start(argv):
-        return subprocess.Popen(argv, stdout=logs, stderr=subprocess.STDOUT, cwd="/",
-                                start_new_session=True)
-    try:
-        sched = start([sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1",
-                       "--port", str(port), "--no-dashboard"])
-        wait_for_port(port, sched)
-        worker = start([sys.executable, "-m", "dask", "worker", address, "--nworkers", "1",
-                        "--nthreads", "1", "--no-dashboard"])
+    with open(tmp_path / "dask.log", "w") as logs:
+        _, address = processes.dask_scheduler(tmp_path, logs)
+        # started in "/", so that the worker cannot find the routine files by a relative path
+        processes.spawn([sys.executable, "-m", "dask", "worker", address, "--nthreads", "1",
+                         "--no-nanny", "--no-dashboard"], stdout=logs,
+                        stderr=subprocess.STDOUT, cwd="/")
         for m, ref in zip(ms, local):
             got = montecarlo(m, 8, seed=2, scheduler=address).to_pandas()
-            import pandas as pd
             pd.testing.assert_frame_equal(got, ref, check_exact=True)
         assert "user.max_q_alpha_Pa_deg" in local[1]
-    finally:
-        stop(worker)
-        stop(sched)
-        logs.close()
 
 
 def test_routines_page_python_examples_run(monkeypatch):
