@@ -1,29 +1,32 @@
-"""Bad options are exit code 2 with one message, no traceback, within 5 s: found before any
-compilation or flight. Oracle: docs/mission-reference.md's exit codes (2 for bad input, one message on
-stderr naming the file or option, the key and what is wrong)."""
+"""Bad options are exit code 2 with one message, no traceback: found before any compilation or
+flight. Oracle: docs/mission-reference.md's exit codes (2 for bad input, one message on stderr
+naming the file or option, the key and what is wrong); and "before any flight" is checked, not
+timed: the command runs with the flight kernel's package made unimportable
+(``sys.modules["lhvts.core.integrate"] = None``), so a command that reached a flight or a
+kernel compile would end in an ImportError traceback, not in the one message."""
 
 import subprocess
 import sys
-import time
 
 import pytest
 
+NO_FLIGHT = ("import sys; sys.modules['lhvts.core.integrate'] = None; "
+             "from lhvts.cli import main; raise SystemExit(main(sys.argv[1:]))")
+
 
 def _lhvts(*args, cwd):
-    t0 = time.perf_counter()
-    p = subprocess.run([sys.executable, "-m", "lhvts", *args], capture_output=True, text=True,
-                       timeout=60, cwd=cwd)
-    return p, time.perf_counter() - t0
+    p = subprocess.run([sys.executable, "-c", NO_FLIGHT, *args], capture_output=True, text=True,
+                       timeout=120, cwd=cwd)
+    return p
 
 
-def _assert_one_message(p, elapsed, *needles):
+def _assert_one_message(p, *needles):
     assert p.returncode == 2, p.stdout + p.stderr
     assert "Traceback" not in p.stderr
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and lines[0].startswith("lhvts: error: "), p.stderr
     for n in needles:
         assert n in lines[0], lines[0]
-    assert elapsed < 5.0, f"took {elapsed:.1f} s: the check must come before any flight"
 
 
 SETS = ["--set", "integrator.max_steps=1e30"]
@@ -46,8 +49,8 @@ def afile(tmp_path):
 
 @pytest.mark.parametrize("command", sorted(CASES))
 def test_out_is_an_existing_file(command, afile, tmp_path):
-    p, dt = _lhvts(*CASES[command], "--out", str(afile), cwd=tmp_path)
-    _assert_one_message(p, dt, "--out", "existing file")
+    p = _lhvts(*CASES[command], "--out", str(afile), cwd=tmp_path)
+    _assert_one_message(p, "--out", "existing file")
     assert afile.read_text() == "not a folder\n"            # left alone
 
 
@@ -55,8 +58,8 @@ def test_out_is_an_existing_file(command, afile, tmp_path):
 def test_out_cannot_be_created(command, afile, tmp_path):
     """Tests run as root, which writes anywhere: a folder under a regular file is unwritable
     for everyone."""
-    p, dt = _lhvts(*CASES[command], "--out", str(afile / "sub"), cwd=tmp_path)
-    _assert_one_message(p, dt, "--out", "cannot create the output folder")
+    p = _lhvts(*CASES[command], "--out", str(afile / "sub"), cwd=tmp_path)
+    _assert_one_message(p, "--out", "cannot create the output folder")
 
 
 @pytest.mark.parametrize("args", [
@@ -68,14 +71,14 @@ def test_out_cannot_be_created(command, afile, tmp_path):
 ], ids=["montecarlo", "run", "sweep", "size-payload", "calibrate"])
 def test_max_steps_too_large_for_the_engine(args, tmp_path):
     """1e30 overflowed the engine's int64 (OverflowError traceback before)."""
-    p, dt = _lhvts(*args, cwd=tmp_path)
-    _assert_one_message(p, dt, "integrator.max_steps", "must be <=", "vsb30-v07")
+    p = _lhvts(*args, cwd=tmp_path)
+    _assert_one_message(p, "integrator.max_steps", "must be <=", "vsb30-v07")
 
 
 def test_montecarlo_n_beyond_the_bound(tmp_path):
     """10^11 flights: MemoryError before; now refused against MAX_FLIGHTS (10^8)."""
-    p, dt = _lhvts("montecarlo", "vsb30-v07", "-n", "100000000000", cwd=tmp_path)
-    _assert_one_message(p, dt, "-n", "at most 100,000,000 flights")
+    p = _lhvts("montecarlo", "vsb30-v07", "-n", "100000000000", cwd=tmp_path)
+    _assert_one_message(p, "-n", "at most 100,000,000 flights")
 
 
 def test_montecarlo_n_beyond_the_memory():
@@ -94,11 +97,11 @@ def test_montecarlo_n_beyond_the_memory():
 
 def test_scheduler_address_form(tmp_path):
     """Was a traceback after a 31 s hang; now the form tcp://HOST:PORT is checked up front."""
-    p, dt = _lhvts(*CASES["montecarlo"], "--scheduler", "notanaddress", cwd=tmp_path)
-    _assert_one_message(p, dt, "--scheduler", "tcp://HOST:PORT", "'notanaddress'")
+    p = _lhvts(*CASES["montecarlo"], "--scheduler", "notanaddress", cwd=tmp_path)
+    _assert_one_message(p, "--scheduler", "tcp://HOST:PORT", "'notanaddress'")
 
 
-def test_scheduler_forms():
+def test_scheduler_forms(monkeypatch):
     from lhvts.commands.common import check_scheduler
     from lhvts.errors import InputError
     from lhvts.studies.montecarlo import run_montecarlo
@@ -108,7 +111,10 @@ def test_scheduler_forms():
     for a in ("tcp://127.0.0.1", "http://127.0.0.1:8786", "tcp://127.0.0.1:99999", ""):
         with pytest.raises(InputError, match="--scheduler"):
             check_scheduler(a)
-    t0 = time.perf_counter()          # the library checks it too, before compiling
-    with pytest.raises(InputError, match="--scheduler"):
+    import lhvts.core.compile as compile_module
+
+    def no_compile(*_a, **_k):
+        raise AssertionError("compiled before checking --scheduler")
+    monkeypatch.setattr(compile_module, "compile_mission", no_compile)
+    with pytest.raises(InputError, match="--scheduler"):      # the library checks it too, first
         run_montecarlo("vsb30-v07", 10, 1, scheduler="notanaddress", progress=False)
-    assert time.perf_counter() - t0 < 5.0
