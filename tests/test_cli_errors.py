@@ -1,9 +1,9 @@
 """Bad options are exit code 2 with one message, no traceback: found before any compilation or
 flight. Oracle: docs/mission-reference.md's exit codes (2 for bad input, one message on stderr
 naming the file or option, the key and what is wrong); and "before any flight" is checked, not
-timed: the command runs with the flight kernel's package made unimportable
-(``sys.modules["lhvts.core.integrate"] = None``), so a command that reached a flight or a
-kernel compile would end in an ImportError traceback, not in the one message."""
+timed: the command runs with both flight kernels made unimportable (the JIT one's package and
+the ahead-of-time extension: ``sys.modules[name] = None``), so a command that reached a flight
+or a kernel compile would end in an ImportError traceback (exit 1), not in the one message."""
 
 import subprocess
 import sys
@@ -11,6 +11,7 @@ import sys
 import pytest
 
 NO_FLIGHT = ("import sys; sys.modules['lhvts.core.integrate'] = None; "
+             "sys.modules['lhvts._kernel'] = None; "
              "from lhvts.cli import main; raise SystemExit(main(sys.argv[1:]))")
 
 
