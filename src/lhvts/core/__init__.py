@@ -42,7 +42,10 @@ def guard_cache(pkg: str) -> bool:
             if _os.path.basename(root) == "__pycache__":
                 for name in files:
                     if name.endswith((".nbi", ".nbc")):
-                        _os.remove(_os.path.join(root, name))
+                        try:
+                            _os.remove(_os.path.join(root, name))
+                        except FileNotFoundError:   # removed by a process importing at once
+                            pass                    # (parallel test workers)
         _os.makedirs(cache, exist_ok=True)
         tmp = f"{stamp}.{_os.getpid()}"
         with open(tmp, "w") as f:
