@@ -80,6 +80,15 @@ def test_pitch_oscillation_frequency_and_damping(cm_q):
     assert m[0] == pytest.approx(2.0, rel=1e-12)        # (1.2 - 1.0) / 0.1
 
 
+def test_normal_force_is_in_the_load_factor():
+    """Oracle: the normal force by hand at t = 0: CN_alpha alpha q S / (m g0) along the body's
+    top (alpha = 2 deg, no drag), with q the recorded dynamic pressure."""
+    traj = lhvts.simulate(_stream(_body(), t_end=0.01))
+    q = traj["dynamic_pressure_Pa"][0]
+    want = 10.0 * math.radians(2.0) * q * 0.01 / (10.0 * 9.80665)
+    assert traj["load_factor_normal"][0] == pytest.approx(want, rel=1e-9)
+
+
 def test_neutral_body_does_not_oscillate():
     """Oracle: with x_cp = x_cg there is no restoring moment: alpha never changes sign (the
     flight path only turns toward the axis, by the normal force, so alpha decays)."""

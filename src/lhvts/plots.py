@@ -273,9 +273,13 @@ def _mark_events(f: "_Fig", marks_per_traj: Sequence[list], n: int) -> None:
 
 
 def _can_lift(traj, mission=None) -> bool:
-    """True when alpha can act on the flight: some stage has a CL table or a CL slope (the
-    mission), else (no mission at hand) some sample has lift."""
+    """True when alpha can act on the flight: some stage has a CL table or a CL slope, or the
+    flight has a rigid-body phase (its normal force and moments act with alpha) (the mission),
+    else (no mission at hand) some sample has lift."""
     if mission is not None:
+        from lhvts.core.compile import flies_rigid
+        if flies_rigid(mission):
+            return True
         for st in mission.stages:
             a = st.aero
             if a is not None and (a.cl is not None or float(a.cl_alpha_per_rad or 0.0) != 0.0):

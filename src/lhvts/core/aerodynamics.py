@@ -22,7 +22,8 @@ from numba import njit
 from lhvts.core.layout import (
     IC_CDP_KIND, IC_CDP_TAB, IC_CD_KIND, IC_CD_TAB, IC_CL_KIND, IC_CL_TAB, IR_ENABLED, IR_REEF_TAB,
     IR_STAGE, IS_CDP_KIND, IS_CDP_TAB, IS_CD_KIND, IS_CD_TAB, IS_CL_KIND, IS_CL_TAB, IS_HAS_AERO,
-    I_BANK_TAB, I_NEEDS_ALPHA, I_N_DEVICES, MR_DEPLOY_T, MS_AERO_CFG, M_BANK, M_BANK_T0, M_BOTTOM,
+    DYN_RIGID, I_BANK_TAB, I_NEEDS_ALPHA, I_N_DEVICES, MR_DEPLOY_T, MS_AERO_CFG, M_BANK, M_BANK_T0,
+    M_BOTTOM, M_DYN,
     M_T_MID, PR_CDS_M2, PR_INFLATION_S, PS_CD_SCALE, PS_CL_ALPHA, PS_CL_SCALE, PS_SREF_M2,
     TAB_ALPHA, TAB_MACH, TAB_MACH_ALPHA, config_i, device_i, device_m, device_p,
     stage_i, stage_m, stage_p,
@@ -32,6 +33,7 @@ from lhvts.core.environment import (
     AIR_MACH, AIR_PRES, AIR_Q, AIR_VA, AIR_VA_X, AIR_VA_Y, AIR_VA_Z,
 )
 from lhvts.core.propulsion import stack_mass_thrust
+from lhvts.core.rigidbody import normal_force
 from lhvts.core.tables import interp1, interp2
 
 RAD = math.pi / 180.0
@@ -269,4 +271,9 @@ def forces(t, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M):
         drag += recovery_drag(t, air[AIR_Q], P, I, T, M)
     f_x, f_y, f_z = specific_force(thrust, drag, lift, mass, b_x, b_y, b_z, v_A_x, v_A_y, v_A_z,
                                    v_A, l_x, l_y, l_z)
+    if int(M[M_DYN]) == DYN_RIGID:               # the rigid body's normal force
+        n_x, n_y, n_z, _, _ = normal_force(air, b_x, b_y, b_z, P, I, T, M)
+        f_x += n_x / mass
+        f_y += n_y / mass
+        f_z += n_z / mass
     return mass, thrust, drag, lift, alpha, f_x, f_y, f_z

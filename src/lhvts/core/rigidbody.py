@@ -149,13 +149,13 @@ def euler_rates(s, b_x, b_y, b_z, m_x, m_y, m_z, i_t, i_a, dy):
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def rigid(t, s, air, a_x, a_y, a_z, mass, P, I, T, M, dy, aux):
-    """The rigid model's d(v_I)/dt, d(w)/dt and the attitude's rates; ``a`` is the point
-    mass's acceleration (gravity plus the specific force without the normal force)."""
+    """The rigid model's d(v_I)/dt, d(w)/dt and the attitude's rates; ``a`` is gravity plus
+    the specific force, the normal force included (``aerodynamics.forces``)."""
     b_x, b_y, b_z, _, _, _ = axis(s)
     fn_x, fn_y, fn_z, _, _ = normal_force(air, b_x, b_y, b_z, P, I, T, M)
-    dy[V_X] = a_x + fn_x / mass
-    dy[V_Y] = a_y + fn_y / mass
-    dy[V_Z] = a_z + fn_z / mass
+    dy[V_X] = a_x
+    dy[V_Y] = a_y
+    dy[V_Z] = a_z
     x_cg, i_t, i_a = stack_inertia(t, P, I, T, M)
     m_x, m_y, m_z, margin = body_moment(s, air, b_x, b_y, b_z, fn_x, fn_y, fn_z, x_cg, P, I,
                                         T, M)
