@@ -104,9 +104,10 @@ def ensure_compiled():
 
 
 def _has_wind(env) -> bool:
-    """Whether the mission's atmosphere carries a wind anywhere (a nonzero table value)."""
-    return any(t is not None and np.any(np.asarray(t.values) != 0.0)
-               for t in (env.wind, env.wind_north))
+    """Whether the mission's atmosphere carries a wind anywhere (a nonzero value of the flown
+    tables: the profile scaled, plus the biases)."""
+    from lhvts.core.compile import effective_wind
+    return any(t is not None and np.any(np.asarray(t.values) != 0.0) for t in effective_wind(env))
 
 
 def _turns(m) -> bool:

@@ -154,6 +154,9 @@ class Environment:
     wind: Table | None = None
     wind_north: Table | None = None       # north wind vs altitude, axes ("altitude_m",), m/s
     sounding: str | None = None           # the sounding file the wind tables were read from
+    wind_scale: float = 1.0               # the flown wind: wind_scale * profile + bias (the
+    wind_bias_east_mps: float = 0.0       # wind dispersion's parameters; core.compile.
+    wind_bias_north_mps: float = 0.0      # effective_wind)
     ground_altitude_m: float | None = None  # where flights end; None: the launch site's altitude
                                             # ([launch]) or 0 m ([initial_state])
 

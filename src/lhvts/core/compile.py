@@ -170,8 +170,9 @@ def _environment(m: Mission, P, I, tables: _Tables, paths):
     P[L.P_EARTH_OMEGA] = WGS84_OMEGA_RADPS if env.rotation else 0.0
     I[L.I_GRAVITY] = GRAVITY_CODES[env.gravity]
     I[L.I_ATMOSPHERE] = MODEL_CODES[env.atmosphere]
-    I[L.I_WIND_TAB] = tables.add(env.wind)
-    I[L.I_WIND_N_TAB] = tables.add(env.wind_north)
+    wind_e, wind_n = effective_wind(env)
+    I[L.I_WIND_TAB] = tables.add(wind_e)
+    I[L.I_WIND_N_TAB] = tables.add(wind_n)
     I[L.I_PROGRAM_AZ_TAB] = tables.add(m.pitch_program_azimuth)   # -1: the launch azimuth
     I[L.I_PROGRAM_TAB] = tables.add(m.pitch_program)
     sched = m.guidance.alpha_schedule
@@ -241,12 +242,11 @@ def _initial_velocity(m: Mission, P, paths):
             paths.pop(f"initial_state.{key}", None)
     if st.alpha_deg is not None:     # the axis alpha_deg above v_A, in the flight direction
         wind = wind_n = 0.0
-        env = m.environment
-        if env.wind is not None:
-            wind = float(interp_1d(env.wind.grid[0], env.wind.values, P[L.P_START_ALT_M]))
-        if env.wind_north is not None:
-            wind_n = float(interp_1d(env.wind_north.grid[0], env.wind_north.values,
-                                     P[L.P_START_ALT_M]))
+        tab_e, tab_n = effective_wind(m.environment)
+        if tab_e is not None:
+            wind = float(interp_1d(tab_e.grid[0], tab_e.values, P[L.P_START_ALT_M]))
+        if tab_n is not None:
+            wind_n = float(interp_1d(tab_n.grid[0], tab_n.values, P[L.P_START_ALT_M]))
         va_fwd = ((P[L.P_START_VE_MPS] - wind) * sin_h
                   + (P[L.P_START_VN_MPS] - wind_n) * cos_h)
         va_up = P[L.P_START_VU_MPS]
@@ -256,6 +256,23 @@ def _initial_velocity(m: Mission, P, paths):
         elev = math.degrees(math.atan2(va_up, va_fwd)) + st.alpha_deg
         P[L.P_START_ELEV_DEG] = elev - 360.0 if elev > 180.0 else (elev + 360.0 if elev <= -180.0 else elev)
         paths.pop("initial_state.elevation_deg", None)
+
+
+def _scaled_wind(tab: Table | None, scale: float, bias: float) -> Table | None:
+    if tab is None:
+        return None if bias == 0.0 else Table(("altitude_m",), (np.zeros(1),), np.full(1, bias))
+    if scale == 1.0 and bias == 0.0:
+        return tab
+    return Table(tab.axes, tab.grid, np.asarray(tab.values, float) * scale + bias)
+
+
+def effective_wind(env) -> tuple[Table | None, Table | None]:
+    """The east and north wind tables that fly: the mission's profile times
+    ``environment.wind_scale`` plus ``wind_bias_east_mps`` / ``wind_bias_north_mps`` (the wind
+    dispersion's parameters; a bias without a profile is a constant wind). The defaults (1, 0, 0)
+    return the tables themselves: the same flight, bit for bit."""
+    return (_scaled_wind(env.wind, env.wind_scale, env.wind_bias_east_mps),
+            _scaled_wind(env.wind_north, env.wind_scale, env.wind_bias_north_mps))
 
 
 def _integrator_window(m: Mission, P, I):

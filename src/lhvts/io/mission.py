@@ -107,6 +107,9 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "wind": _Key("table"),
         "wind_north": _Key("table"),
         "sounding": _Key("string"),
+        "wind_scale": _num(_E, "wind_scale", ">=0"),
+        "wind_bias_east_mps": _num(_E, "wind_bias_east_mps", ">=-200", "<=200"),
+        "wind_bias_north_mps": _num(_E, "wind_bias_north_mps", ">=-200", "<=200"),
         "ground_altitude_m": _num(_E, "ground_altitude_m", ">=-500", "<=9000"),
     },
     "launch": {

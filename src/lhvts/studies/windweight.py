@@ -85,7 +85,8 @@ class _Flights:
         la = self.m.launch
         az0 = la.azimuth_deg if la.azimuth_deg is not None else (90.0 if la.direction == "east" else 270.0)
         el, az = _settings_of(tilt, az0)
-        env = dataclasses.replace(self.m.environment, wind=east, wind_north=north)
+        env = dataclasses.replace(self.m.environment, wind=east, wind_north=north, wind_scale=1.0,
+                                  wind_bias_east_mps=0.0, wind_bias_north_mps=0.0)
         m = dataclasses.replace(self.m, environment=env,
                                 launch=dataclasses.replace(la, elevation_deg=el, azimuth_deg=az))
         t0 = time.perf_counter()
@@ -120,7 +121,9 @@ def _profile(m, sounding, layers) -> tuple[np.ndarray, np.ndarray, tuple]:
     if sounding is not None:
         alt, e, n = sounding.altitude_m, sounding.east_mps, sounding.north_mps
     else:
-        env = m.environment
+        from lhvts.core.compile import effective_wind
+        wind_e, wind_n = effective_wind(m.environment)
+        env = dataclasses.replace(m.environment, wind=wind_e, wind_north=wind_n)
         if env.wind is None and env.wind_north is None:
             raise InputError("no wind to weight: give --sounding FILE or a mission with "
                              "[environment] wind", key="environment.wind")
