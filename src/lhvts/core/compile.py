@@ -577,7 +577,7 @@ def _rigid(m: Mission, events, P, I, tables: _Tables):
                     raise InputError(f"the rigid model needs the stack's {name} (a number or "
                                      "a table vs Mach)", file=m.source, key=f"{key}.aero.{name}")
             if s.aero.cl is not None or s.aero.cl_alpha_per_rad != 0.0:
+                lift = "cl" if s.aero.cl is not None else "cl_alpha_per_rad"
                 raise InputError("the rigid model's normal force is cn_alpha_per_rad; a CL "
                                  "table or cl_alpha_per_rad would add a second lift: remove it "
-                                 "(or fly the point mass)", file=m.source,
-                                 key=f"{key}.aero.{'cl' if s.aero.cl is not None else 'cl_alpha_per_rad'}")
+                                 "(or fly the point mass)", file=m.source, key=f"{key}.aero.{lift}")

@@ -2260,7 +2260,7 @@ def _slots(raw: Mapping) -> Iterator[_Slot]:
             for key, ks in _SCHEMA["stage"].items():
                 if ks.kind in _SCALAR and key != "name":
                     yield _Slot(f"stage.{name}.{key}", key, ks, lambda create, st=st: st, True)
-            for sub in ("motor", "aero"):
+            for sub in ("motor", "aero", "mass_properties"):
                 subd = st.get(sub)
                 present = isinstance(subd, dict)
                 for key, ks in _SCHEMA[sub].items():
@@ -2394,7 +2394,7 @@ def path_rule(mission: spec.Mission, path: str) -> _Key | None:
         return _SCHEMA[head].get(parts[1])
     if head == "stage" and len(parts) == 3:
         return _SCHEMA["stage"].get(parts[2])
-    if head == "stage" and len(parts) == 4 and parts[2] in ("motor", "aero"):
+    if head == "stage" and len(parts) == 4 and parts[2] in ("motor", "aero", "mass_properties"):
         return _SCHEMA[parts[2]].get(parts[3])
     if head == "stage" and len(parts) == 5 and parts[2] == "recovery":       # issue 12 item 4
         return _SCHEMA["recovery"].get(parts[4])
