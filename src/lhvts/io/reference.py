@@ -464,6 +464,7 @@ SUMMARY: dict[str, str] = {
 UNITS: dict[str, str] = {
     "_per_rad": "1/rad", "_kgpm3": "kg/m^3", "_mps2": "m/s^2", "_mps": "m/s", "_dps": "deg/s",
     "_deg": "deg", "_m2": "m^2", "_kg": "kg", "_Pa": "Pa", "_N": "N", "_m": "m", "_s": "s",
+    "_kgm2": "kg m^2",
 }
 
 RULES: tuple[str, ...] = (
