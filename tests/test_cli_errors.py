@@ -103,7 +103,7 @@ def test_scheduler_address_form(tmp_path):
 
 
 def test_scheduler_forms(monkeypatch):
-    from lhvts.commands.common import check_scheduler
+    from lhvts.studies.distributed import check_scheduler
     from lhvts.errors import InputError
     from lhvts.studies.montecarlo import run_montecarlo
     for a in ("tcp://127.0.0.1:8786", "tls://sched.example.org:8786", "10.0.0.5:8786",

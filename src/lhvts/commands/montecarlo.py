@@ -222,7 +222,8 @@ def main(args) -> int:
     workers = getattr(args, "workers", None)
     if workers is not None and workers < 1:
         raise InputError(f"must be >= 1 (got {workers})", key="--workers")
-    from lhvts.commands.common import check_scheduler, table_format, usable_out_dir
+    from lhvts.commands.common import table_format, usable_out_dir
+    from lhvts.studies.distributed import check_scheduler
     from lhvts.studies.montecarlo import check_size
     scheduler = getattr(args, "scheduler", None)
     if scheduler is not None:

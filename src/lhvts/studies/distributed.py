@@ -22,7 +22,30 @@ import threading
 import uuid
 from pathlib import Path
 
+import re
+
 from lhvts.errors import InputError
+
+_ADDRESS = re.compile(r"(?:(?P<scheme>[a-z][a-z0-9+.-]*)://)?(?P<host>\[[0-9a-fA-F:.]+\]|[A-Za-z0-9_.-]+)"
+                      r":(?P<port>[0-9]{1,5})/?")
+SCHEMES = ("tcp", "tls")
+
+
+def check_scheduler(address) -> str:
+    """A Dask scheduler address of the form ``tcp://HOST:PORT`` (also ``tls://``, or
+    ``HOST:PORT`` meaning tcp); InputError otherwise, before any connection is tried."""
+    text = str(address).strip()
+    m = _ADDRESS.fullmatch(text)
+    if m is None or (m.group("scheme") is not None and m.group("scheme") not in SCHEMES):
+        raise InputError(f"expected a Dask scheduler address tcp://HOST:PORT (e.g. "
+                         f"tcp://127.0.0.1:8786), got {text!r}", key="--scheduler")
+    port = int(m.group("port"))
+    if not 1 <= port <= 65535:
+        raise InputError(f"the port must be 1..65535 (got {port} in {text!r})", key="--scheduler")
+    from lhvts.extras import require
+    require("dask", key="--scheduler")
+    return text
+
 
 CONNECT_TIMEOUT_S = 15
 WORKER_WAIT_S = 60

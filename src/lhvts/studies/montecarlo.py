@@ -632,7 +632,7 @@ def run_montecarlo(mission, n: int, seed: int, workers: int | None = None,
     if workers is not None and scheduler is not None:
         raise InputError("give either --workers or --scheduler, not both", key="--scheduler")
     if scheduler is not None:
-        from lhvts.commands.common import check_scheduler
+        from lhvts.studies.distributed import check_scheduler
         scheduler = check_scheduler(scheduler)
     m = prepare(mission, overrides, method)
     check_size(n, m)
