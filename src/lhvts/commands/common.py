@@ -3,7 +3,6 @@ exit code 2 with one message, at once (not a traceback after minutes of flights)
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 from lhvts.errors import InputError
