@@ -8,7 +8,6 @@ from pathlib import Path
 from lhvts.errors import InputError
 
 
-
 def usable_out_dir(folder: Path | str, option: str = "--out") -> Path:
     """The output folder, created if needed; InputError when it is a file, lies under a file,
     or cannot be created."""
