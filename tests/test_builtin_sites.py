@@ -46,14 +46,21 @@ def test_listed_as_builtins():
 RIGID_MOTOR = ("propellant_cg_m", "propellant_inertia_transverse_kgm2",
                "propellant_inertia_axial_kgm2")
 RIGID_AERO = ("cn_alpha_per_rad", "x_cp_m", "cm_q_per_rad")
+# both motors' thrust scale fitted to the measured V01 and V08 (examples/campaigns/
+# vsb30-garcia2011.toml; docs/vsb30.md): the one value the site files change in v07's vehicle
+FITTED_THRUST_SCALE = 0.97463
 
 
 def _point_mass(raw: dict) -> dict:
-    """The file without the rigid model's data, which every stage must carry."""
+    """The file without the rigid model's data, which every stage must carry, and with v07's
+    thrust scale (the motors' fitted one checked)."""
     assert raw.pop("dynamics") == {"after_rail": "rigid"}
     for st in raw["stage"]:
         assert set(st.pop("mass_properties")) == {"cg_m", "inertia_transverse_kgm2",
                                                   "inertia_axial_kgm2"}
+        if "motor" in st:
+            assert st["motor"]["thrust_scale"] == FITTED_THRUST_SCALE
+            st["motor"]["thrust_scale"] = 1.0
         for sec, keys in (("motor", RIGID_MOTOR), ("aero", RIGID_AERO)):
             if sec in st:
                 for k in keys:

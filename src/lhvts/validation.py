@@ -63,9 +63,10 @@ FLIGHTS: tuple[Flight, ...] = (
     Flight("V10", _ESR, 362.1, 87.8, 352.3, 264.0, 264.2, 75.0, 58.3),
 )
 
-# The flights whose measured apogee and range were used to fit the built-in VSB-30 data set
-# (docs/vsb30.md says which parameters). Empty: no measured flight was fitted.
-FITTED: frozenset[str] = frozenset()
+# The flights whose measured apogee and range were used to fit the built-in VSB-30 data set:
+# both motors' thrust scale of vsb30-alcantara and vsb30-esrange (0.97463), fitted on one flight
+# per site (examples/campaigns/vsb30-garcia2011.toml; docs/vsb30.md).
+FITTED: frozenset[str] = frozenset({"V01", "V08"})
 
 
 def flight(name: str) -> Flight:
