@@ -534,7 +534,9 @@ class Reference:
 
     def eq10(self, y_old: tuple, y_new: tuple) -> tuple:
         """Paper Eq. 10: rotate the tangential velocity by the step's delta-theta."""
-        omega = self.omega if self.frame == 0 else 0.0
+        # the weathercock frame is the air frame started at alpha 0: in still air (the only air
+        # this reference flies) the air frame itself
+        omega = self.omega if self.frame in (L.FRAME_AIR, L.FRAME_WEATHERCOCK) else 0.0
         x, y, vx, vy, th = y_new
         th0 = y_old[4]
         dth = th - th0
@@ -744,9 +746,11 @@ class Reference:
                                     self.bottom = st + 1
                                     if st + 1 >= ns:
                                         status = L.ST_EMPTY
-                            elif kind == L.ACT_DYNAMICS:
-                                if dyn == L.DYN_PROGRAM:
+                            elif kind in (L.ACT_DYNAMICS, L.ACT_AFTER_RAIL):   # the implied
+                                if dyn == L.DYN_PROGRAM:                      # rail-exit switch too
                                     raise NotImplementedError("pyref: pitch program")
+                                if dyn == L.DYN_RIGID:
+                                    raise NotImplementedError("pyref: rigid body")
                                 self.dyn = dyn
                             elif kind == L.ACT_PITCH_RATE_DPS:
                                 self.pitch = -direction * val * RAD

@@ -39,7 +39,13 @@ KEYS = ("apogee.altitude_m", "apogee.time_s", "impact.downrange_m", "impact.time
         "max_heat_flux.value_Wpm2", "max_wall_temperature.value_K")   # issue 14 item 4: heating
 
 # Paths whose moved value (VALUE below) leaves the summary unchanged, and why.
+# the wind's dispersion parameters change the flown wind table (core.compile.effective_wind),
+# not a P slot: studies that vary them compile each flight
+WIND_TABLE_PATHS = ("environment.wind_scale", "environment.wind_bias_east_mps",
+                    "environment.wind_bias_north_mps")
+
 INERT = {
+    "environment.wind_scale": "the VSB-30 missions fly without a wind profile: nothing to scale",
     "integrator.max_time_s": "the flight impacts near 500 s, long before 3000 s",
     "integrator.max_steps": "a bound the flight never reaches",
     "launch.hold_attitude_until_speed_mps": "15.15 m/s instead of 15: the VSB-30 leaves its rail "
@@ -178,6 +184,9 @@ def test_every_path_set_reaches_the_flight(name):
         c_text = compile_mission(load_mission(name, [f"{path}={new!r}"]))
         if path == "integrator.max_steps":
             got = (c_dict.I[L.I_MAX_STEPS], c_text.I[L.I_MAX_STEPS])
+        elif path in WIND_TABLE_PATHS:        # they set the flown wind table, not a P slot
+            got = (c_dict.mission.environment, c_text.mission.environment)
+            got = tuple(getattr(e, path.split(".")[1]) for e in got)
         else:
             got = (c_dict.P[c_dict.paths[path]], c_text.P[c_text.paths[path]])
         if not (got[0] == new and got[1] == new):

@@ -373,7 +373,7 @@ def test_routines_page_lists_the_quantities():
     from lhvts.core.compile import quantity_names
     page = (EXAMPLES.parent.parent / "docs" / "routines.md").read_text(encoding="utf-8")
     section = page.split("## Event conditions on named quantities", 1)[1].split("\n## ", 1)[0]
-    listed = re.findall(r"^\| `([a-z_]+)` \|", section, re.M)
+    listed = re.findall(r"^\| `([a-z0-9_]+)` \|", section, re.M)
     assert listed == list(quantity_names())
 
 

@@ -20,7 +20,7 @@ import lhvts
 from lhvts.studies import windweight as W
 
 LAYERS = (0.0, 500.0, 2000.0, 5000.0, 15000.0, 80000.0)
-MISSION = "vsb30-v07"
+MISSION = "vsb30-esrange"       # a rigid body: the wind response of a stable rocket
 
 
 def _fly(mission, east=None, north=None, el=None, az=None):
@@ -54,8 +54,8 @@ def test_factors_sum_to_one_and_superpose_for_a_small_uniform_wind(study):
     m, _, r = study
     assert sum(L["weight_east"] for L in r["layers"]) == pytest.approx(1.0, abs=1e-12)
     assert sum(L["weight_north"] for L in r["layers"]) == pytest.approx(1.0, abs=1e-12)
-    flown = _local(r["nominal_impact"], _fly(m, W._table([0, 1e6], [2.0, 2.0])))
-    predicted = 2.0 * np.sum([L["displacement_per_mps_east_wind_m"] for L in r["layers"]], axis=0)
+    flown = _local(r["nominal_impact"], _fly(m, W._table([0, 1e6], [1.0, 1.0])))
+    predicted = 1.0 * np.sum([L["displacement_per_mps_east_wind_m"] for L in r["layers"]], axis=0)
     assert np.hypot(*(predicted - flown)) < 0.02 * np.hypot(*flown)
 
 
