@@ -128,7 +128,6 @@ def test_bad_campaign_is_refused_naming_the_key(raw, key, what):
 def test_cli_campaign_file_and_errors(tmp_path, synthetic):
     """The command reads the file, prints the held-out errors; bad input is exit 2 with the
     file and key; every held-out flight is refused (nothing to fit)."""
-    import tomllib  # noqa: F401  (the file is written by hand below: TOML the reader parses)
     f0 = synthetic["flight"][0]
     lines = ['[parameters]', f'"{THRUST}" = [0.9, 1.1]', "", "[[flight]]", 'name = "A"',
              f'mission = "{MISSION}"', "held_out = true",
@@ -153,3 +152,16 @@ def test_cli_campaign_file_and_errors(tmp_path, synthetic):
     p = subprocess.run([sys.executable, "-m", "lhvts", "calibrate"], capture_output=True, text=True,
                        timeout=600)
     assert p.returncode == 2 and "--param" in p.stderr
+
+
+def test_empty_parameter_and_tolerance_with_a_campaign_are_exit_2(tmp_path, capsys):
+    """Bad input: an empty --param path and --tolerance (which a campaign does not use) are exit
+    2 naming the option, before any flight (the campaign file has one flight of a built-in)."""
+    from lhvts.cli import main
+    path = tmp_path / "c.toml"
+    path.write_text('[[flight]]\nname = "A"\nmission = "vsb30-v07"\n'
+                    'targets = { "apogee.altitude_m" = 250000.0 }\n')
+    assert main(["calibrate", "--campaign", str(path), "--param", ","]) == 2
+    assert "--param: empty parameter path" in capsys.readouterr().err
+    assert main(["calibrate", "--campaign", str(path), "--param", THRUST, "--tolerance", "1e-3"]) == 2
+    assert "--tolerance" in capsys.readouterr().err

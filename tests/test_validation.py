@@ -67,3 +67,9 @@ def test_docs_and_readme_show_the_generated_table(table):
         assert text in page.read_text(encoding="utf-8"), (
             f"{page.name} does not show the current validation table: "
             "python -m lhvts.validation --update README.md docs/vsb30.md")
+
+
+def test_a_set_without_a_value_is_exit_2(capsys):
+    """Bad input: ``--set PATH`` without ``=VALUE`` is exit 2 naming --set, not a traceback."""
+    assert V.main(["--set", "launch.elevation"]) == 2
+    assert "--set: expected PATH=VALUE" in capsys.readouterr().err

@@ -89,13 +89,20 @@ def impact_range_km(summary: dict) -> float | None:
     return s / 1e3
 
 
+def _overrides(overrides) -> dict:
+    """``PATH=VALUE`` strings (values read as TOML, as ``--set``) or a mapping -> a dict;
+    InputError (exit 2) for a string without ``=``."""
+    if hasattr(overrides, "items"):
+        return dict(overrides)
+    from lhvts.io.mission import parse_override
+    return dict(parse_override(o) for o in overrides)
+
+
 def fly(f: Flight, overrides=()) -> dict:
     """One flight of the table: {apogee_km, range_km} as lhvts flies it (``overrides``: more
     ``PATH=VALUE`` strings or a mapping, applied after the flight's own)."""
     import lhvts
-    extra = dict(overrides) if hasattr(overrides, "items") else dict(
-        str(o).split("=", 1) for o in overrides)
-    over = {**f.overrides(), **extra}
+    over = {**f.overrides(), **_overrides(overrides)}
     s = lhvts.simulate(f.site, overrides=over, record=False).summary()
     apogee = (s.get("apogee") or {}).get("altitude_m")
     return {"apogee_km": None if apogee is None else apogee / 1e3, "range_km": impact_range_km(s)}
@@ -164,8 +171,7 @@ def scatter(names=("V07", "V08"), n: int = 1000, seed: int = 1, overrides=()) ->
     import lhvts
     from lhvts.core.geodesy import WGS84_F, geodesic_inverse_array
     from lhvts.core.earth import WGS84_A_M
-    extra = dict(overrides) if hasattr(overrides, "items") else dict(
-        str(o).split("=", 1) for o in overrides)
+    extra = _overrides(overrides)
     out = {}
     for name in names:
         f = flight(name)

@@ -29,6 +29,10 @@ import sys
 def main(args) -> int:
     if getattr(args, "campaign", None):
         from lhvts.commands.campaign import main as campaign_main
+        from lhvts.errors import InputError
+        if getattr(args, "tolerance", None) is not None:
+            raise InputError("a campaign has no per-target tolerance: it fits the flights' "
+                             "uncertainties (give them in the file)", key="--tolerance")
         return campaign_main(args)
     from lhvts.errors import InputError
     if getattr(args, "leave_one_out", False):

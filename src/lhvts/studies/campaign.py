@@ -142,6 +142,8 @@ def campaign_from_dict(raw: dict, source: str | None = None, default_mission: st
     params = {}
     for k, v in _table(raw.get("parameters"), "parameters", source).items():
         paths = tuple(p.strip() for p in k.split(",") if p.strip())
+        if not paths:
+            raise InputError("empty parameter path", file=source, key=f"parameters.{k}")
         bounds, start = _bounds_entry(v, f"parameters.{k}", source)
         params[k] = {"paths": paths, "bounds": bounds, "start": start}
     flights = raw.get("flight", [])
@@ -172,7 +174,9 @@ def add_cli_items(camp: Campaign, params=(), targets=(), bounds=None) -> None:
     bounds = bounds or {}
     for item in params:
         paths = tuple(p.strip() for p in str(item).split(",") if p.strip())
-        lo, hi = bounds.get(paths[0], (-math.inf, math.inf)) if paths else (0, 0)
+        if not paths:
+            raise InputError(f"empty parameter path {item!r}", key="--param")
+        lo, hi = bounds.get(paths[0], (-math.inf, math.inf))
         camp.parameters[str(item)] = {"paths": paths, "bounds": (lo, hi), "start": None}
     by_name = {f.name: f for f in camp.flights}
     for item in targets:

@@ -198,7 +198,7 @@ def _parse_params(c, params) -> tuple[list, np.ndarray, np.ndarray]:
     from lhvts.io.mission import check_path_used, path_bounds
     from lhvts.studies.batch import nominal_value
     items = [params] if isinstance(params, str) else list(params)
-    bounds = parse_bounds(items) if not isinstance(params, dict) else parse_bounds(params)
+    bounds = parse_bounds(params if isinstance(params, dict) else items)
     groups, lo, hi = [], [], []
     for text, (a, b) in bounds.items():
         if not (math.isfinite(a) and math.isfinite(b)):
