@@ -42,8 +42,9 @@ class Sounding:
 
     def wind_at(self, altitude_m) -> tuple[np.ndarray, np.ndarray]:
         """East and north wind (toward) at altitudes, linear between levels, held at the ends."""
-        return (np.interp(altitude_m, self.altitude_m, self.east_mps),
-                np.interp(altitude_m, self.altitude_m, self.north_mps))
+        from lhvts.core.tablepack import interp_1d      # the tables' own rule
+        return (interp_1d(self.altitude_m, self.east_mps, altitude_m),
+                interp_1d(self.altitude_m, self.north_mps, altitude_m))
 
 
 def from_speed_direction(speed, direction_deg) -> tuple[np.ndarray, np.ndarray]:

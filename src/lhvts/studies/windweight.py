@@ -105,15 +105,13 @@ class _Flights:
         return p
 
     def local(self, p) -> tuple[float, float]:
-        """East and north metres of an impact from the no-wind impact (the geodesic's length
-        along its azimuth at the origin)."""
-        from lhvts.core.earth import WGS84_A_M
-        from lhvts.core.geodesy import WGS84_F, geodesic_inverse
+        """East and north metres of an impact from the no-wind impact (the azimuthal
+        equidistant projection about it: the geodesic's length along its azimuth there)."""
+        from lhvts.geography import east_north_km
         o = self.origin
-        s, a1, _, _ = geodesic_inverse(math.radians(o["latitude_deg"]), math.radians(o["longitude_deg"]),
-                                       math.radians(p["latitude_deg"]), math.radians(p["longitude_deg"]),
-                                       WGS84_A_M, WGS84_F)
-        return (0.0, 0.0) if s == 0.0 else (s * math.sin(a1), s * math.cos(a1))
+        e, n = east_north_km([p["latitude_deg"]], [p["longitude_deg"]], o["latitude_deg"],
+                             o["longitude_deg"])
+        return float(e[0]) * 1e3, float(n[0]) * 1e3
 
 
 def _profile(m, sounding, layers) -> tuple[np.ndarray, np.ndarray, tuple]:
