@@ -30,12 +30,12 @@ from lhvts.core.layout import (
 )
 from lhvts.core.attitude import cross, rotate, unit
 from lhvts.core.environment import (
-    AIR_MACH, AIR_PRES, AIR_Q, AIR_VA, AIR_VA_X, AIR_VA_Y, AIR_VA_Z,
+    AIR_MACH, AIR_PRES, AIR_Q, AIR_RHO, AIR_VA, AIR_VA_X, AIR_VA_Y, AIR_VA_Z,
 )
 from lhvts.core.propulsion import stack_mass_thrust
 from lhvts.core.rigidbody import normal_force
 from lhvts.core.thrustline import thrust_tilt
-from lhvts.core.tables import interp1, interp2
+from lhvts.core.tables import first_x1, first_x2, interp1, interp2, record_count, record_field
 
 RAD = math.pi / 180.0
 V_MIN_MPS = 1e-9         # below this air speed there is no direction of v_A (no alpha, no lift)
@@ -50,14 +50,13 @@ def coefficient(T, off, kind, mach, alpha_deg, odd):
     a = alpha_deg
     sign = 1.0
     if kind == TAB_ALPHA:
-        if a < 0.0 and T[off + 1] >= 0.0:
+        if a < 0.0 and first_x1(T, off) >= 0.0:
             a = -a
             if odd:
                 sign = -1.0
         return sign * interp1(T, off, a)
     if kind == TAB_MACH_ALPHA:
-        nx = int(T[off])
-        if a < 0.0 and T[off + 2 + nx] >= 0.0:
+        if a < 0.0 and first_x2(T, off, 1) >= 0.0:
             a = -a
             if odd:
                 sign = -1.0
@@ -145,9 +144,8 @@ def aero_forces(q_Pa, mach, alpha, burning, P, I, T, M):
 def _opening(T, off, j, cds_full):
     """(level, duration) of opening j of a device: its reefed stages (packed at ``off``:
     [n, CdS_1, duration_1, ...]), then the full drag area, held for ever."""
-    n = int(T[off]) if off >= 0 else 0
-    if j < n:
-        return T[off + 1 + 2 * j], T[off + 2 + 2 * j]
+    if j < record_count(T, off):
+        return record_field(T, off, j, 2, 0), record_field(T, off, j, 2, 1)
     return cds_full, math.inf
 
 
@@ -256,20 +254,22 @@ def needs_flow_angles(P, I, M):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def forces(t, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M):
+def forces(t, s, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M, dy, rates):
     """Stages 2-4 of the right-hand side without the dynamic model: (mass, thrust, drag, lift,
-    alpha, specific force (3)) of the axis (b, n) in the environment ``air``
-    (``environment.air_state``)."""
+    alpha, specific force (3)) of the axis (b, n) at the state s in the environment ``air``
+    (``environment.air_state``); with ``rates``, the propellant's derivatives into dy
+    (``propulsion.stack_mass_thrust``: the motors see the air state and alpha)."""
     v_A_x = air[AIR_VA_X]
     v_A_y = air[AIR_VA_Y]
     v_A_z = air[AIR_VA_Z]
     v_A = air[AIR_VA]
-    mass, thrust, burning = stack_mass_thrust(t, air[AIR_PRES], P, I, T, M)
     alpha = math.nan                      # not formed where nothing depends on it
     l_x = l_y = l_z = 0.0
     if v_A > V_MIN_MPS and needs_flow_angles(P, I, M):
         alpha, l_x, l_y, l_z = flow_angles(v_A_x, v_A_y, v_A_z, v_A, b_x, b_y, b_z, n_x, n_y,
                                            n_z, bank_angle(t, I, T, M))
+    mass, thrust, burning = stack_mass_thrust(t, s, air[AIR_PRES], air[AIR_RHO], air[AIR_MACH],
+                                              v_A, alpha, P, I, T, M, dy, rates)
     drag, lift = aero_forces(air[AIR_Q], air[AIR_MACH], alpha if alpha == alpha else 0.0,
                              burning, P, I, T, M)
     if I[I_N_DEVICES] > 0:                       # issue 12 item 4: recovery

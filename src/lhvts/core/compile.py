@@ -130,7 +130,19 @@ def _implied_events(m: Mission) -> tuple[list[tuple[str, Event]], int]:
     if any(a.kind in ATTITUDE_COMMANDS for _, e in events for a in e.actions):
         events.append((IMPLIED_GUIDANCE, Event(Condition("guidance"), ())))
     events.append(("impact", Event(Condition("impact"), (Action("stop"),))))
+    for k, s in enumerate(m.stages):             # a burn that ends when its propellant is gone
+        if exhausts(s.motor):
+            events.append((f"burnout: {s.name}'s propellant exhausted",
+                           Event(Condition("exhausted", float(k), stage=s.name),
+                                 (Action("exhaust", stage=s.name),))))
     return events, n_user
+
+
+def exhausts(mo) -> bool:
+    """The motor's burn ends at the located exhaustion of its propellant state (the engine's
+    ``propulsion.exhaustion_located``): an Isp or a constant thrust, no propellant-left table."""
+    return (mo is not None and mo.propellant_remaining is None
+            and (mo.isp_s is not None or mo.thrust is None))
 
 
 def _at_rail_exit(e: Event) -> bool:
@@ -593,6 +605,7 @@ def compile_mission(m: Mission) -> Compiled:
     _event_links(m, len(events) - len(hidden), hidden, I, paths)
     _recovery(m, {n: i for i, n in enumerate(names)}, P, I, tables, paths)
     P = _routine_parameters(m, P, I, paths)
+    I[L.I_PROP_Y] = L.NSTATE + I[L.I_N_XSTATE]      # the propellant states after the extra ones
     return Compiled(m, P, I, tables.array(), paths, tuple(names), tuple(events), n_user,
                     tuple(_devices(m)))
 

@@ -5,7 +5,8 @@
 
 1. environment (``environment.air_state``): position, altitude, atmosphere, wind, v_A, Mach, q;
    gravity (``earth.gravity_vector``: J2 as a vector);
-2. propulsion and mass (``propulsion.stack_mass_thrust``);
+2. propulsion and mass (``propulsion.stack_mass_thrust``: the mass from the propellant states,
+   thrust and mass flow from the motor model, d(propellant)/dt = -m_dot into dy);
 3. aerodynamics (``aerodynamics.aero_forces``): drag and lift of the configuration in force,
    plus the drag of deployed recovery devices (``aerodynamics.recovery_drag``);
 4. the specific non-gravitational force (``specific_force``), plus a during-routine's extra
@@ -125,7 +126,7 @@ def body_specific_force(t, s, air, P, I, T, M):
     environment (``environment.air_state``) is ``air``: stages 2 to 4 of ``evaluate`` without the
     dynamic model (the monitors of the load factors use it along the flow)."""
     b_x, b_y, b_z, n_x, n_y, n_z = seen_axis(t, s, air, P, I, T, M)
-    f = forces(t, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M)
+    f = forces(t, s, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M, s, False)
     return body_components(f[5], f[6], f[7], b_x, b_y, b_z, n_x, n_y, n_z)
 
 
@@ -174,8 +175,8 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
         aux[X_TIME_S] = t
         alpha_refresh(t, s, P, I, M, aux)
     b_x, b_y, b_z, n_x, n_y, n_z = seen_axis(t, s, air, P, I, T, M)
-    mass, thrust, drag, lift, alpha, f_x, f_y, f_z = forces(t, air, b_x, b_y, b_z, n_x, n_y,
-                                                            n_z, P, I, T, M)
+    mass, thrust, drag, lift, alpha, f_x, f_y, f_z = forces(t, s, air, b_x, b_y, b_z, n_x, n_y,
+                                                            n_z, P, I, T, M, dy, True)
     store_air(s, air, aux)
     aux[X_MASS_KG] = mass
     aux[X_THRUST_N] = thrust

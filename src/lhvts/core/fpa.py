@@ -132,7 +132,7 @@ def gamma_rate(s, a_x, a_y, a_z, P):
 def rate_at(alpha, t, s, air, g_x, g_y, g_z, n_x, n_y, n_z, P, I, T, M):
     """d(gamma)/dt with the axis at alpha (rad, flight direction positive) above v_A."""
     b_x, b_y, b_z, m_x, m_y, m_z = axis_at(alpha, air, n_x, n_y, n_z)
-    f = forces(t, air, b_x, b_y, b_z, m_x, m_y, m_z, P, I, T, M)
+    f = forces(t, s, air, b_x, b_y, b_z, m_x, m_y, m_z, P, I, T, M, s, False)
     return gamma_rate(s, f[5] + g_x, f[6] + g_y, f[7] + g_z, P)
 
 

@@ -3,11 +3,16 @@
 Thrust is a table vs time since ignition (packed with its cumulative impulse), zero before its
 first and after its last point, or constant; it is corrected for the ambient pressure by
 (p_ref - p) A_exit (p_ref = 0 for a vacuum table, the table's reference pressure otherwise).
-The mass is exact, from the burned impulse (no mass state): propellant burns in proportion to
-the table's impulse, or by m_dot = F / (Isp g0), or follows an explicit table of propellant
-left. The burn ends at the table's last point or when the propellant is gone, whichever comes
-first (``burn_time``). The thrust-table points and the burn end are breakpoints the integrator
-lands on (``next_breakpoint``).
+Each stage's propellant mass is a state (slot ``I_PROP_Y + k`` of y, after the built-in slots
+and a routine's extra states: docs/engine-layout.md), its derivative minus the motor's mass flow
+(``motor``, the motor model: thrust and flow from the time since ignition and the air state):
+propellant burns in proportion to the table's impulse, or by m_dot = F / (Isp g0), or follows
+the slope of an explicit table of propellant left. The stack's mass is read from the state
+(``stack_mass_thrust``). The burn ends at the table's last point or when the propellant is gone,
+whichever comes first (``burn_time``: for a flow that depends on time only the exhaustion is
+known at ignition, and RK4 and Dormand-Prince integrate the piecewise-linear flow exactly
+between the landed breakpoints, so the state reaches 0 there). The thrust-table points and the
+burn end are breakpoints the integrator lands on (``next_breakpoint``).
 """
 
 from __future__ import annotations
@@ -17,14 +22,18 @@ import math
 from numba import njit
 
 from lhvts.core.layout import (
-    IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, I_N_STAGES, MASS_ISP, MASS_TABLE,
+    IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, I_N_STAGES, I_PROP_Y, MASS_ISP, MASS_TABLE,
     MS_BURNING, MS_BURN_END_T, MS_IGNITION_T, M_BOTTOM, M_T_MID, PS_CASE_KG, PS_CONST_THRUST_N,
     PS_EXIT_AREA_M2, PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_REF_PRESSURE_PA,
     PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE, stage_i, stage_m, stage_p,
 )
-from lhvts.core.tables import integral1c, interp1, next_breakpoint1, slope1
+from lhvts.core.tables import (
+    cum1, first_x1, integral1c, interp1, last_x1, next_breakpoint1, size1, slope1, total1c, x1, y1,
+)
 
 TIME_TOL = 1e-9          # two instants closer than this are the same instant (s)
+EXHAUST_MARGIN = 1e-12   # the exhaustion event fires when the propellant state is this fraction
+                         # of the load below 0 (roundoff of a state landing on 0 stays above)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -35,7 +44,9 @@ def constant_mass_flow(P, pb):
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def propellant_left(k, t, P, I, T, M):
-    """Propellant mass of stage k at time t (kg)."""
+    """Propellant mass of stage k at time t (kg) in closed form, for a motor whose flow depends
+    on time only (every kind but one fed by the air): what the state ``propellant_of`` holds,
+    for the Python-side replay of the event log (``stacklog``), which has no state."""
     pb = stage_p(k)
     ib = stage_i(k)
     prop = P[pb + PS_PROP_KG]
@@ -52,7 +63,7 @@ def propellant_left(k, t, P, I, T, M):
     off = I[ib + IS_THRUST_TAB]
     if off < 0:                                    # constant thrust: m_dot = F/(Isp g0)
         return max(prop - constant_mass_flow(P, pb) * tau, 0.0)
-    impulse = integral1c(T, off, min(tau, T[off + int(T[off])]))   # no thrust after the table
+    impulse = integral1c(T, off, min(tau, last_x1(T, off)))   # no thrust after the table
     if mode == MASS_ISP:                           # m_dot = F/(Isp g0), F scaled
         burned = scale * impulse / (P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2])
     else:                                          # in proportion to impulse: the table burns prop
@@ -61,68 +72,102 @@ def propellant_left(k, t, P, I, T, M):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def thrust_of(k, t, p_atm, P, I, T, M):
-    """Thrust of stage k's motor at time t (N): F = F_table scale + (p_ref - p) A_exit; a table's
-    thrust is zero on the intervals (by their mid time, as the burning flag) before its first
-    point, and after its last point the motor has burned out (``burn_time``)."""
+def propellant_of(k, s, I):
+    """Propellant mass of stage k in the state s (kg, >= 0): slot I_PROP_Y + k."""
+    return max(s[I[I_PROP_Y] + k], 0.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def motor(k, t, p_atm, rho, mach, v_a, alpha, P, I, T, M):
+    """(thrust N, propellant mass flow kg/s >= 0) of stage k's motor at time t in the air state
+    (pressure p_atm Pa, density rho kg/m^3, Mach, air speed v_a m/s, angle of attack alpha rad,
+    NaN where not formed): the motor model, one branch per motor kind. Both are 0 unless the
+    motor burns during the current interval (``set_burning_flags``).
+
+    Rocket motors (their flow depends on time only): F = F_table scale + (p_ref - p) A_exit,
+    or the constant thrust; zero on an interval (by its mid time) before the table's first
+    point. The flow m_dot = F_table scale / (Isp g0), or F_table m_prop / I_table (burned in
+    proportion to the table's impulse), or minus the slope of the propellant-left table (by
+    the interval's mid time), or F scale / (Isp g0) at constant thrust. A new motor kind (an
+    air-breathing engine: m_dot = phi f_st rho V A_capture eta(M), F from Isp(M, phi)) is one
+    more branch here, on a code of its own in IS_MASS_MODE, with its parameters as PS_/IS_ rows."""
     ib = stage_i(k)
     mb = stage_m(k)
     if I[ib + IS_HAS_MOTOR] == 0 or M[mb + MS_BURNING] == 0.0:
-        return 0.0
+        return 0.0, 0.0
     pb = stage_p(k)
-    tau = t - M[mb + MS_IGNITION_T]
+    t_ign = M[mb + MS_IGNITION_T]
+    mode = I[ib + IS_MASS_MODE]
     off = I[ib + IS_THRUST_TAB]
+    scale = P[pb + PS_THRUST_SCALE]
     if off < 0:
         f = P[pb + PS_CONST_THRUST_N]
+    elif M[M_T_MID] - t_ign < first_x1(T, off):
+        f = -1.0             # an interval before the first point (after the last: burned out)
     else:
-        if M[M_T_MID] - M[mb + MS_IGNITION_T] < T[off + 1]:
-            return 0.0       # an interval before the first point (after the last: burned out)
-        f = interp1(T, off, tau)
-    f *= P[pb + PS_THRUST_SCALE]
-    f += (P[pb + PS_REF_PRESSURE_PA] - p_atm) * P[pb + PS_EXIT_AREA_M2]
-    return max(f, 0.0)
+        f = interp1(T, off, t - t_ign)
+    if mode == MASS_TABLE:
+        flow = max(-slope1(T, I[ib + IS_PROP_TAB], M[M_T_MID] - t_ign), 0.0)
+    elif off < 0:
+        flow = constant_mass_flow(P, pb)
+    elif f < 0.0:
+        flow = 0.0
+    elif mode == MASS_ISP:
+        flow = scale * f / (P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2])
+    else:
+        flow = P[pb + PS_PROP_KG] * f / P[pb + PS_TABLE_IMPULSE_NS]
+    if f < 0.0:
+        return 0.0, flow
+    thrust = f * scale + (P[pb + PS_REF_PRESSURE_PA] - p_atm) * P[pb + PS_EXIT_AREA_M2]
+    return max(thrust, 0.0), flow
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def thrust_of(k, t, p_atm, P, I, T, M):
+    """Thrust of stage k's motor at time t (N) for a motor fed by the ambient pressure only
+    (``motor``; the rocket motors' thrust line and delivered impulse)."""
+    return motor(k, t, p_atm, math.nan, math.nan, math.nan, math.nan, P, I, T, M)[0]
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def mass_flow(k, t, P, I, T, M):
-    """Propellant mass flow of stage k's motor at time t (kg/s, >= 0): the rate at which
-    ``propellant_left`` falls (0 unless burning with propellant left; the tables' one-sided
-    slope by the interval's mid time)."""
-    ib = stage_i(k)
-    mb = stage_m(k)
-    if I[ib + IS_HAS_MOTOR] == 0 or M[mb + MS_BURNING] == 0.0:
-        return 0.0
-    if propellant_left(k, t, P, I, T, M) <= 0.0:
-        return 0.0
-    pb = stage_p(k)
-    t_ign = M[mb + MS_IGNITION_T]
-    mode = I[ib + IS_MASS_MODE]
-    if mode == MASS_TABLE:
-        return max(-slope1(T, I[ib + IS_PROP_TAB], M[M_T_MID] - t_ign), 0.0)
-    off = I[ib + IS_THRUST_TAB]
-    if off < 0:
-        return constant_mass_flow(P, pb)
-    if M[M_T_MID] - t_ign < T[off + 1]:
-        return 0.0                         # an interval before the table's first point
-    f = interp1(T, off, t - t_ign)
-    if mode == MASS_ISP:
-        return P[pb + PS_THRUST_SCALE] * f / (P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2])
-    return P[pb + PS_PROP_KG] * f / P[pb + PS_TABLE_IMPULSE_NS]
+    """Propellant mass flow of stage k's motor at time t (kg/s, >= 0) for a motor whose flow
+    depends on time only (``motor``)."""
+    return motor(k, t, 0.0, math.nan, math.nan, math.nan, math.nan, P, I, T, M)[1]
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def stack_mass_thrust(t, p_atm, P, I, T, M):
-    """(mass_kg, thrust_N, any motor burning) of the attached stack."""
+def stack_mass_thrust(t, s, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy, rates):
+    """(mass_kg, thrust_N, any motor burning) of the attached stack at (t, s) in the air state
+    (``motor``), the propellant from the state; with ``rates``, d(propellant)/dt = -m_dot of
+    every stage into dy (0 for a stage jettisoned, not burning or without a motor)."""
     mass = 0.0
     thrust = 0.0
     burning = False
+    p0 = I[I_PROP_Y]
+    if rates:
+        for k in range(I[I_N_STAGES]):
+            dy[p0 + k] = 0.0
     for k in range(int(M[M_BOTTOM]), I[I_N_STAGES]):
         pb = stage_p(k)
-        mass += P[pb + PS_INERT_KG] + P[pb + PS_CASE_KG] + propellant_left(k, t, P, I, T, M)
+        mass += P[pb + PS_INERT_KG] + P[pb + PS_CASE_KG] + propellant_of(k, s, I)
         if M[stage_m(k) + MS_BURNING] != 0.0:
             burning = True
-            thrust += thrust_of(k, t, p_atm, P, I, T, M)
+            f, flow = motor(k, t, p_atm, rho, mach, v_a, alpha, P, I, T, M)
+            thrust += f
+            if rates:
+                dy[p0 + k] = -flow
     return mass, thrust, burning
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def initial_propellant(k, P, I, T):
+    """Stage k's propellant at ignition (kg): the propellant-left table's value at 0 (a table
+    may start below the loaded mass), else the loaded mass."""
+    ib = stage_i(k)
+    if I[ib + IS_HAS_MOTOR] != 0 and I[ib + IS_MASS_MODE] == MASS_TABLE:
+        return max(interp1(T, I[ib + IS_PROP_TAB], 0.0), 0.0)
+    return P[stage_p(k) + PS_PROP_KG]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -130,27 +175,24 @@ def _impulse_time(T, off, impulse):
     """Time (on the table's axis) at which the packed cumulative-impulse table ``off`` has
     delivered ``impulse`` (N s), inf if not before its last point: the segment by a search on
     the stored cumulative impulse, then the root of the trapezoid's quadratic on it."""
-    n = int(T[off])
-    xs = off + 1
-    ys = xs + n
-    cs = ys + n
+    n = size1(T, off)
     if impulse <= 0.0:
-        return T[xs]
-    if T[cs + n - 1] <= impulse:                   # not before the table's end
+        return first_x1(T, off)
+    if total1c(T, off) <= impulse:                 # not before the table's end
         return math.inf
     lo = 0
     hi = n - 1                                     # cum[lo] < impulse <= cum[hi]
     while hi - lo > 1:
         mid = (lo + hi) >> 1
-        if T[cs + mid] < impulse:
+        if cum1(T, off, mid) < impulse:
             lo = mid
         else:
             hi = mid
-    xa = T[xs + lo]
-    h = T[xs + lo + 1] - xa
-    ya = T[ys + lo]
-    s = (T[ys + lo + 1] - ya) / h
-    r = impulse - T[cs + lo]                       # ya d + s d^2 / 2 = r on the segment
+    xa = x1(T, off, lo)
+    h = x1(T, off, lo + 1) - xa
+    ya = y1(T, off, lo)
+    s = (y1(T, off, lo + 1) - ya) / h
+    r = impulse - cum1(T, off, lo)                 # ya d + s d^2 / 2 = r on the segment
     q = ya + math.sqrt(max(ya * ya + 2.0 * s * r, 0.0))
     d = 2.0 * r / q if q > 0.0 else 0.0
     return xa + min(max(d, 0.0), h)
@@ -160,16 +202,14 @@ def _impulse_time(T, off, impulse):
 def _empty_time(T, off):
     """First time at which the packed 1-D propellant-left table ``off`` reaches 0 (inf if never;
     linear between points, held before the first)."""
-    n = int(T[off])
-    xs = off + 1
-    ys = xs + n
-    if T[ys] <= 0.0:
+    n = size1(T, off)
+    if y1(T, off, 0) <= 0.0:
         return 0.0
     for i in range(n - 1):
-        yb = T[ys + i + 1]
+        yb = y1(T, off, i + 1)
         if yb <= 0.0:
-            ya = T[ys + i]
-            return T[xs + i] + (T[xs + i + 1] - T[xs + i]) * ya / (ya - yb)
+            ya = y1(T, off, i)
+            return x1(T, off, i) + (x1(T, off, i + 1) - x1(T, off, i)) * ya / (ya - yb)
     return math.inf
 
 
@@ -183,8 +223,7 @@ def burn_time(k, P, I, T):
     off = I[ib + IS_THRUST_TAB]
     if off < 0:
         return P[pb + PS_PROP_KG] / constant_mass_flow(P, pb)
-    n = int(T[off])
-    t_end = T[off + n]           # last time breakpoint of the thrust table
+    t_end = last_x1(T, off)      # last time breakpoint of the thrust table
     mode = I[ib + IS_MASS_MODE]
     if mode == MASS_ISP:         # exhausted when scale * impulse / (Isp g0) = propellant
         need = P[pb + PS_PROP_KG] * P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2] / P[pb + PS_THRUST_SCALE]
@@ -192,6 +231,36 @@ def burn_time(k, P, I, T):
     elif mode == MASS_TABLE:
         t_end = min(t_end, _empty_time(T, I[ib + IS_PROP_TAB]))
     return t_end
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def exhaustion_located(k, I):
+    """Stage k's exhaustion is a located state event (its propellant state reaching 0): a
+    motor whose flow is not the curve's own (an Isp, a constant thrust, later an engine fed by
+    the air). Burned in proportion to the impulse or by a propellant-left table, the curve
+    itself says when the propellant is gone (``burn_time``: a breakpoint)."""
+    ib = stage_i(k)
+    mode = I[ib + IS_MASS_MODE]
+    return (I[ib + IS_HAS_MOTOR] != 0 and mode != MASS_TABLE
+            and (mode == MASS_ISP or I[ib + IS_THRUST_TAB] < 0))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def burn_end(k, P, I, T):
+    """The burn end of stage k's motor known at its ignition (s after it): ``burn_time``, or
+    where the exhaustion is located (``exhaustion_located``) the thrust curve's last point (inf
+    for a constant thrust), the exhaustion ending it earlier when it is found."""
+    if not exhaustion_located(k, I):
+        return burn_time(k, P, I, T)
+    off = I[stage_i(k) + IS_THRUST_TAB]
+    return last_x1(T, off) if off >= 0 else math.inf
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def exhaustion_g(k, s, P, I):
+    """Event function of stage k's exhaustion: its propellant state as a fraction of the load,
+    plus EXHAUST_MARGIN (a state that lands on 0 at a breakpoint, to roundoff, never crosses)."""
+    return s[I[I_PROP_Y] + k] / P[stage_p(k) + PS_PROP_KG] + EXHAUST_MARGIN
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

@@ -87,6 +87,28 @@ STATE = _b("", "NSTATE", "state vector y", [
 ])
 FIRST_QUADRATURE = "HEAT_LOAD"     # the kinematic state is every slot before this one
 
+# The state vector of a flight is longer than this block: after the NSTATE slots come a
+# states routine's extra states (I_N_XSTATE of them, y[NSTATE + j]), then one propellant mass
+# per stage (y[I_PROP_Y + k], I_PROP_Y = NSTATE + I_N_XSTATE; d/dt = -m_dot of the motor model,
+# propulsion.motor; 0 for a stage without a motor). The propellant slots are quadratures of the
+# motor model: outside the adaptive error norm, no history column (the mass column holds the
+# stack's mass).
+STATE_TAIL = (
+    "After these `NSTATE` slots the state of a flight continues: first the extra states of a "
+    "states routine (`I_N_XSTATE` of them, `y[NSTATE + j]`), then one propellant mass per stage "
+    "(`y[I_PROP_Y + k]` kg, `I_PROP_Y = NSTATE + I_N_XSTATE`; its derivative is minus the "
+    "mass flow of the stage's motor model, `propulsion.motor`, 0 for a stage without a motor or "
+    "not burning). The stack's mass, centre of mass and inertia are read from these slots. The "
+    "propellant slots stay out of the adaptive error norm (for a rocket motor the flow depends "
+    "on time only and is integrated exactly between the landed breakpoints). A new motor kind "
+    "(an air-breathing engine: flow phi f_st rho V A_capture eta(M), thrust from Isp(M, phi)) "
+    "is one more branch of `propulsion.motor` (it receives the pressure, density, Mach, air "
+    "speed and alpha), a code in `MASS_`, its parameters as `PS_`/`IS_` rows and its tables "
+    "through `core/tables.py` (`pack_nd`/`interpn` for tables of up to 3 named axes). A motor "
+    "whose curve does not fix its exhaustion (an Isp, a constant thrust, an air-fed engine: "
+    "`propulsion.exhaustion_located`) gets an implied state event `COND_EXHAUSTED` (its "
+    "propellant slot crossing 0) whose action `ACT_EXHAUST` ends the burn there.")
+
 # ---- P: floats a study may vary (one row per flight)
 P_GLOBAL = _b("P_", "P_NG", "P, global", [
     ("P_EARTH_A_M", "m", "", "Earth radius in the equatorial plane (WGS84 a, or the sphere's)",
@@ -265,7 +287,7 @@ I_GLOBAL = _b("I_", "I_NG", "I, global", [
     ("I_RT_ALPHA_P", "P offset", "", "first of its numeric parameters in P"),
     # issue 14 items 2 and 5: extra states of a during-routine (hook "states"), appended to the
     # state after the built-in NSTATE slots; their final values after the summary's blocks
-    ("I_N_XSTATE", "-", "", "number of extra states (0: none; the state has NSTATE + this)"),
+    ("I_N_XSTATE", "-", "", "number of extra states (0: none; they follow the NSTATE slots)"),
     ("I_XS_INIT_P", "P offset", "", "first of their initial values in P"),
     ("I_XS_ERR", "0/1", "", "the extra states enter the adaptive error norm"),
     ("I_RT_STATES_ADDR", "address", "", "compiled extra-state derivative routine, 0: none"),
@@ -273,6 +295,9 @@ I_GLOBAL = _b("I_", "I_NG", "I, global", [
     # a sounding's temperature and pressure blended into the standard model (core.soundatm)
     ("I_ATM_DT_TAB", "T offset", "", "temperature correction dT (K) vs altitude, -1 if none"),
     ("I_ATM_LNR_TAB", "T offset", "", "log pressure ratio ln(p / p_standard) vs altitude"),
+    # the propellant states: one per stage, after the built-in slots and the extra states
+    ("I_PROP_Y", "y index", "", "slot of stage 0's propellant mass in y (NSTATE + I_N_XSTATE); "
+     "stage k's is this + k (the state has NSTATE + I_N_XSTATE + I_N_STAGES slots)"),
 ], extra=1)
 
 I_STAGE = _b("IS_", "IS_N", "I, per stage (base I_NG + k IS_N)", [
@@ -499,6 +524,8 @@ CODES: dict[str, dict[str, int]] = {
               # above environment.ground_altitude_m (altitude_* are above the ellipsoid)
               "height_below": 16, "height_above": 17,
               "all": 18,       # internal: a compound condition (every level of its parts holds)
+              # internal: a motor's propellant state reaches 0 (its value: the stage index)
+              "exhausted": 19,
               "quantity": 64},
     "ACT_": {"ignite": 0, "jettison": 1, "dynamics": 2, "pitch_rate_dps": 3, "elevation_deg": 4,
              "stop": 5, "turning_frame": 6,
@@ -512,7 +539,9 @@ CODES: dict[str, dict[str, int]] = {
              # internal: the implied rail-exit switch to dynamics.after_rail, which keeps an
              # attitude command given at the same instant (an explicit action wins)
              "after_rail": 16,
-             "spin_rps": 17},                   # the body's roll rate (rigid model)
+             "spin_rps": 17,                    # the body's roll rate (rigid model)
+             # internal: the burn of the stage ends now (its propellant is exhausted)
+             "exhaust": 18},
     "DYN_": {"ramp": 0, "turning": 1, "free": 2, "program": 3,
              "rigid": 4},       # the rigid body (core/rigidbody.py)
     "FRAME_": {"air": 0, "inertial": 1, "trim": 2,
@@ -618,7 +647,8 @@ def markdown() -> str:
         if b is STATE:
             lines += [f"The first `NKIN` = {b.index()[FIRST_QUADRATURE]} slots are the kinematic "
                       "state (in the adaptive error norm); the slots from "
-                      f"`{FIRST_QUADRATURE}` on are quadratures integrated along the flight.", ""]
+                      f"`{FIRST_QUADRATURE}` on are quadratures integrated along the flight.", "",
+                      STATE_TAIL, ""]
         lines += [
                   "| index | name | unit | frame | meaning | from |", "|---:|---|---|---|---|---|"]
         for i, s in enumerate(b.slots):

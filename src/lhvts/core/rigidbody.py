@@ -43,7 +43,7 @@ from lhvts.core.layout import (
     P_START_YAW_DPS, V_X, V_Y, V_Z, W_X, W_Y, W_Z, X_IT_KGM2,
     X_MARGIN_CAL, X_PITCH_RATE, X_XCG_M, stage_i, stage_p,
 )
-from lhvts.core.propulsion import propellant_left
+from lhvts.core.propulsion import propellant_left, propellant_of
 from lhvts.core.tables import interp1
 from lhvts.core.thrustline import thrust_moments
 
@@ -63,8 +63,9 @@ def reference_length(P, bottom):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def stack_inertia(t, P, I, T, M):
-    """(x_cg, I_t, I_a) of the attached stack at t: each stage's inert part (inert mass plus a
+def stack_inertia(t, P, I, T, M, s=None):
+    """(x_cg, I_t, I_a) of the attached stack at t with the propellant of the state s (without
+    s: the closed form at t, ``propulsion.propellant_left``): each stage's inert part (inert mass plus a
     RASP case) at its cg_m with its own inertia, its propellant left at propellant_cg_m with the
     full-propellant inertia scaled by the fraction left; the transverse inertia about the
     stack's centre of mass by the parallel-axis theorem (about the nose tip, then moved)."""
@@ -81,7 +82,7 @@ def stack_inertia(t, P, I, T, M):
         i_nose += P[pb + PS_IT_KGM2] + m * x * x
         i_a += P[pb + PS_IA_KGM2]
         if I[stage_i(k) + IS_HAS_MOTOR] != 0 and P[pb + PS_PROP_KG] > 0.0:
-            mp = propellant_left(k, t, P, I, T, M)
+            mp = propellant_left(k, t, P, I, T, M) if s is None else propellant_of(k, s, I)
             f = mp / P[pb + PS_PROP_KG]
             xp = P[pb + PS_PROP_CG_M]
             m_sum += mp
@@ -179,7 +180,7 @@ def rigid(t, s, air, a_x, a_y, a_z, mass, P, I, T, M, dy, aux):
     dy[V_X] = a_x
     dy[V_Y] = a_y
     dy[V_Z] = a_z
-    x_cg, i_t, i_a = stack_inertia(t, P, I, T, M)
+    x_cg, i_t, i_a = stack_inertia(t, P, I, T, M, s)
     m_x, m_y, m_z, margin = body_moment(s, air, b_x, b_y, b_z, fn_x, fn_y, fn_z, x_cg, P, I,
                                         T, M)
     j_x, j_y, j_z = thrust_moments(t, air[AIR_PRES], s, b_x, b_y, b_z, n_x, n_y, n_z, x_cg, P,

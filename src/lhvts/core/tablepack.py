@@ -72,3 +72,17 @@ def pack_2d(x, y, v) -> np.ndarray:
 def interp_1d(x_table, y_table, x):
     """Vectorised clamped linear interpolation (Python side; same rule as :func:`interp1`)."""
     return np.interp(x, np.asarray(x_table, float), np.asarray(y_table, float))
+
+
+def pack_nd(axes, values) -> tuple[np.ndarray, tuple[str, ...]]:
+    """An n-D table (1 to 3 axes) with named axes: ``axes`` maps each axis' name to its
+    breakpoints, in order; ``values`` has one dimension per axis (the last axis fastest in the
+    packing). Returns (the packed array, the axes' names in packing order: ``interpn``'s
+    argument order)."""
+    names = tuple(axes)
+    if not 1 <= len(names) <= 3:
+        raise ValueError(f"an n-D table has 1 to 3 axes, got {len(names)}")
+    grids = [np.asarray(axes[n], dtype=float) for n in names]
+    v = np.asarray(values, dtype=float).reshape([g.size for g in grids])
+    head = [float(len(names))] + [float(g.size) for g in grids]
+    return np.concatenate([np.array(head)] + grids + [v.ravel()]), names

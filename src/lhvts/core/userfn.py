@@ -23,7 +23,7 @@ from lhvts.core.attitude import cross, set_elevation, unit
 from lhvts.core.environment import air_state, store_air
 from lhvts.core.layout import (
     I_RT_ALPHA_ADDR, I_RT_ALPHA_P, I_RT_ELEV_ADDR, I_RT_ELEV_P,
-    I_RT_FORCE_ADDR, I_RT_FORCE_FRAME, I_RT_FORCE_P, I_RT_RATE_ADDR, I_RT_RATE_P, I_RT_STATES_ADDR,
+    I_N_XSTATE, I_RT_FORCE_ADDR, I_RT_FORCE_FRAME, I_RT_FORCE_P, I_RT_RATE_ADDR, I_RT_RATE_P, I_RT_STATES_ADDR,
     I_RT_STATES_P, M_GUIDE_RATE, M_GUIDE_VALUE, M_RT_BAD, M_RT_BAD_T, M_RT_ELEV_START, M_T_MID,
     NSTATE, P_MAX_PITCH_RATE_DPS, RT_ALPHA, RT_ELEVATION, RT_STATES, X_TIME_S, X_T_MID,
     X_USER_ALPHA, X_USER_ALPHA_RATE,
@@ -167,8 +167,8 @@ def extra_state_rates(t, s, P, I, M, aux, dy):
     arrays of ``compile_mission`` flown without ``routines.bind``) they stay constant."""
     if I[I_RT_STATES_ADDR] != 0:
         call_routine_into(I[I_RT_STATES_ADDR], t, s, aux, P, I[I_RT_STATES_P], dy, NSTATE)
-        for k in range(NSTATE, dy.shape[0]):
+        for k in range(NSTATE, NSTATE + I[I_N_XSTATE]):
             check_outputs(RT_STATES, t, dy[k], 0.0, M)
     else:
-        for k in range(NSTATE, dy.shape[0]):
+        for k in range(NSTATE, NSTATE + I[I_N_XSTATE]):
             dy[k] = 0.0

@@ -19,18 +19,22 @@ from lhvts.core.layout import (
     ACT_IGNITE, ACT_JETTISON, ACT_PITCH_RATE_DPS, ACT_STOP, ACT_TURNING_FRAME, DYN_PROGRAM, DYN_RIGID,
     ACT_SPIN_RPS,
     GUIDE_ALPHA, GUIDE_FLIGHT_PATH, GUIDE_NONE, GUIDE_ROUTINE, IA_ARG, IA_KIND, IA_STAGE, IE_FIRST_ACTION,
-    IE_N_ACTIONS, IR_ENABLED, IR_STAGE, IS_HAS_MOTOR, I_N_STAGES, I_RT_ELEV_ADDR, I_SCHEDULE_AXIS,
+    IE_N_ACTIONS, IR_ENABLED, IR_STAGE, IS_HAS_MOTOR, I_N_STAGES, I_PROP_Y, I_RT_ELEV_ADDR,
+    I_SCHEDULE_AXIS,
     MR_DEPLOY_T, MS_AERO_CFG, MS_BURN_END_T, MS_IGNITION_T, M_BANK, M_BANK_T0, M_BOTTOM, M_DYN,
     M_FRAME, M_GUIDE, M_HELD, M_PITCH_RATE, M_RT_ALPHA_START, M_RT_ELEV_START, M_STOP, PA_VALUE,
     P_MAX_PITCH_RATE_DPS, ST_EMPTY, ST_OK, action_i, action_p, device_i, device_m,
     event_i, stage_i, stage_m,
+)
+from lhvts.core.layout import (    # the exhaustion of a motor's propellant (``exhaust``)
+    ACT_EXHAUST, COND_BURNOUT, EV_PENDING, IE_COND, IE_STAGE, I_N_EVENTS, PE_DELAY_S, event_p,
 )
 from lhvts.core.attitude import set_axis, set_elevation
 from lhvts.core.dynamics import program_axis
 from lhvts.core.environment import air_state
 from lhvts.core.phases import weathercock_align
 from lhvts.core.rigidbody import rigid_start, spin
-from lhvts.core.propulsion import burn_time
+from lhvts.core.propulsion import burn_end, initial_propellant
 
 RAD = math.pi / 180.0
 
@@ -48,15 +52,32 @@ def program_start(t, y, P, I, T, M):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def ignite(st, t, P, I, T, M, ev_state, ev_t):
-    """Ignite stage st's motor (if attached, with a motor, not yet ignited); its ignition and
-    burnout events become pending."""
+def ignite(st, t, y, P, I, T, M, ev_state, ev_t):
+    """Ignite stage st's motor (if attached, with a motor, not yet ignited): its propellant state
+    at its value at ignition (``initial_propellant``); its ignition and burnout events become
+    pending."""
     mb = stage_m(st)
     if (st >= int(M[M_BOTTOM]) and I[stage_i(st) + IS_HAS_MOTOR] != 0
             and not (M[mb + MS_IGNITION_T] == M[mb + MS_IGNITION_T])):
         M[mb + MS_IGNITION_T] = t
-        M[mb + MS_BURN_END_T] = t + burn_time(st, P, I, T)
+        y[I[I_PROP_Y] + st] = initial_propellant(st, P, I, T)
+        M[mb + MS_BURN_END_T] = t + burn_end(st, P, I, T)
         arm_after(st, t, M[mb + MS_BURN_END_T], P, I, ev_state, ev_t)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def exhaust(st, t, P, I, M, ev_state, ev_t):
+    """Stage st's propellant is exhausted at t (a located state event): its burn ends now if
+    it had not ended; its pending burnout events fire at t plus their delay."""
+    mb = stage_m(st)
+    if not (M[mb + MS_BURN_END_T] > t):
+        return
+    M[mb + MS_BURN_END_T] = t
+    for e in range(I[I_N_EVENTS]):
+        ie = event_i(I, e)
+        if (ev_state[e] == EV_PENDING and I[ie + IE_COND] == COND_BURNOUT
+                and I[ie + IE_STAGE] == st):
+            ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -73,7 +94,9 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
         st = I[ai + IA_STAGE]
         val = P[action_p(I, a) + PA_VALUE]
         if kind == ACT_IGNITE:
-            ignite(st, t, P, I, T, M, ev_state, ev_t)
+            ignite(st, t, y, P, I, T, M, ev_state, ev_t)
+        elif kind == ACT_EXHAUST:
+            exhaust(st, t, P, I, M, ev_state, ev_t)
         elif kind == ACT_JETTISON:
             if st >= int(M[M_BOTTOM]):
                 M[M_BOTTOM] = st + 1.0

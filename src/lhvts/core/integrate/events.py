@@ -2,7 +2,7 @@
 start, and the location of a crossing on the integrator's own one-step map.
 
 A state event (rail exit, lift-off, apogee, impact, altitude / Mach / q crossings, the switches
-of an attitude command under its limits: ``guidance``) fires where
+of an attitude command under its limits: ``guidance``, a motor's propellant exhausted) fires where
 its g changes sign over a step; the crossing is located by an Illinois root search, re-taking
 the step with the shorter length, to ROOT_TOL. Timed conditions (time:, ignition, burnout) are
 breakpoints: they become pending with a time and the integrator lands on it.
@@ -24,12 +24,14 @@ from lhvts.core.dynamics import evaluate
 from lhvts.core.earth import ground_altitude_m
 from lhvts.core.integrate.design import record_lift_off   # issue 12 item 7: summary
 from lhvts.core.integrate.extrema import monitor_value
+from lhvts.core.propulsion import exhaustion_g
 from lhvts.core.roots import illinois   # also the flight-path hold's solve (fpa)
 from lhvts.core.integrate.steppers import K_STAGE, step
 from lhvts.core.layout import NSTATE, NX
 from lhvts.core.layout import (
     COND_ALL, COND_ALTITUDE_ABOVE, COND_ALTITUDE_BELOW, COND_APOGEE, COND_BURNOUT,
-    COND_DYNAMIC_PRESSURE_ABOVE, COND_DYNAMIC_PRESSURE_BELOW, COND_GUIDANCE, COND_HEIGHT_ABOVE,
+    COND_DYNAMIC_PRESSURE_ABOVE, COND_DYNAMIC_PRESSURE_BELOW, COND_EXHAUSTED, COND_GUIDANCE,
+    COND_HEIGHT_ABOVE,
     COND_HEIGHT_BELOW, COND_IGNITION,
     COND_IMPACT, COND_LIFTOFF, COND_MACH_ABOVE, COND_MACH_BELOW, COND_QUANTITY, COND_RAIL_EXIT,
     COND_TIME, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, EV_WAITING, IE_ARMS, IE_COND,
@@ -101,6 +103,8 @@ def level_g(kind, value, t, y, aux, P, I):
         return aux[X_Q_PA] - value
     if kind == COND_GUIDANCE:
         return aux[X_GUIDE_G]
+    if kind == COND_EXHAUSTED:       # a motor's propellant state (value: the stage index)
+        return exhaustion_g(int(value), y, P, I)
     if kind >= COND_QUANTITY:        # issue 14: above:/below:<quantity>: aux slot (kind - Q) // 2
         q = (kind - COND_QUANTITY) // 2
         if q >= NX:                  # an extra state: slot NX + k is y[NSTATE + k]
@@ -130,7 +134,7 @@ def downward(kind):
     return (kind == COND_APOGEE or kind == COND_IMPACT or kind == COND_ALTITUDE_BELOW
             or kind == COND_HEIGHT_BELOW
             or kind == COND_MACH_BELOW or kind == COND_DYNAMIC_PRESSURE_BELOW
-            or kind == COND_GUIDANCE
+            or kind == COND_GUIDANCE or kind == COND_EXHAUSTED
             or (kind >= COND_QUANTITY and (kind - COND_QUANTITY) % 2 == 0))
 
 

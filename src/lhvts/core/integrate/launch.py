@@ -26,6 +26,7 @@ from lhvts.core.layout import (
     P_START_VN_MPS, P_START_VU_MPS, R_X, R_Y, R_Z, START_RAIL, V_X, V_Y, V_Z, device_m, stage_m,
 )
 from lhvts.core.layout import I_GRAVITY, M_SPEED_REACH, P_G0_MPS2    # the speed guard
+from lhvts.core.layout import I_PROP_Y, PS_PROP_KG, stage_p      # the propellant states
 from lhvts.core.propulsion import ideal_delta_v
 
 RAD = math.pi / 180.0
@@ -43,6 +44,7 @@ def start(P, I, T, M, y):
     M[M_FRAME] = I[I_FRAME]
     M[M_PITCH_RATE] = P[P_START_PITCH_DPS] * RAD
     for k in range(I[I_N_STAGES]):
+        y[I[I_PROP_Y] + k] = P[stage_p(k) + PS_PROP_KG]   # each stage's propellant, loaded
         M[stage_m(k) + MS_IGNITION_T] = NAN
         M[stage_m(k) + MS_BURN_END_T] = NAN
         M[stage_m(k) + MS_AERO_CFG] = 0.0         # each stage's own [stage.aero]

@@ -519,7 +519,7 @@ def work_arrays(P, I, capacity, log_capacity):
     #                                               B_*, RY_*), then the extra states' final values
     S[Y_WARN] = 0.0
     W = np.zeros(NW)                              # the window tracker (layout W_*)
-    n = NSTATE + I[I_N_XSTATE]                    # issue 14: the extra states after the built-in
+    n = NSTATE + I[I_N_XSTATE] + I[I_N_STAGES]    # the extra states, then the propellant states
     states = np.zeros((5, n))                     # state, step end, event trial, f(t), f(t + h)
     K = np.zeros((K_STAGE + 1, n))                # stages of a step (row 0: scratch)
     auxes = np.zeros((3, NX))                     # aux values at t, at the step's end, at a root

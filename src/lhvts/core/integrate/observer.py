@@ -22,7 +22,7 @@ from lhvts.core.layout import (
     B_ALT, B_DR, B_MACH, B_MASS, B_T, B_V, DYN_PROGRAM, DYN_RIGID, O_ALPHA_TOTAL, O_IT, O_MARGIN,
     O_SIDESLIP,
     O_ROLL_RATE, O_XCG, O_YAW_RATE, W_X, W_Y, W_Z, X_IT_KGM2, X_MARGIN_CAL, X_XCG_M, GUIDE_FLIGHT_PATH, HEAT_LOAD, I_ATMOSPHERE,
-    I_N_DEVICES, I_N_STAGES, I_RT_ELEV_ADDR, MR_DEPLOY_T, MS_BURN_END_T, M_BOTTOM, M_DYN, M_GUIDE,
+    I_N_DEVICES, I_N_STAGES, I_N_XSTATE, I_RT_ELEV_ADDR, MR_DEPLOY_T, MS_BURN_END_T, M_BOTTOM, M_DYN, M_GUIDE,
     M_GUIDE_CAPTURE, M_GUIDE_LIMITED, M_GUIDE_VALUE, NCOL, NSTATE, O_ALPHA, O_ALT, O_AXIS_AZ,
     O_BANK, O_CROSSRANGE, O_DOWNRANGE, O_DRAG, O_ELEV, O_FPA_A, O_FPA_I, O_H0, O_HEADING,
     O_HEAT_FLUX, O_HEAT_LOAD, O_LAT, O_LIFT, O_LOAD_AXIAL, O_LOAD_NORMAL, O_LON, O_MACH, O_MASS,
@@ -38,6 +38,8 @@ from lhvts.core.layout import (
     X_RHO, X_SOUND_MPS, X_TEMP_K, X_THRUST_N, X_USER_ELEV_RATE, X_VA_MPS, X_VA_X, X_VA_Y, X_VA_Z,
     X_VR_MPS, Y_DEPLOY_T, Y_WARN, burnout_y, device_m, device_y, stage_m, stage_p,
 )
+
+from lhvts.core.tables import first_x1, first_x2, last_x1, last_x2
 
 RAD = math.pi / 180.0
 NAN = math.nan
@@ -168,8 +170,8 @@ def fill_row(t, y, aux, P, I, M, row):
     row[O_WIND_EAST] = w_x * e_x + w_y * e_y
     row[O_WIND_NORTH] = w_x * n_x + w_y * n_y + w_z * n_z
     rigid_columns(y, aux, M, row)
-    for k in range(NSTATE, y.shape[0]):   # issue 14: the extra states, after the columns
-        row[NCOL + k - NSTATE] = y[k]
+    for k in range(NSTATE, NSTATE + I[I_N_XSTATE]):   # a routine's extra states, after the
+        row[NCOL + k - NSTATE] = y[k]                 # columns (the propellant states: no column)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -256,20 +258,17 @@ def plausibility(y, aux, P, I, T, M, S):
             off = tabs[2 * j]
             kind = tabs[2 * j + 1]
             if kind == TAB_MACH or kind == TAB_MACH_ALPHA:
-                n = int(T[off])
-                first = off + (2 if kind == TAB_MACH_ALPHA else 1)
-                if mach > T[first + n - 1]:
+                lo = first_x2(T, off, 0) if kind == TAB_MACH_ALPHA else first_x1(T, off)
+                hi = last_x2(T, off, 0) if kind == TAB_MACH_ALPHA else last_x1(T, off)
+                if mach > hi:
                     w |= WARN_MACH
-                if mach < T[first]:
+                if mach < lo:
                     w |= WARN_MACH_LOW
             if kind == TAB_ALPHA:
-                n = int(T[off])
-                if a == a and a > T[off + n]:
+                if a == a and a > last_x1(T, off):
                     w |= WARN_ALPHA
             if kind == TAB_MACH_ALPHA:
-                nx = int(T[off])
-                ny = int(T[off + 1])
-                if a == a and a > T[off + 2 + nx + ny - 1]:
+                if a == a and a > last_x2(T, off, 1):
                     w |= WARN_ALPHA
     if (I[I_RT_ELEV_ADDR] != 0 and int(M[M_DYN]) == DYN_PROGRAM      # issue 14: an elevation
             and abs(aux[X_USER_ELEV_RATE]) > P[P_MAX_PITCH_RATE_DPS]):  # routine beyond the limit

@@ -14,7 +14,7 @@ from lhvts.core.environment import air_state, wind_at
 from lhvts.core.guidance import project
 from lhvts.core.layout import (
     B_X, B_Y, B_Z, DYN_PROGRAM, DYN_TURNING, FRAME_INERTIAL, FRAME_TRIM, GUIDE_NONE, GUIDE_ROUTINE,
-    I_METHOD, I_RT_ELEV_ADDR, I_SCHEME, I_XS_ERR, METHOD_RK4, M_DYN, M_FRAME, M_GUIDE,
+    I_METHOD, I_N_XSTATE, I_RT_ELEV_ADDR, I_SCHEME, I_XS_ERR, METHOD_RK4, M_DYN, M_FRAME, M_GUIDE,
     NSTATE, P_ATOL, P_EARTH_OMEGA, P_RTOL, R_X, R_Y, SCHEME_PAPER, V_X, V_Y, V_Z,
 )
 from lhvts.core.userfn import alpha_at
@@ -78,7 +78,7 @@ def rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, split):
     """Classical RK4 from (t, y) with k1 = f(t, y) given; fills ynew."""
     if y.shape[0] == NSTATE:     # the built-in state: a loop length the compiler knows
         rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, NSTATE)
-    else:                        # with a routine's extra states (issue 14)
+    else:                        # with the propellant states, a routine's extra states
         rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, y.shape[0])
 
 
@@ -150,19 +150,20 @@ def dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, n):
         eb += e * e
     sc = atol * THETA_ATOL_FACTOR + rtol * max(axis_angle_x(y), axis_angle_x(ynew))
     acc += eb / (sc * sc)
-    if I[I_XS_ERR] == 0 or n == NSTATE:
+    nx = I[I_N_XSTATE]
+    if I[I_XS_ERR] == 0 or nx == 0:
         return math.sqrt(acc / N_ERR)
-    for i in range(NSTATE, n):   # issue 14: extra states under error control
+    for i in range(NSTATE, NSTATE + nx):   # a routine's extra states under error control (the
         e = h * (E1 * k1[i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i]
-                 + E7 * K[6, i])
+                 + E7 * K[6, i])           # propellant states after them never steer)
         acc += (e / (atol + rtol * max(abs(y[i]), abs(ynew[i])))) ** 2
-    return math.sqrt(acc / (N_ERR + n - NSTATE))
+    return math.sqrt(acc / (N_ERR + nx))
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def step(t, y, h, k1, P, I, T, M, K, ynew, aux):
     """One step of the mission's method; returns the error norm (adaptive) or 0 (RK4). K is an
-    (8, n) work array, n = NSTATE + I_N_XSTATE the flight's state length."""
+    (8, n) work array, n = NSTATE + I_N_XSTATE + I_N_STAGES the flight's state length."""
     if I[I_METHOD] == METHOD_RK4:
         rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, turning_split(I, M))
         err = 0.0
