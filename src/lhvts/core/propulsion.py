@@ -23,7 +23,7 @@ from numba import njit
 
 from lhvts.core.layout import (
     IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, I_N_STAGES, I_PROP_Y, MASS_ISP, MASS_TABLE,
-    MS_BURNING, MS_BURN_END_T, MS_IGNITION_T, M_BOTTOM, M_T_MID, PS_CASE_KG, PS_CONST_THRUST_N,
+    MS_BURNING, MS_BURN_END_T, MS_FLOW_RATE, MS_IGNITION_T, M_BOTTOM, M_T_MID, PS_CASE_KG, PS_CONST_THRUST_N,
     PS_EXIT_AREA_M2, PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_REF_PRESSURE_PA,
     PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE, stage_i, stage_m, stage_p,
 )
@@ -283,11 +283,42 @@ def next_breakpoint(t, tb, P, I, T, M):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def set_burning_flags(tm, I, M):
-    """The burning flag of every motor for the interval whose mid time is tm."""
+def set_burning_flags(tm, P, I, T, M):
+    """The burning flag of every motor for the interval whose mid time is tm, and the rate of
+    its mass flow there (``flow_rate``)."""
     for k in range(I[I_N_STAGES]):
         mb = stage_m(k)
         M[mb + MS_BURNING] = 1.0 if (M[mb + MS_IGNITION_T] <= tm and tm < M[mb + MS_BURN_END_T]) else 0.0
+        M[mb + MS_FLOW_RATE] = flow_rate(k, tm, P, I, T, M) if M[mb + MS_BURNING] != 0.0 else 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def flow_rate(k, tm, P, I, T, M):
+    """d(m_dot)/dt of stage k's burning motor on the interval whose mid time is tm (kg/s^2): a
+    thrust table's flow is linear between its points (F scale / (Isp g0), F m_p / I_table), the
+    propellant-left table's and a constant thrust's flow constant; 0 for a flow that is not a
+    function of time (an engine fed by the air)."""
+    ib = stage_i(k)
+    off = I[ib + IS_THRUST_TAB]
+    mode = I[ib + IS_MASS_MODE]
+    if off < 0 or mode == MASS_TABLE:
+        return 0.0
+    pb = stage_p(k)
+    s = slope1(T, off, tm - M[stage_m(k) + MS_IGNITION_T])
+    if mode == MASS_ISP:
+        return P[pb + PS_THRUST_SCALE] * s / (P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2])
+    return P[pb + PS_PROP_KG] * s / P[pb + PS_TABLE_IMPULSE_NS]
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def second_order_propellant(d, s, I, M):
+    """The propellant of the burning attached motors in a stage state s taken a time d after
+    the step's start by one Euler step (the adaptive step's second stage): the term
+    -d(m_dot)/dt d^2 / 2 that the Euler step misses (exact for a flow linear in time; the other
+    stages of Dormand-Prince integrate such a flow exactly)."""
+    p0 = I[I_PROP_Y]
+    for k in range(int(M[M_BOTTOM]), I[I_N_STAGES]):
+        s[p0 + k] -= 0.5 * M[stage_m(k) + MS_FLOW_RATE] * d * d
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

@@ -425,6 +425,9 @@ M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
     # issue 12 item 4: recovery
     ("MS_AERO_CFG", "index", "", "aerodynamic configuration in force: 0 the stage's own "
      "[stage.aero], c + 1 the alternative configuration c (aero_config:)"),
+    ("MS_FLOW_RATE", "kg/s^2", "", "d(m_dot)/dt of the motor over the current interval (a rocket "
+     "motor's flow is linear between the breakpoints; 0 where unknown): the adaptive step's "
+     "second stage takes its propellant to second order with it"),
 ])
 
 # issue 12 item 4: recovery

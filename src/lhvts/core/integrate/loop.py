@@ -148,7 +148,7 @@ def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t):
     lift-off when the thrust now exceeds the axial weight."""
     tm = 0.5 * (t + min(tb, t + h))
     M[M_T_MID] = tm
-    set_burning_flags(tm, I, M)
+    set_burning_flags(tm, P, I, T, M)
     evaluate(t, y, P, I, T, M, turning_split(I, M), k1, aux)
     if M[M_HELD] != 0.0 and release_acceleration(aux, P) > 0.0:   # thrust lifts it now
         lift_off(t, aux, P, I, M, S, ev_state, ev_t)
@@ -735,6 +735,8 @@ def instant(t, first, fired_any, y, aux, P, I, T, M, S, record, rows, nrows, row
     fired = False
     if fired_any:
         nlog, status, fired = fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog)
+        if fired and not first:      # a burn ended by an event of this instant (exhaustion)
+            record_burnouts(t, y, aux, P, I, M, S, row)
     return nrows, nlog, status, fired
 
 

@@ -17,6 +17,7 @@ from lhvts.core.layout import (
     I_METHOD, I_N_XSTATE, I_RT_ELEV_ADDR, I_SCHEME, I_XS_ERR, METHOD_RK4, M_DYN, M_FRAME, M_GUIDE,
     NSTATE, P_ATOL, P_EARTH_OMEGA, P_RTOL, R_X, R_Y, SCHEME_PAPER, V_X, V_Y, V_Z,
 )
+from lhvts.core.propulsion import second_order_propellant
 from lhvts.core.userfn import alpha_at
 
 # Dormand & Prince (1980) RK5(4)7M coefficients (Hairer, Norsett, Wanner, Solving ODE I, Table 5.2)
@@ -117,6 +118,7 @@ def dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, n):
     S = K_STAGE
     for i in range(n):
         K[S, i] = y[i] + h * A21 * k1[i]
+    second_order_propellant(h * A21, K[S], I, M)     # the only stage not exact for the flow
     evaluate(t + h / 5, K[S], P, I, T, M, False, K[1], aux)
     for i in range(n):
         K[S, i] = y[i] + h * (A31 * k1[i] + A32 * K[1, i])
