@@ -13,7 +13,7 @@ from helpers import table
 from lhvts.core import layout as L
 from lhvts.core.compile import compile_mission
 from lhvts.core.tables import interpn, pack_nd
-from lhvts.flight import simulate
+from lhvts.flight import run_compiled, simulate
 from lhvts.spec import (Action, Condition, Environment, Event, InitialState, Integrator, Mission,
                         Motor, Stage)
 
@@ -41,6 +41,12 @@ def _trapezoid(t, f):
     return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(t)))
 
 
+def _speed_rel(method):
+    """The speed's tolerance: RK4 at 0.01 s integrates F / m(t) to 1e-9; Dormand-Prince to its
+    own rtol (1e-8, the default)."""
+    return 1e-9 if method == "rk4" else 1e-8
+
+
 def _burnout(tr):
     return tr.summary()["burnouts"]["stage"]
 
@@ -62,7 +68,7 @@ def test_constant_thrust_burns_out_at_exhaustion_with_tsiolkovsky_delta_v(method
     fired = [e["time_s"] for e in tr.events if e["event"] == "event[0]"]
     assert fired == [b["time_s"]]
     assert tr["speed_inertial_mps"][-1] == pytest.approx(isp * G0 * math.log((INERT + prop) / INERT),
-                                                         rel=1e-9)
+                                                         rel=_speed_rel(method))
 
 
 @pytest.mark.parametrize("method", ["rk4", "adaptive"])
@@ -86,18 +92,23 @@ def test_table_motor_burns_out_at_its_curve_end_with_the_remainder_left(method):
     burned = prop - left
     assert st["delivered_impulse_Ns"] / (G0 * burned) == pytest.approx(isp, rel=1e-6)
     m0, m1 = INERT + prop, INERT + left
-    assert tr["speed_inertial_mps"][-1] == pytest.approx(isp * G0 * math.log(m0 / m1), rel=1e-9)
+    assert tr["speed_inertial_mps"][-1] == pytest.approx(isp * G0 * math.log(m0 / m1),
+                                                         rel=_speed_rel(method))
 
 
-def test_table_motor_with_too_little_propellant_burns_out_at_exhaustion():
+def test_table_motor_scaled_past_its_propellant_burns_out_at_exhaustion():
     """Oracle (closed form): a thrust rising linearly 2 -> 6 kN over 0-20 s with Isp 200 s and
-    40 kg of propellant is exhausted where the impulse 2000 t + 100 t^2 = m_p Isp g0 (the root
-    of that quadratic), before the curve's end: burnout there (located on the propellant
-    state), the mass then the inert mass, no thrust after."""
-    prop, isp = 40.0, 200.0
-    tr = simulate(_burn(Motor(prop, thrust=table("time_s", [0.0, 20.0], [2000.0, 6000.0]),
-                              isp_s=isp), tmax=30.0))
-    need = prop * isp * G0
+    41 kg of propellant, its thrust scaled by 1.5 (as a study sets it), is exhausted where
+    1.5 (2000 t + 100 t^2) = m_p Isp g0 (the root of that quadratic), before the curve's end:
+    burnout there (located on the propellant state), the mass then the inert mass, no thrust
+    after."""
+    prop, isp, scale = 41.0, 200.0, 1.5
+    c = compile_mission(_burn(Motor(prop, thrust=table("time_s", [0.0, 20.0], [2000.0, 6000.0]),
+                                    isp_s=isp), tmax=30.0))
+    P = c.P.copy()
+    P[c.paths["stage.stage.motor.thrust_scale"]] = scale
+    tr = run_compiled(c, P=P)
+    need = prop * isp * G0 / scale
     t_b = (-2000.0 + math.sqrt(2000.0 ** 2 + 4 * 100.0 * need)) / (2 * 100.0)
     assert t_b < 20.0
     b = _burnout(tr)

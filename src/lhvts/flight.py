@@ -248,7 +248,10 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     traj = make_trajectory(m.name, rows if record else rows[:0], log_t, log_e, labels, summ,
                            notes=event_notes(c), event_rows=rows,
                            extra_columns=U.state_names(m) if m.routines else ())
-    traj = dataclasses.replace(traj, events=stack_entries(c, P, traj.events, log_e))
+    implied = {lab for lab, ev in c.events if not ev.compound and ev.when.kind == "exhausted"}
+    traj = dataclasses.replace(traj, events=tuple(   # a motor's implied exhaustion event has no
+        e for e in stack_entries(c, P, traj.events, log_e) if e["event"] not in implied))
+    # entry: the burnout: events of the stage fire there, its burnout state is in the summary
     traj = with_notes(traj, rail_exit_notes(c, traj.events))
     summ["events"] = [dict(e) for e in traj.events]
     if routines and m.routines:
