@@ -6,7 +6,8 @@
 1. environment (``environment.air_state``): position, altitude, atmosphere, wind, v_A, Mach, q;
    gravity (``earth.gravity_vector``: J2 as a vector);
 2. propulsion and mass (``propulsion.stack_mass_thrust``: the mass from the propellant states,
-   thrust and mass flow from the motor model, d(propellant)/dt = -m_dot into dy);
+   thrust from the motor model; d(propellant)/dt = -m_dot into dy after the dynamic model,
+   ``propulsion.propellant_rates``, so that no store into dy sits amid the force computation);
 3. aerodynamics (``aerodynamics.aero_forces``): drag and lift of the configuration in force,
    plus the drag of deployed recovery devices (``aerodynamics.recovery_drag``);
 4. the specific non-gravitational force (``specific_force``), plus a during-routine's extra
@@ -40,10 +41,12 @@ from lhvts.core.attitude import (
 )
 from lhvts.core.earth import gravity_vector
 from lhvts.core.environment import (
-    AIR_R, AIR_RHO, AIR_UE_X, AIR_UE_Y, AIR_UE_Z, AIR_UP_X, AIR_UP_Y, AIR_UP_Z, AIR_VA,
+    AIR_MACH, AIR_PRES, AIR_R, AIR_RHO, AIR_UE_X, AIR_UE_Y, AIR_UE_Z, AIR_UP_X, AIR_UP_Y,
+    AIR_UP_Z, AIR_VA,
     AIR_VA_X, AIR_VA_Y, AIR_VA_Z, air_state, store_air, wind_rate,
 )
 from lhvts.core.heating import stagnation_heat_flux
+from lhvts.core.propulsion import propellant_rates
 from lhvts.core.layout import RT_FORCE, RT_PITCH_RATE, X_USER_F_A, X_USER_F_N, X_USER_RATE
 from lhvts.core.layout import (
     B_X, DYN_PROGRAM, DYN_RAMP, DYN_RIGID, DYN_TURNING, GUIDE_NONE, GUIDE_ROUTINE, HEAT_LOAD, I_GRAVITY,
@@ -176,7 +179,7 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
         alpha_refresh(t, s, P, I, M, aux)
     b_x, b_y, b_z, n_x, n_y, n_z = seen_axis(t, s, air, P, I, T, M)
     mass, thrust, drag, lift, alpha, f_x, f_y, f_z = forces(t, s, air, b_x, b_y, b_z, n_x, n_y,
-                                                            n_z, P, I, T, M, dy, True)
+                                                            n_z, P, I, T, M, dy, False)
     store_air(s, air, aux)
     aux[X_MASS_KG] = mass
     aux[X_THRUST_N] = thrust
@@ -221,6 +224,8 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     aux[X_TIME_S] = t                                     # issue 12 item 7: summary
     u_x, u_y, u_z = air[AIR_UE_X], air[AIR_UE_Y], air[AIR_UE_Z]
     aux[X_SPEED_E_MPS] = math.sqrt(u_x * u_x + u_y * u_y + u_z * u_z)
+    propellant_rates(t, air[AIR_PRES], air[AIR_RHO], air[AIR_MACH], air[AIR_VA], alpha, P, I, T,
+                     M, dy)                                # d(propellant)/dt = -m_dot
     # 5. quadratures (issue 14 item 4: heating): integrals along the flight, no feedback on it
     heat_flux = stagnation_heat_flux(air[AIR_RHO], air[AIR_VA], P, I)
     dy[HEAT_LOAD] = heat_flux

@@ -160,6 +160,19 @@ def stack_mass_thrust(t, s, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy, rates)
     return mass, thrust, burning
 
 
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def propellant_rates(t, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy):
+    """d(propellant)/dt = -m_dot of every stage into dy (0 for a stage jettisoned, not burning
+    or without a motor), the motors in the air state (``motor``)."""
+    p0 = I[I_PROP_Y]
+    bottom = int(M[M_BOTTOM])
+    for k in range(I[I_N_STAGES]):
+        flow = 0.0
+        if k >= bottom and M[stage_m(k) + MS_BURNING] != 0.0:
+            flow = motor(k, t, p_atm, rho, mach, v_a, alpha, P, I, T, M)[1]
+        dy[p0 + k] = -flow
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def initial_propellant(k, P, I, T):
     """Stage k's propellant at ignition (kg): the propellant-left table's value at 0 (a table
