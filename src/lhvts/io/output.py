@@ -275,6 +275,34 @@ def _recovery_rows(s: Mapping, sec, km) -> list[tuple[str, ...]]:
     return rows
 
 
+def _heating_window_rows(s: dict, sec, km) -> list[tuple[str, ...]]:
+    """The stagnation-point heating row (only with a nose radius) and the activation window's
+    rows (only with a [window])."""
+    rows: list[tuple[str, ...]] = []
+    h = s.get("max_heat_flux")                # only with a nose radius
+    if _get(h, "value_Wpm2") is not None:
+        tw = _get(s, "max_wall_temperature", "value_K")
+        rows.append(("max heat flux", _f(_get(h, "value_Wpm2"), 1e3, 1, "kW/m2"),
+                     sec(_get(h, "time_s")), km(_get(h, "altitude_m")), "",
+                     f"heat load {_f(s.get('heat_load_Jpm2'), 1e6, 2, 'MJ/m2')}"
+                     + (f", wall {_f(tw, 1.0, 0, 'K')}" if tw is not None else "")))
+    if "window" in s:
+        w = _get(s, "window", "descent")
+        win = s["window"] if isinstance(s["window"], Mapping) else {}
+        note = ""
+        if "mach_at_altitude_max" in win:
+            note = f"Mach {_f(win['mach_at_altitude_max'], 1.0, 3)} at the band top"
+        if w is None:
+            rows.append(("activation window", "does not occur", "", "", "", note))
+        else:
+            rows.append(("activation window", "start / top", sec(_get(w, "time_start_s")),
+                         km(_get(w, "altitude_top_m")), "", note))
+            rows.append(("", "end / bottom", sec(_get(w, "time_end_s")),
+                         km(_get(w, "altitude_bottom_m")), "",
+                         f"duration {_f(_get(w, 'duration_s'), 1.0, 2, 's')}"))
+    return rows
+
+
 def summary_table(summary: dict) -> str:
     """The summary as a small aligned text table. A value that does not occur (None) prints as
     the dash, never 0; a blank cell means the quantity does not apply to that row."""
@@ -303,33 +331,13 @@ def summary_table(summary: dict) -> str:
         m = s.get(key)
         rows.append((label, _f(_get(m, "value"), 1.0, 3), sec(_get(m, "time_s")),
                      km(_get(m, "altitude_m")), "", ""))
-    h = s.get("max_heat_flux")                # issue 14 item 4: only with a nose radius
-    if _get(h, "value_Wpm2") is not None:
-        tw = _get(s, "max_wall_temperature", "value_K")
-        rows.append(("max heat flux", _f(_get(h, "value_Wpm2"), 1e3, 1, "kW/m2"),
-                     sec(_get(h, "time_s")), km(_get(h, "altitude_m")), "",
-                     f"heat load {_f(s.get('heat_load_Jpm2'), 1e6, 2, 'MJ/m2')}"
-                     + (f", wall {_f(tw, 1.0, 0, 'K')}" if tw is not None else "")))
-    if "window" in s:
-        w = _get(s, "window", "descent")
-        win = s["window"] if isinstance(s["window"], Mapping) else {}
-        note = ""
-        if "mach_at_altitude_max" in win:
-            note = f"Mach {_f(win['mach_at_altitude_max'], 1.0, 3)} at the band top"
-        if w is None:
-            rows.append(("activation window", "does not occur", "", "", "", note))
-        else:
-            rows.append(("activation window", "start / top", sec(_get(w, "time_start_s")),
-                         km(_get(w, "altitude_top_m")), "", note))
-            rows.append(("", "end / bottom", sec(_get(w, "time_end_s")),
-                         km(_get(w, "altitude_bottom_m")), "",
-                         f"duration {_f(_get(w, 'duration_s'), 1.0, 2, 's')}"))
+    rows += _heating_window_rows(s, sec, km)
     for name, b in (s.get("burnouts") or {}).items():
         rows.append((f"burnout {name}", _f(_get(b, "speed_air_mps"), 1.0, 1, "m/s"),
                      sec(_get(b, "time_s")), km(_get(b, "altitude_m")),
                      km(_get(b, "downrange_m")),
                      f"Mach {_f(_get(b, 'mach'), 1.0, 2)}, mass {_f(_get(b, 'mass_kg'), 1.0, 1, 'kg')}"))
-    if "recovery" in s:                                                     # issue 12 item 4
+    if "recovery" in s:
         rows += _recovery_rows(s, sec, km)
     if "rail_exit" in s:
         r = s.get("rail_exit")
@@ -360,7 +368,7 @@ def summary_table(summary: dict) -> str:
     return "\n".join(lines)
 
 
-# ---- issue 12 item 7: the design figures and the event states in the readable summary
+# ---- the design figures and the event states in the readable summary
 
 def _design_rows(s: dict, sec, km) -> list[tuple[str, ...]]:
     """Rows of the summary table: max speed, lift-off, the load factors, the motors' impulses."""
