@@ -1,6 +1,7 @@
 """The optional parts of lhvts and the packages they need, installed as pip extras so that the
 main install stays lean: ``lhvts[parquet]`` (pyarrow: Parquet output files) and ``lhvts[dask]``
-(dask.distributed: Monte Carlo on a Dask cluster, ``--scheduler``). ``lhvts[test]`` pulls both.
+(dask.distributed: Monte Carlo on a Dask cluster, ``--scheduler``), ``lhvts[msis]`` (pymsis:
+the NRLMSISE-00 atmosphere). ``lhvts[test]`` pulls all three.
 
 A feature whose extra is missing is an InputError (exit 2) that names the extra and the pip
 command, raised before any flight."""
@@ -14,6 +15,7 @@ from lhvts.errors import InputError
 EXTRAS = {
     "parquet": ("pyarrow", "Parquet files"),
     "dask": ("distributed", "a Dask cluster"),
+    "msis": ("pymsis", "the NRLMSISE-00 atmosphere"),
 }
 
 

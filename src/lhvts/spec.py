@@ -160,7 +160,8 @@ class Environment:
     gravity: str = "j2"                   # "j2" | "point_mass" | "constant"
     g0_mps2: float = 9.80665              # used with gravity = "constant"
     rotation: bool = True
-    atmosphere: str = "us1962"            # "us1962" | "us1976" | "exponential" | "none"
+    atmosphere: str = "us1962"            # "us1962" | "us1976" | "nrlmsise00" | "exponential"
+                                          # | "none"
     rho0_kgpm3: float = 1.225             # exponential atmosphere
     scale_height_m: float = 7200.0        # exponential atmosphere
     wind: Table | None = None
@@ -171,6 +172,15 @@ class Environment:
     wind_bias_north_mps: float = 0.0      # effective_wind)
     ground_altitude_m: float | None = None  # where flights end; None: the launch site's altitude
                                             # ([launch]) or 0 m ([initial_state])
+    # atmosphere = "nrlmsise00": the day's atmosphere at the site (core.msisatm)
+    date_utc: str | None = None           # ISO 8601 date and time (UTC) of the flight
+    f107_sfu: float = 150.0               # the previous day's 10.7 cm solar flux (sfu)
+    f107a_sfu: float = 150.0              # its 81-day mean
+    ap_index: float = 4.0                 # the day's geomagnetic Ap
+    # the atmosphere's dispersion (parameter paths): density x scale (at the flown temperature),
+    # temperature + offset (at the flown pressure)
+    density_scale: float = 1.0
+    temperature_offset_K: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,8 @@ from lhvts.core.earth import (GRAVITY_CODES, WGS84_A_M, WGS84_GM_M3PS2, WGS84_IN
                               WGS84_OMEGA_RADPS)
 from lhvts.core.tables import interp_1d, pack_1d, pack_1d_cum, pack_2d
 from lhvts.errors import InputError
-from lhvts.spec import Action, Condition, Event, Mission, Table, Window, start_heading
+from lhvts.spec import (Action, Condition, Event, Mission, Table, Window, launch_site,
+                         start_heading)
 
 DEFAULT_WINDOW = Window(mach_min=6.8, altitude_max_m=30000.0, altitude_min_m=0.0)
 NO_NUMBER = ("rail_exit", "burnout", "ignition", "apogee", "impact", "liftoff", "guidance",
@@ -170,15 +171,13 @@ def _environment(m: Mission, P, I, tables: _Tables, paths):
     P[L.P_EARTH_J2] = WGS84_J2
     P[L.P_EARTH_OMEGA] = WGS84_OMEGA_RADPS if env.rotation else 0.0
     I[L.I_GRAVITY] = GRAVITY_CODES[env.gravity]
-    I[L.I_ATMOSPHERE] = MODEL_CODES[env.atmosphere]
+    I[L.I_ATMOSPHERE] = base_model(env)
     wind_e, wind_n = effective_wind(env)
     I[L.I_WIND_TAB] = tables.add(wind_e)
     I[L.I_WIND_N_TAB] = tables.add(wind_n)
-    if m.sounding_atmosphere is not None:        # the sounding's T, p (core.soundatm)
-        from lhvts.core.soundatm import tables as sounding_tables
-        sa = m.sounding_atmosphere
-        z, dT, ln_r = sounding_tables(MODEL_CODES[env.atmosphere], sa.altitude_m,
-                                      sa.temperature_K, sa.pressure_Pa)
+    atm = atmosphere_tables(m)
+    if atm is not None:                # a sounding's or NRLMSISE-00's T, rho (core.soundatm)
+        z, dT, ln_r = atm
         I[L.I_ATM_DT_TAB] = tables.add_packed(pack_1d(z, dT))
         I[L.I_ATM_LNR_TAB] = tables.add_packed(pack_1d(z, ln_r))
     I[L.I_PROGRAM_AZ_TAB] = tables.add(m.pitch_program_azimuth)   # -1: the launch azimuth
@@ -213,18 +212,45 @@ def _start(m: Mission, P, I, paths):
         P[slot] = 0.0
 
 
-def initial_speed_of_sound(env, altitude_m: float, sounding=None) -> float:
+def base_model(env) -> int:
+    """The standard model the engine flies (atmosphere.MODEL_CODES): NRLMSISE-00 is flown as
+    US 1976 corrected by tables (``core.msisatm``)."""
+    return MODEL_CODES["us1976" if env.atmosphere == "nrlmsise00" else env.atmosphere]
+
+
+def atmosphere_tables(m: Mission):
+    """The (z, dT, ln r) tables that correct the standard model (``core.soundatm``): the
+    day's NRLMSISE-00 at the launch site, a sounding's temperature and pressure below its top
+    (blended into the standard, or into NRLMSISE-00, above), or None: the standard model."""
+    env = m.environment
+    base = None
+    if env.atmosphere == "nrlmsise00":
+        from lhvts.core import msisatm
+        site = launch_site(m)
+        base = msisatm.cached_tables(base_model(env), env.date_utc, site["latitude_deg"],
+                                     site["longitude_deg"], env.f107_sfu, env.f107a_sfu,
+                                     env.ap_index)
+    sa = m.sounding_atmosphere
+    if sa is None:
+        return base
+    from lhvts.core.soundatm import tables as sounding_tables
+    return sounding_tables(base_model(env), sa.altitude_m, sa.temperature_K, sa.pressure_Pa,
+                           base=base)
+
+
+def initial_speed_of_sound(env, altitude_m: float, tabs=None) -> float:
     """Speed of sound of the mission's atmosphere at altitude_m (m/s; 0 where it has none), the
-    engine's ``atmosphere_state``, with a sounding's temperature where the mission has one
-    (``sounding``: its spec.SoundingAtmosphere; ``core.soundatm``)."""
-    if sounding is not None:
+    engine's ``atmosphere_state``, corrected by the tables of ``atmosphere_tables`` where the
+    mission has them (``tabs``)."""
+    if tabs is not None:
         from lhvts.core import soundatm
-        code = MODEL_CODES[env.atmosphere]
-        tabs = soundatm.tables(code, sounding.altitude_m, sounding.temperature_K,
-                               sounding.pressure_Pa)
-        return float(soundatm.evaluate(code, *tabs, float(altitude_m))[3])
-    return float(atmosphere_state(MODEL_CODES[env.atmosphere], float(altitude_m), env.rho0_kgpm3,
-                                  env.scale_height_m)[3])
+        t, _, _, a = soundatm.evaluate(base_model(env), *tabs, float(altitude_m))
+    else:
+        t, _, _, a = atmosphere_state(base_model(env), float(altitude_m), env.rho0_kgpm3,
+                                      env.scale_height_m)
+    if not t > 0.0:
+        return float(a)
+    return float(a) * math.sqrt((t + env.temperature_offset_K) / t)    # the dispersed day's
 
 
 def sincos_deg(deg: float) -> tuple[float, float]:
@@ -249,7 +275,7 @@ def _initial_velocity(m: Mission, P, paths):
         speed = st.speed_mps
         if speed is None:            # Mach in still air at the initial altitude
             speed = st.mach * initial_speed_of_sound(m.environment, st.altitude_m,
-                                                     m.sounding_atmosphere)
+                                                     atmosphere_tables(m))
         gamma = math.radians(st.flight_path_angle_deg)
         P[L.P_START_VE_MPS] = speed * math.cos(gamma) * sin_h
         P[L.P_START_VN_MPS] = speed * math.cos(gamma) * cos_h

@@ -21,7 +21,8 @@ from lhvts.core.atmosphere import atmosphere_state
 from lhvts.core.earth import earth_relative_velocity
 from lhvts.core.geodesy import geodetic_frame_n
 from lhvts.core.layout import (
-    I_ATM_DT_TAB, I_ATM_LNR_TAB, I_ATMOSPHERE, I_WIND_N_TAB, I_WIND_TAB, P_EARTH_A_M, P_EARTH_F,
+    I_ATM_DT_TAB, I_ATM_LNR_TAB, I_ATMOSPHERE, I_WIND_N_TAB, I_WIND_TAB, P_DENSITY_SCALE,
+    P_EARTH_A_M, P_EARTH_F, P_TEMPERATURE_OFFSET_K,
     P_EARTH_OMEGA, P_RHO0, P_SCALE_HEIGHT_M, R_X, R_Y, R_Z, V_X, V_Y, V_Z, X_ALT_M, X_MACH,
     X_PRESSURE_PA, X_Q_PA, X_RHO, X_SOUND_MPS, X_TEMP_K, X_VA_MPS, X_VA_X, X_VA_Y, X_VA_Z, X_VR_MPS,
 )
@@ -62,14 +63,20 @@ def has_wind(I):
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def local_atmosphere(alt_m, P, I, T):
     """(temperature_K, pressure_Pa, density_kgpm3, sound_mps) at alt_m: the standard model,
-    corrected by a sounding's tables where the mission has them (``core.soundatm``: T + dT,
-    p r, rho r T / (T + dT), a sqrt((T + dT) / T))."""
+    corrected by a sounding's or NRLMSISE-00's tables where the mission has them
+    (``core.soundatm``: T + dT, p r, rho r T / (T + dT), a sqrt((T + dT) / T)), then dispersed
+    (``environment.density_scale``, ``temperature_offset_K``)."""
     t, p, rho, a = atmosphere_state(I[I_ATMOSPHERE], alt_m, P[P_RHO0], P[P_SCALE_HEIGHT_M])
-    if I[I_ATM_DT_TAB] < 0 or t <= 0.0:
+    if t <= 0.0:
         return t, p, rho, a
-    t2 = t + interp1(T, I[I_ATM_DT_TAB], alt_m)
-    r = math.exp(interp1(T, I[I_ATM_LNR_TAB], alt_m))
-    return t2, p * r, rho * r * t / t2, a * math.sqrt(t2 / t)
+    if I[I_ATM_DT_TAB] >= 0:
+        t2 = t + interp1(T, I[I_ATM_DT_TAB], alt_m)
+        r = math.exp(interp1(T, I[I_ATM_LNR_TAB], alt_m))
+        p, rho, a, t = p * r, rho * r * t / t2, a * math.sqrt(t2 / t), t2
+    # the dispersion: density x scale at the temperature, temperature + offset at the pressure
+    t3 = t + P[P_TEMPERATURE_OFFSET_K]
+    scale = P[P_DENSITY_SCALE]
+    return t3, p * scale, rho * (scale * (t / t3)), a * math.sqrt(t3 / t)   # exact at 1, 0
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)

@@ -145,6 +145,12 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
      "(rigid model)", "initial_state.yaw_rate_dps"),
     ("P_START_ROLL_DPS", "deg/s", "B", "initial roll rate about the axis b (rigid model)",
      "initial_state.roll_rate_dps"),
+    # the atmosphere's dispersion: the flown density and temperature about the model's
+    ("P_DENSITY_SCALE", "-", "", "the flown density is the model's times this, at the model's "
+     "temperature (the pressure with it: p = rho R T)", "environment.density_scale"),
+    ("P_TEMPERATURE_OFFSET_K", "K", "", "the flown temperature is the model's plus this, at the "
+     "model's pressure (the density then rho T / (T + offset))",
+     "environment.temperature_offset_K"),
 ], extra=1)
 
 P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [

@@ -101,7 +101,8 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "gravity": _choice(_E, "gravity", "j2", "point_mass", "constant"),
         "g0_mps2": _num(_E, "g0_mps2", ">=0", needs=("gravity", "constant")),   # 0: no gravity
         "rotation": _Key("boolean", _dflt(_E, "rotation")),
-        "atmosphere": _choice(_E, "atmosphere", "us1962", "us1976", "exponential", "none"),
+        "atmosphere": _choice(_E, "atmosphere", "us1962", "us1976", "nrlmsise00", "exponential",
+                              "none"),
         "rho0_kgpm3": _num(_E, "rho0_kgpm3", ">0", needs=("atmosphere", "exponential")),
         "scale_height_m": _num(_E, "scale_height_m", ">0", needs=("atmosphere", "exponential")),
         "wind": _Key("table"),
@@ -111,6 +112,12 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "wind_bias_east_mps": _num(_E, "wind_bias_east_mps", ">=-200", "<=200"),
         "wind_bias_north_mps": _num(_E, "wind_bias_north_mps", ">=-200", "<=200"),
         "ground_altitude_m": _num(_E, "ground_altitude_m", ">=-500", "<=9000"),
+        "date_utc": _Key("string", needs=("atmosphere", "nrlmsise00")),
+        "f107_sfu": _num(_E, "f107_sfu", ">=50", "<=400", needs=("atmosphere", "nrlmsise00")),
+        "f107a_sfu": _num(_E, "f107a_sfu", ">=50", "<=400", needs=("atmosphere", "nrlmsise00")),
+        "ap_index": _num(_E, "ap_index", ">=0", "<=400", needs=("atmosphere", "nrlmsise00")),
+        "density_scale": _num(_E, "density_scale", ">0", "<=10"),
+        "temperature_offset_K": _num(_E, "temperature_offset_K", ">=-100", "<=100"),
     },
     "launch": {
         "altitude_m": _num(_L, "altitude_m", ">=0"),
@@ -2160,6 +2167,21 @@ def mission_from_dict(raw: Mapping, *, source: str | None = None, base_dir: Path
         raise ctx.err(f"invalid mission ({type(exc).__name__}: {exc})") from None
 
 
+def _check_msis(e, ctx) -> None:
+    """atmosphere = "nrlmsise00" needs the flight's date (the model's indices have defaults)."""
+    if e["atmosphere"] != "nrlmsise00":
+        return
+    from lhvts.core.msisatm import check_date
+    from lhvts.extras import require
+    require("msis", key="environment.atmosphere", file=ctx.label)
+    if e["date_utc"] is None:
+        raise ctx.err("is required with atmosphere = \"nrlmsise00\" (the flight's date and time, "
+                      "UTC, ISO 8601: for example \"2002-07-30T00:00\")", "environment.date_utc")
+    why = check_date(e["date_utc"])
+    if why is not None:
+        raise ctx.err(f"'{e['date_utc']}' {why}", "environment.date_utc")
+
+
 def _sounding_wind(name, ctx, atmosphere: str):
     """The east and north wind tables of a sounding file (``lhvts.io.sounding``: CSV or a
     University of Wyoming listing), relative to the mission's folder, and its temperature and
@@ -2185,9 +2207,9 @@ def _sounding_air(s, atmosphere: str, ctx):
             ctx.warn("the sounding's pressures are not used without temperatures: the "
                      "atmosphere is environment.atmosphere", "environment.sounding")
         return None
-    if atmosphere not in ("us1962", "us1976"):
+    if atmosphere not in ("us1962", "us1976", "nrlmsise00"):
         ctx.warn(f"the sounding's temperature and pressure are not used: they blend into a "
-                 f"standard atmosphere (us1962 or us1976), not '{atmosphere}'",
+                 f"standard atmosphere (us1962, us1976) or nrlmsise00, not '{atmosphere}'",
                  "environment.sounding")
         return None
     ok = np.isfinite(s.temperature_K)
@@ -2227,6 +2249,7 @@ def _build(raw, ctx, source, allow_code=False) -> spec.Mission:
             raise ctx.err("give the wind either as a sounding or as environment.wind, not both",
                           "environment.sounding")
         wind, wind_north, sounding_air = _sounding_wind(e["sounding"], ctx, e["atmosphere"])
+    _check_msis(e, ctx)
     environment = spec.Environment(**{**e, "wind": wind, "wind_north": wind_north})
 
     if "launch" in raw and "initial_state" in raw:
