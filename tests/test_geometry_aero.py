@@ -369,7 +369,14 @@ BALLISTIC = ["stage.calisto.recovery.drogue.enabled=false",
              "stage.calisto.recovery.main.enabled=false"]
 WEST_WIND = "environment.wind={ altitude_m = [0, 20000], east_mps = [5, 5] }"   # from the west
 POINT_MASS = "dynamics.after_rail=turning"             # the default frame: "weathercock"
-ROCKETPY_6DOF_UPWIND_M = 771.0     # issue 21, measured with RocketPy (Calisto, 5 m/s, ballistic)
+# RocketPy 6-DoF (1.13.0), Calisto ballistic in the 5 m/s west wind (benchmarks/
+# rocketpy_calisto_wind.py): 770.7 m as released, 633.6 m with the position-vector convention of
+# its Flight.u_dot_generalized corrected (RocketPy issue #1186: r_CM from the centre of dry mass to
+# the centre of mass; as released the burning rocket's centre of mass sits on the nose side of
+# the dry one, lengthening the restoring arm by 0.2 m at rail exit). The corrected flight is the
+# oracle; with the fins' span 0.15 m: 947.7 m released, 847.3 m corrected.
+ROCKETPY_6DOF_UPWIND_M = 633.6
+ROCKETPY_6DOF_LARGE_FINS_UPWIND_M = 847.3
 ROCKETPY_POINT_MASS_UPWIND_M = 2096.0
 
 
@@ -434,23 +441,25 @@ def test_wind_point_mass_matches_rocketpy_weathercock(calisto_flights):
 
 
 def test_wind_rigid_body_moves_upwind_less_than_the_point_mass(calisto_flights):
-    """Oracle: RocketPy's 6-DoF Calisto in the same wind lands 771 m upwind (issue 21) and its
-    instantly weathercocking point mass 2096 m: a stable rocket turns into the wind at a finite
-    rate. The rigid body's shift is upwind, below the point mass's, and within 25 % of the
-    6-DoF's (measured: 628 m, 19 % less). The models differ in the drag's direction (axial in
-    RocketPy, along the flow here), the pitch damping (RocketPy's surfaces see the rotation
-    about the instant's centre of mass; here the geometry's Cm_q about the half-burned one: the
-    whole damping is worth 6 %, 665 m without it), jet damping (none here) and the burning
-    grain's inertia (linear in the mass here)."""
+    """Oracle: RocketPy's 6-DoF Calisto in the same wind (benchmarks/rocketpy_calisto_wind.py)
+    lands 633.6 m upwind with its centre-of-mass lever arm corrected (RocketPy issue #1186; as
+    released, 770.7 m: issue 21's 771 m), and its instantly weathercocking point mass 2096 m: a
+    stable rocket turns into the wind at a finite rate. The rigid body's shift is upwind, below
+    the point mass's, and within 3 % of the corrected 6-DoF's (measured: 629.9 m, -0.6 %; the
+    rigid body's drag is its axial force, as RocketPy's: 628.0 m along the flow). What is left
+    differs by less than the tolerance: the pitch damping about the instantaneous centre of mass
+    instead of the half-burned one's (+0.5 m), RocketPy's variable-mass terms (within 6 m) and
+    the burning grain's inertia."""
     rigid = _upwind_m(calisto_flights["rigid"])
     assert 0.0 < rigid < _upwind_m(calisto_flights["point_mass"])
-    assert rigid == pytest.approx(ROCKETPY_6DOF_UPWIND_M, rel=0.25)
+    assert rigid == pytest.approx(ROCKETPY_6DOF_UPWIND_M, rel=0.03)
 
 
 def test_wind_larger_margin_moves_toward_the_point_mass(calisto_flights):
     """Oracle: a stiffer rocket weathercocks faster: larger fins (the centre of pressure aft,
     the loaded margin up from 2.2 to 3.7 calibres) move the rigid body's impact further upwind,
-    toward the instantly weathercocking point mass, without reaching it."""
+    toward the instantly weathercocking point mass, without reaching it; RocketPy's corrected
+    6-DoF (as above) moves 847.3 m with these fins: within 3 % (measured 842.7 m, -0.5 %)."""
     a, d = _ref(0.127)
     big = calisto_geometry()
     big = ga.Geometry(big.nose, big.bodies, big.transitions,
@@ -460,6 +469,7 @@ def test_wind_larger_margin_moves_toward_the_point_mass(calisto_flights):
     rigid = _upwind_m(calisto_flights["rigid"])
     stiff = _upwind_m(calisto_flights["large_fins"])
     assert rigid + 50.0 < stiff < _upwind_m(calisto_flights["point_mass"])
+    assert stiff == pytest.approx(ROCKETPY_6DOF_LARGE_FINS_UPWIND_M, rel=0.03)
 
 
 def test_geometry_parameter_paths():

@@ -2,7 +2,9 @@
 from the lowest attached stage up).
 
 Drag along -v_A, lift normal to v_A in the plane of v_A and the axis, on the side of the axis
-(CL odd in alpha), turned about v_A by the bank angle. The angle of attack alpha is the angle
+(CL odd in alpha), turned about v_A by the bank angle. In the rigid model, whose normal force is a
+body-axis component, the drag table is the axial coefficient CA and acts along -b (recovery
+devices keep theirs along -v_A). The angle of attack alpha is the angle
 from v_A to the axis, positive with the nose above the flow (``flow_angles``). Power-on CD applies while a motor of
 the stack burns. Alpha tables given only for alpha >= 0 are mirrored (CD even, CL odd).
 
@@ -272,10 +274,15 @@ def forces(t, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M):
                                            n_z, bank_angle(t, I, T, M))
     drag, lift = aero_forces(air[AIR_Q], air[AIR_MACH], alpha if alpha == alpha else 0.0,
                              burning, P, I, T, M)
+    rigid = int(M[M_DYN]) == DYN_RIGID
+    axial = 0.0                # the rigid body's: its CD table is the axial coefficient, along -b
+    if rigid:
+        axial = drag
+        drag = 0.0
     if I[I_N_DEVICES] > 0:                       # issue 12 item 4: recovery
         drag += recovery_drag(t, air[AIR_Q], P, I, T, M)
-    f_x, f_y, f_z = specific_force(thrust, drag, lift, mass, b_x, b_y, b_z, v_A_x, v_A_y, v_A_z,
-                                   v_A, l_x, l_y, l_z)
+    f_x, f_y, f_z = specific_force(thrust - axial, drag, lift, mass, b_x, b_y, b_z, v_A_x,
+                                   v_A_y, v_A_z, v_A, l_x, l_y, l_z)
     if burning:                                  # a misaligned thrust (core/thrustline.py)
         tilted, t_x, t_y, t_z = thrust_tilt(t, air[AIR_PRES], b_x, b_y, b_z, n_x, n_y, n_z, P,
                                             I, T, M)
@@ -283,9 +290,9 @@ def forces(t, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M):
             f_x += t_x / mass
             f_y += t_y / mass
             f_z += t_z / mass
-    if int(M[M_DYN]) == DYN_RIGID:               # the rigid body's normal force
+    if rigid:                                    # the rigid body's normal force
         n_x, n_y, n_z, _, _ = normal_force(air, b_x, b_y, b_z, P, I, T, M)
         f_x += n_x / mass
         f_y += n_y / mass
         f_z += n_z / mass
-    return mass, thrust, drag, lift, alpha, f_x, f_y, f_z
+    return mass, thrust, drag + axial, lift, alpha, f_x, f_y, f_z

@@ -6,10 +6,11 @@ State: the point mass's position, velocity and attitude (b, n), plus the body's 
 w (``W_X..W_Z``, inertial components, rad/s). In every other model w is carried with a zero
 derivative (it is set when the rigid model starts: ``rigid_start``).
 
-Forces: the point mass's (thrust along b, drag along -v_A, the CL tables' lift, gravity) plus
-the normal force N = CN_alpha alpha_t q S (alpha_t the total angle of attack, the angle from v_A
-to b) along the body normal in the plane of v_A and b, on the side the nose points to relative
-to the flow, applied at the centre of pressure x_cp (aft of the nose tip).
+Forces: the point mass's thrust along b and gravity, the axial force CA q S along -b (the drag
+table is the axial coefficient: ``aerodynamics.forces``) and the normal force N = CN_alpha
+alpha_t q S (alpha_t the total angle of attack, the angle from v_A to b) along the body normal
+in the plane of v_A and b, on the side the nose points to relative to the flow, applied at the
+centre of pressure x_cp (aft of the nose tip).
 
 Moments about the centre of mass x_cg (the stack's, from the stages' mass properties and the
 propellant left: ``stack_inertia``): the normal force's, -(x_cp - x_cg) b x F_N (restoring for a
