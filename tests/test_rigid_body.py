@@ -211,16 +211,3 @@ def test_crosswind_stable_rocket_lands_upwind_by_less_than_the_bound():
     bound = lat(after="turning", wind_north=5.0)
     paper = lat(after="turning", frame="air", wind_north=5.0)
     assert bound < strong < weak < still < paper
-
-
-def test_static_margin_warning():
-    """Oracle: the margin by hand: full, x_cg = (12 kg x 1.1 m + 8 kg x 1.4 m) / 20 kg = 1.22 m,
-    d = sqrt(4 S / pi) = 0.1003 m; x_cp = 1.3 m gives (1.3 - 1.22) / 0.1003 = 0.80 cal (below 1:
-    warned, burned out 2.0 cal: not), x_cp = 1.8 m gives 5.8 cal (no warning), x_cp = 1.0 m is
-    negative (unstable)."""
-    from lhvts.flight import stability_warnings
-    w = stability_warnings(_rocket(x_cp=1.3))
-    assert len(w) == 1 and "0.798 cal" in w[0] and "full" in w[0]
-    assert stability_warnings(_rocket(x_cp=1.8)) == []
-    assert all("unstable" in x for x in stability_warnings(_rocket(x_cp=1.0)))
-    assert stability_warnings(_rocket(after="turning", x_cp=1.0)) == []   # a point mass

@@ -138,50 +138,6 @@ def wind_response_warnings(m) -> list[str]:
             "models it"]
 
 
-MARGIN_MIN_CAL = 1.0      # below one calibre a rocket's stability is marginal
-
-
-def _stack_cg(stages, full: bool) -> float:
-    """The centre of mass of a stack (its stages' inert parts, their propellant full or
-    none), aft of the nose tip."""
-    m = mx = 0.0
-    for st in stages:
-        mi = st.inert_mass_kg + (st.motor.case_mass_kg if st.motor is not None
-                                 and not st.motor.motor_case_in_inert else 0.0)
-        m += mi
-        mx += mi * st.mass_properties.cg_m
-        if full and st.motor is not None:
-            m += st.motor.propellant_mass_kg
-            mx += st.motor.propellant_mass_kg * st.motor.propellant_cg_m
-    return mx / m
-
-
-def stability_warnings(m) -> list[str]:
-    """A rigid flight whose powered stack (one with a motor) has a static margin below
-    MARGIN_MIN_CAL (or negative) somewhere on its x_cp table, with its propellant full or
-    burned out: the data say the rocket is marginally stable or unstable. A stack without a
-    motor (a coasting payload) is not checked: its margin is not the powered flight's."""
-    from lhvts.core.compile import flies_rigid
-    if not flies_rigid(m):
-        return []
-    out = []
-    for k, st in enumerate(m.stages):
-        ae = st.aero
-        if ae is None or ae.x_cp_m is None or all(x.motor is None for x in m.stages[k:]):
-            continue
-        d = ae.reference_length_m or float(np.sqrt(4.0 * ae.reference_area_m2 / np.pi))
-        x_cp = np.atleast_1d(np.asarray(getattr(ae.x_cp_m, "values", ae.x_cp_m), float))
-        for full in (True, False):
-            margin = (x_cp.min() - _stack_cg(m.stages[k:], full)) / d
-            if margin < MARGIN_MIN_CAL:
-                what = "negative: the rocket is unstable" if margin < 0 else "below 1 calibre"
-                out.append(f"stage {st.name}: the stack's static margin is {margin:.3g} cal "
-                           f"({what}) with its propellant {'full' if full else 'burned'}, at "
-                           "its most forward x_cp_m (the table's envelope, at any Mach; the "
-                           "flown margin is the summary's stability block)")
-    return out
-
-
 ISP_PLAUSIBLE_S = (100.0, 500.0)     # specific impulses of real rocket motors lie well inside
 
 
@@ -234,7 +190,6 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     summ["launch_site"] = launch_site(m)     # issue 13: where the flight starts
     why = bad_routine(c, S)
     summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, P) + wind_response_warnings(m)
-                        + stability_warnings(m)
                         + summ["warnings"]       # the mission file's, its motors', the flight's
                         + deployment_warnings(summ)
                         + ([f"{why}; the integrator stepped around it (a rejected trial "

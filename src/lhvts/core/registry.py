@@ -415,7 +415,7 @@ AUX = _b("X_", "NX", "aux values of f(t, y)", [
     ("X_Q_PA", "Pa", "A", "dynamic pressure"),
     ("X_MASS_KG", "kg", "", "mass of the attached stack"),
     ("X_THRUST_N", "N", "B", "thrust, along the axis"),
-    ("X_DRAG_N", "N", "A", "drag, along -v_A"),
+    ("X_DRAG_N", "N", "A", "drag, along -v_A (the rigid model: the axial force, along -b)"),
     ("X_LIFT_N", "N", "A", "lift, normal to v_A, in the plane of v_A and the axis (turned about "
      "v_A by the bank angle), positive toward the nose side above v_A"),
     ("X_RHO", "kg/m^3", "", "density"),
@@ -579,6 +579,9 @@ WARNINGS = (   # plausibility warning bits of Y_WARN: (name, text)
     ("WARN_MARGIN_NEGATIVE", "the static margin (x_cp - x_cg) / d was negative during the "
                              "powered flight after rail exit: the vehicle is statically "
                              "unstable there (stability.min_static_margin_powered_cal)"),
+    ("WARN_MARGIN_LOW", "the static margin (x_cp - x_cg) / d was below 1 calibre (not negative) "
+                        "during the powered flight after rail exit: the vehicle is marginally "
+                        "stable there (stability.min_static_margin_powered_cal)"),
 )
 
 

@@ -26,7 +26,9 @@ from lhvts.core.layout import (
 )
 from lhvts.core.layout import MON_Q_CUT
 from lhvts.core.integrate.extrema import mach_candidate
-from lhvts.core.integrate.stability import may_beat, point_values, stability_candidate
+from lhvts.core.integrate.stability import (
+    margin_between, may_beat, point_values, stability_candidate, stability_located,
+)
 from lhvts.core.layout import MON_ALPHA_T_RATE, MON_MARGIN_FALL
 
 
@@ -197,7 +199,8 @@ def cutoff_mach(t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
 def stability_peaks(t, hs, y, ynew, k1, aux, aux_end, mon, P, I, T, M, S, K, yev, aux_c):
     """The stability block's extrema over an accepted step (``stability``): both ends are
     candidates; a minimum of the static margin or a maximum of the total angle of attack inside
-    the step is located when it can beat the running one. Returns RHS calls."""
+    the step is located when it can beat the running one (the margin's only in the rigid model,
+    the point-mass models interpolate it: ``stability.margin_between``). Returns RHS calls."""
     m0, a0 = point_values(t, y, aux, P, I, T, M)
     m1, a1 = point_values(t + hs, ynew, aux_end, P, I, T, M)
     stability_candidate(t, m0, a0, aux, S)
@@ -206,6 +209,9 @@ def stability_peaks(t, hs, y, ynew, k1, aux, aux_end, mon, P, I, T, M, S, K, yev
     for kind in (MON_MARGIN_FALL, MON_ALPHA_T_RATE):
         v0, v1 = (m0, m1) if kind == MON_MARGIN_FALL else (a0, a1)
         if not may_beat(kind, hs, v0, v1, mon, S):
+            continue
+        if kind == MON_MARGIN_FALL and not stability_located(M):
+            margin_between(t, hs, mon, aux, aux_end, P, I, T, M, S)     # no RHS calls
             continue
         c, n = peak(kind, t, y, hs, k1, mon, P, I, T, M, K, yev, aux_c)
         nrhs += n

@@ -21,7 +21,11 @@ local minimum of the margin or maximum of alpha_t, located by the event locator 
 when the extremum can beat the running one by more than MARGIN_TOL_CAL or ALPHA_TOL_RAD (a
 bound from the ends' values and slopes: a total alpha that is flat at numerical noise, the
 point mass's, is not located over and over); both ends of every step and the located q = 100 Pa
-crossings are candidates too. Without stability data nothing is formed (the block is null).
+crossings are candidates too. The margin is located so only in the rigid model; the point-mass
+models, on which it does not act, search it over the step with the Mach number interpolated
+(``margin_between``: no right-hand-side calls, so stability data cost them nothing).
+Without stability data nothing is formed (the block is null). A minimum margin below
+MARGIN_MIN_CAL is a warning (WARN_MARGIN_LOW), a negative one WARN_MARGIN_NEGATIVE.
 """
 
 from __future__ import annotations
@@ -33,11 +37,11 @@ from numba import njit
 from lhvts.core.attitude import axis, cross, dot
 from lhvts.core.environment import AIR_MACH, AIR_VA, AIR_VA_X, AIR_VA_Y, AIR_VA_Z
 from lhvts.core.layout import (
-    DYN_RAMP, IS_CNA_TAB, IS_HAS_AERO, IS_HAS_MOTOR, IS_XCP_TAB, I_N_STAGES, MON_ALPHA_T_RATE,
-    MON_MARGIN_FALL, MS_BURNING, M_APOGEES, M_BOTTOM, M_DYN, PS_SREF_M2,
-    WARN_MARGIN_NEGATIVE, X_ALT_M, X_MACH, X_Q_PA, X_TIME_S, X_VA_MPS, X_VA_X, X_VA_Y, X_VA_Z,
+    DYN_RAMP, DYN_RIGID, IS_CNA_TAB, IS_HAS_AERO, IS_HAS_MOTOR, IS_XCP_TAB, I_N_STAGES, MON_ALPHA_T_RATE,
+    MON_MACH_RATE, MON_MARGIN_FALL, MS_BURNING, M_APOGEES, M_BOTTOM, M_DYN, PS_SREF_M2,
+    WARN_MARGIN_LOW, WARN_MARGIN_NEGATIVE, X_ALT_M, X_MACH, X_Q_PA, X_TIME_S, X_VA_MPS, X_VA_X, X_VA_Y, X_VA_Z,
     Y_ATM_ALT, Y_ATM_T, Y_ATM_V, Y_PF_RAIL, Y_SMP_ALT, Y_SMP_T, Y_SMP_V, Y_SM_RAIL, Y_SM_RAIL_Q,
-    Y_SM_START, Y_WARN, stage_i, stage_m, stage_p,
+    Y_SM_START, Y_WARN, X_VR_MPS, stage_i, stage_m, stage_p,
 )
 from lhvts.core.rigidbody import reference_length, stack_inertia
 from lhvts.core.tables import interp1
@@ -46,8 +50,10 @@ NAN = float("nan")
 RAD = math.pi / 180.0
 Q_MIN_PA = 100.0         # the extrema count where q is at least this (as the Mach maxima)
 V_MIN_MPS = 1e-9         # below this air speed there is no flow direction
+MARGIN_MIN_CAL = 1.0     # below one calibre a rocket's stability is marginal (a warning)
 MARGIN_TOL_CAL = 1e-6    # a minimum inside a step is located if it can beat the running one
 ALPHA_TOL_RAD = 1e-4 * RAD   # by this (so the summary's value is within it of the located one)
+GOLDEN_STEPS = 30        # the point-mass margin's search: 0.618^30 = 5e-7 of the step
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -156,6 +162,55 @@ def may_beat(kind, hs, v0, v1, mon, S):
     return not (bound / RAD <= S[Y_ATM_V] + ALPHA_TOL_RAD / RAD)
 
 
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def stability_located(M):
+    """The margin's minimum inside a step is located (RHS calls) only in the rigid model, where
+    the margin turns the body; the point-mass models, which it does not act on, interpolate it
+    (``margin_between``) and cost what they cost without stability data."""
+    return int(M[M_DYN]) == DYN_RIGID
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def hermite(u, h, v0, v1, s0, s1):
+    """The cubic Hermite interpolant over a step of length h at u in [0, 1] of the end values v0,
+    v1 and their time rates s0, s1."""
+    c = 3.0 * (v1 - v0) - h * (2.0 * s0 + s1)
+    d = 2.0 * (v0 - v1) + h * (s0 + s1)
+    return v0 + u * (h * s0 + u * (c + u * d))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def margin_between(t, hs, mon, aux, aux_end, P, I, T, M, S):
+    """The point-mass models' margin minimum inside a step, without RHS calls: a golden-section
+    search over the step of margin_at(t + u hs, Mach(u)), Mach(u) the cubic Hermite interpolant
+    of the ends' Mach numbers and rates (MON_MACH_RATE; the x_cg of t is exact), to
+    GOLDEN_STEPS; its altitude the Hermite interpolant of the ends' altitudes and up
+    velocities. A candidate like the ends (the search finds the step's minimum where the margin
+    is unimodal over the step, as between table kinks and burn breakpoints)."""
+    ma0, ma1 = aux[X_MACH], aux_end[X_MACH]
+    r0, r1 = mon[0, MON_MACH_RATE], mon[1, MON_MACH_RATE]
+    g = 0.6180339887498949
+    lo, hi = 0.0, 1.0
+    u1, u2 = hi - g, lo + g
+    f1 = margin_at(t + u1 * hs, hermite(u1, hs, ma0, ma1, r0, r1), P, I, T, M)[0]
+    f2 = margin_at(t + u2 * hs, hermite(u2, hs, ma0, ma1, r0, r1), P, I, T, M)[0]
+    for _ in range(GOLDEN_STEPS):
+        if f1 <= f2:
+            hi, u2, f2 = u2, u1, f1
+            u1 = hi - g * (hi - lo)
+            f1 = margin_at(t + u1 * hs, hermite(u1, hs, ma0, ma1, r0, r1), P, I, T, M)[0]
+        else:
+            lo, u1, f1 = u1, u2, f2
+            u2 = lo + g * (hi - lo)
+            f2 = margin_at(t + u2 * hs, hermite(u2, hs, ma0, ma1, r0, r1), P, I, T, M)[0]
+    u, v = (u1, f1) if f1 <= f2 else (u2, f2)
+    if v == v and not (v >= S[Y_SMP_V]):
+        S[Y_SMP_V] = v
+        S[Y_SMP_T] = t + u * hs
+        S[Y_SMP_ALT] = hermite(u, hs, aux[X_ALT_M], aux_end[X_ALT_M], aux[X_VR_MPS],
+                               aux_end[X_VR_MPS])
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def stability_start(P, I, T, M, S):
     """At the start: the margin at Mach 0 (NaN: no stability data; the summary's reason)."""
@@ -181,6 +236,9 @@ def stability_rail_exit(t, aux, P, I, T, M, S):
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def stability_finish(S):
-    """The end of the flight: a negative minimum margin is a warning."""
+    """The end of the flight: a minimum margin below MARGIN_MIN_CAL is a warning, a negative
+    one another."""
     if S[Y_SMP_V] < 0.0:
         S[Y_WARN] = int(S[Y_WARN]) | WARN_MARGIN_NEGATIVE
+    elif S[Y_SMP_V] < MARGIN_MIN_CAL:
+        S[Y_WARN] = int(S[Y_WARN]) | WARN_MARGIN_LOW
