@@ -139,7 +139,7 @@ def aero_forces(q_Pa, mach, alpha, burning, P, I, T, M):
     return drag, lift
 
 
-# ---- issue 12 item 4: recovery devices
+# ---- recovery devices: their drag, deployment and breakpoints
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def _opening(T, off, j, cds_full):
@@ -272,7 +272,7 @@ def forces(t, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M):
                                            n_z, bank_angle(t, I, T, M))
     drag, lift = aero_forces(air[AIR_Q], air[AIR_MACH], alpha if alpha == alpha else 0.0,
                              burning, P, I, T, M)
-    if I[I_N_DEVICES] > 0:                       # issue 12 item 4: recovery
+    if I[I_N_DEVICES] > 0:                       # the recovery devices' drag
         drag += recovery_drag(t, air[AIR_Q], P, I, T, M)
     f_x, f_y, f_z = specific_force(thrust, drag, lift, mass, b_x, b_y, b_z, v_A_x, v_A_y, v_A_z,
                                    v_A, l_x, l_y, l_z)

@@ -185,7 +185,7 @@ def _environment(m: Mission, P, I, tables: _Tables, paths):
     I[L.I_PROGRAM_TAB] = tables.add(m.pitch_program)
     sched = m.guidance.alpha_schedule
     I[L.I_SCHEDULE_TAB] = tables.add(sched)
-    I[L.I_BANK_TAB] = tables.add(m.guidance.bank_schedule)     # issue 13
+    I[L.I_BANK_TAB] = tables.add(m.guidance.bank_schedule)     # bank vs time
     I[L.I_SCHEDULE_AXIS] = SCHEDULE_AXES[sched.axes[0]] if sched is not None else L.GUIDE_NONE
 
 
@@ -299,7 +299,7 @@ def _integrator_window(m: Mission, P, I):
     I[L.I_MAX_STEPS] = int(it.max_steps)
     # the window is always tracked (studies may set it); the summary shows it if the file has one
     I[L.I_HAS_WINDOW] = 1 if m.window is not None else 0
-    # issue 14: no during-routine bound (lhvts.routines.bind sets them in the flying process)
+    # no during-routine bound (lhvts.routines.bind sets them in the flying process)
     I[L.I_RT_FORCE_ADDR] = 0
     I[L.I_RT_FORCE_FRAME] = 0
     I[L.I_RT_FORCE_P] = 0
@@ -309,12 +309,12 @@ def _integrator_window(m: Mission, P, I):
     I[L.I_RT_ELEV_P] = 0
     I[L.I_RT_ALPHA_ADDR] = 0
     I[L.I_RT_ALPHA_P] = 0
-    I[L.I_RT_STATES_ADDR] = 0     # issue 14 items 2, 5: extra states (set by _routine_parameters)
+    I[L.I_RT_STATES_ADDR] = 0     # extra states (set by _routine_parameters)
     I[L.I_RT_STATES_P] = 0
     I[L.I_N_XSTATE] = 0
     I[L.I_XS_INIT_P] = 0
     I[L.I_XS_ERR] = 0
-    # issue 13: alpha formed at every call where a during-routine or a condition may read it
+    # alpha formed at every call where a during-routine or a condition may read it
     reads = any(r.kind == "during" for r in m.routines) or any(
         c.kind in ("above", "below") for c in _conditions(m))
     I[L.I_NEEDS_ALPHA] = 1 if reads else 0
@@ -382,7 +382,7 @@ def _stages(m: Mission, P, I, tables: _Tables, paths):
         P[pb + L.PS_CD_SCALE] = 1.0
         P[pb + L.PS_CL_SCALE] = 1.0
         P[pb + L.PS_CL_ALPHA] = 0.0
-        P[pb + L.PS_SG_K] = SUTTON_GRAVES_K_EARTH      # issue 14 item 4 (used with a nose radius)
+        P[pb + L.PS_SG_K] = SUTTON_GRAVES_K_EARTH      # heating (used with a nose radius)
         P[pb + L.PS_MISALIGN_DEG] = 0.0                # no thrust misalignment, no fin cant
         P[pb + L.PS_MISALIGN_ROLL_DEG] = 0.0
         P[pb + L.PS_FIN_CANT_DEG] = 0.0
@@ -398,7 +398,7 @@ def _stages(m: Mission, P, I, tables: _Tables, paths):
             _aero(k, s, I, tables)
 
 
-# issue 12 item 4: recovery devices and alternative aerodynamic configurations
+# recovery devices and alternative aerodynamic configurations
 
 def _devices(m: Mission) -> list[tuple[str, object]]:
     """(stage name, Recovery) of every device, in stage order (the engine's device index)."""
@@ -470,7 +470,7 @@ def _events(m: Mission, events, n_user, index, P, I, paths):
         I[ie + L.IE_FIRST_ACTION] = a_next
         I[ie + L.IE_N_ACTIONS] = len(ev.actions)
         I[ie + L.IE_REPEAT] = 1 if label in REPEATING else 0
-        I[ie + L.IE_INERT] = 1 if _inert(m, ev) else 0                    # issue 12 item 4
+        I[ie + L.IE_INERT] = 1 if _inert(m, ev) else 0           # deploys disabled devices only
         user = e < n_user
         _fill(P, pe, R.P_EVENT, _Filled(c, ev.delay_s), paths, register=False)
         if user:
@@ -517,7 +517,7 @@ def _event_links(m: Mission, first: int, hidden, I, paths):
 
 
 def quantity_names() -> dict[str, int]:
-    """issue 14: the named quantities of above:/below: conditions -> aux slot: the registry's
+    """The named quantities of above:/below: conditions -> aux slot: the registry's
     aux names without ``X_``, lower case (``alt_m``, ``mach``, ``q_pa``, ``mass_kg`` ...)."""
     return {slot.name[2:].lower(): k for k, slot in enumerate(R.AUX.slots)}
 
@@ -573,7 +573,7 @@ def compile_mission(m: Mission) -> Compiled:
     I = np.full(ni, -1, dtype=np.int64)
     tables = _Tables()
     paths: dict[str, int] = {}
-    I[L.I_N_DEVICES] = len(_devices(m))                                   # issue 12 item 4
+    I[L.I_N_DEVICES] = len(_devices(m))                                   # recovery devices
     I[L.I_N_CONFIGS] = len(_configs(m))
     _environment(m, P, I, tables, paths)
     _start(m, P, I, paths)
@@ -598,7 +598,7 @@ def compile_mission(m: Mission) -> Compiled:
 
 
 def _routine_parameters(m: Mission, P, I, paths):
-    """issue 14: the routines' numeric parameters appended to P (after every block the engine
+    """The routines' numeric parameters appended to P (after every block the engine
     reads), as ``routine.<i>.parameters.<name>`` paths: studies vary them like any slot; then
     the initial values of a states routine's extra states (``routine.<i>.initial.<name>``),
     whose count, first P slot and error-control flag go to I."""

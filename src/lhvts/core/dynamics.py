@@ -144,14 +144,14 @@ def phase_rates(t, s, air, a_x, a_y, a_z, b_x, b_y, b_z, n_x, n_y, n_z, split, P
     elif dyn == DYN_PROGRAM:
         translate(a_x, a_y, a_z, dy)
         frame = frame_rate_about(s, n_x, n_y, n_z, air[AIR_R])
-        if I[I_RT_ELEV_ADDR] != 0:  # issue 14: a during-routine commands the axis elevation
+        if I[I_RT_ELEV_ADDR] != 0:  # a during-routine commands the axis elevation
             pitch_about(s, elevation_rate(t, s, P, I, M, aux) + frame, dy, aux)
         else:                       # the program's axis is algebraic: set after every step
             for k in range(B_X, N_Z + 1):
                 dy[k] = 0.0
             aux[X_PITCH_RATE] = slope1(T, I[I_PROGRAM_TAB], M[M_T_MID]) * RAD + frame
     else:
-        if I[I_RT_RATE_ADDR] != 0:  # issue 14: a during-routine commands the pitch rate
+        if I[I_RT_RATE_ADDR] != 0:  # a during-routine commands the pitch rate
             translate(a_x, a_y, a_z, dy)
             pitch_about(s, pitch_rate(t, s, P, I, aux), dy, aux)
             check_outputs(RT_PITCH_RATE, t, aux[X_USER_RATE], 0.0, M)
@@ -169,7 +169,7 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     g_x, g_y, g_z = gravity_vector(s[R_X], s[R_Y], s[R_Z], air[AIR_UP_X], air[AIR_UP_Y],
                                    air[AIR_UP_Z], I[I_GRAVITY], P[P_EARTH_GM], P[P_EARTH_A_M],
                                    P[P_EARTH_J2], P[P_G0_MPS2])
-    if M[M_GUIDE] == GUIDE_ROUTINE:  # issue 14: an alpha routine's command at this (t, s); it
+    if M[M_GUIDE] == GUIDE_ROUTINE:  # an alpha routine's command at this (t, s); it
         store_air(s, air, aux)       # sees this call's air state
         aux[X_TIME_S] = t
         alpha_refresh(t, s, P, I, M, aux)
@@ -183,7 +183,7 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     aux[X_LIFT_N] = lift
     aux[X_ALPHA] = alpha
     aux[X_BANK] = bank_angle(t, I, T, M)
-    if I[I_RT_FORCE_ADDR] != 0:     # issue 14: a during-routine's extra force (it sees the aux
+    if I[I_RT_FORCE_ADDR] != 0:     # a during-routine's extra force (it sees the aux
         u_x, u_y, u_z = extra_force(t, s, P, I, aux, mass, b_x, b_y, b_z, n_x, n_y, n_z,
                                     air[AIR_VA_X], air[AIR_VA_Y], air[AIR_VA_Z], air[AIR_VA],
                                     V_MIN_MPS)
@@ -217,13 +217,13 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     aux[X_RAIL_S_M] = rail_distance(t, s, P, M) if int(M[M_DYN]) == DYN_RAMP else 0.0
     aux[X_F_AXIAL], aux[X_F_NORMAL], aux[X_F_SIDE] = body_components(f_x, f_y, f_z, b_x, b_y,
                                                                      b_z, n_x, n_y, n_z)
-    aux[X_TIME_S] = t                                     # issue 12 item 7: summary
+    aux[X_TIME_S] = t                                     # the monitors' flow step
     u_x, u_y, u_z = air[AIR_UE_X], air[AIR_UE_Y], air[AIR_UE_Z]
     aux[X_SPEED_E_MPS] = math.sqrt(u_x * u_x + u_y * u_y + u_z * u_z)
-    # 5. quadratures (issue 14 item 4: heating): integrals along the flight, no feedback on it
+    # 5. quadratures (the heat load): integrals along the flight, no feedback on it
     heat_flux = stagnation_heat_flux(air[AIR_RHO], air[AIR_VA], P, I)
     dy[HEAT_LOAD] = heat_flux
     aux[X_HEAT_FLUX] = heat_flux
-    # 6. issue 14 items 2, 5: a states routine's extra states (after every aux value is set)
+    # 6. a states routine's extra states (after every aux value is set)
     if I[I_N_XSTATE] > 0:
         extra_state_rates(t, s, P, I, M, aux, dy)

@@ -89,7 +89,7 @@ def alpha_command(t, mach, P, I, T, M):
         tab = I[I_SCHEDULE_TAB]
         a = interp1(T, tab, mach) * RAD
         a_m = slope1(T, tab, mach) * RAD
-    elif guide == GUIDE_ROUTINE:       # issue 14: a during-routine's (``userfn.alpha_refresh``)
+    elif guide == GUIDE_ROUTINE:       # a during-routine's (``userfn.alpha_refresh``)
         a = M[M_GUIDE_VALUE] * RAD
         a_t = M[M_GUIDE_RATE] * RAD
     amax = P[P_MAX_ALPHA_DEG] * RAD
@@ -118,7 +118,7 @@ def command_axis(t, s, air, P, I, T, M):
     return fpa_axis_at(a, air, n_x, n_y, n_z)
 
 
-# --- issue 14 item 3: the flight_path_deg: hold (alpha* from fpa.solve) -----------------------
+# --- the flight_path_deg: hold (alpha* from fpa.solve) ---------------------------------------
 @njit(cache=True, error_model="numpy", _nrt=False)
 def hold_alpha(t, s, P, I, T, M):
     """flight_path_deg: (alpha_cmd in rad, flight direction positive; saturated 0/1): while

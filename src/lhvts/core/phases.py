@@ -21,7 +21,7 @@ in force is ``M[M_DYN]`` (DYN_*), switched by ``dynamics:`` actions.
   pitch axis n (w = q n: n stays fixed in inertial space).
 - program: as free, the axis at the table's elevation (and azimuth) in the local frame
   (``dynamics.program_axis``; the state's attitude is set onto it after every step).
-- guided (issue 14 item 3): any of turning, free, program under an attitude command (alpha_deg:,
+- guided: any of turning, free, program under an attitude command (alpha_deg:,
   alpha_schedule): point-mass translation, the axis by ``guidance`` under the vehicle's limits.
 
 A new phase is a function here with the same arguments, a DYN_ code in the registry, and a

@@ -1,4 +1,4 @@
-"""Where the vehicle is over the Earth (issue 13): geodetic latitude and longitude, and the
+"""Where the vehicle is over the Earth: geodetic latitude and longitude, and the
 downrange and crossrange on the launch azimuth's geodesic, for the history, the events and the
 summary (not the right-hand side; docs/frames.md).
 

@@ -1,4 +1,4 @@
-"""User functions called from the flight kernel (issue 14, docs/routines.md): a during-routine
+"""User functions called from the flight kernel (docs/routines.md): a during-routine
 is a C function compiled by numba (``numba.cfunc``) in the process that flies; its address is
 written into I (``I_RT_*_ADDR``) by ``lhvts.routines.bind`` and called through it here. With
 no routine the address is 0 and the call is skipped: the kernel, its ahead-of-time build and
@@ -158,7 +158,7 @@ def alpha_at(t, y, P, I, T, M, aux):
     aux[X_TIME_S] = t
     alpha_refresh(t, y, P, I, M, aux)
 # ---------------------------------------------------------------------------------------------
-# issue 14 items 2 and 5: extra states (hook "states"), their derivatives into dy[NSTATE:]
+# extra states (hook "states"), their derivatives into dy[NSTATE:]
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def extra_state_rates(t, s, P, I, M, aux, dy):

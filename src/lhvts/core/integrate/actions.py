@@ -37,8 +37,8 @@ RAD = math.pi / 180.0
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def program_start(t, y, P, I, T, M):
-    """The program model starts at t: the axis at the pitch program's attitude, or (issue 14:
-    an elevation routine bound) at the routine's, set by the flight loop once f(t, y) is known
+    """The program model starts at t: the axis at the pitch program's attitude, or (an
+    elevation routine bound) at the routine's, set by the flight loop once f(t, y) is known
     (M_RT_ELEV_START, ``userfn.elevation_start``)."""
     if I[I_RT_ELEV_ADDR] != 0:
         M[M_RT_ELEV_START] = 1.0
@@ -104,7 +104,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
             guidance.start(GUIDE_ALPHA, val, t, y, P, I, T, M)
         elif kind == ACT_ALPHA_SCHEDULE:
             guidance.start(I[I_SCHEDULE_AXIS], 0.0, t, y, P, I, T, M)
-        elif kind == ACT_ALPHA_ROUTINE:          # issue 14: started by the flight loop once
+        elif kind == ACT_ALPHA_ROUTINE:          # an alpha routine: started by the loop once
             guidance.start(GUIDE_ROUTINE, 0.0, t, y, P, I, T, M)   # its value at t is known
             M[M_RT_ALPHA_START] = 1.0
         elif kind == ACT_FLIGHT_PATH_DEG:        # the flight-path hold (guidance.hold_alpha)
@@ -114,7 +114,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
         elif kind == ACT_TURNING_FRAME:
             M[M_FRAME] = I[ai + IA_ARG]
             align = True
-        elif kind == ACT_DEPLOY:                 # issue 12 item 4: recovery
+        elif kind == ACT_DEPLOY:                 # a recovery device opens
             deploy(I[ai + IA_ARG], t, I, M)
         elif kind == ACT_RELEASE:                # the device is cut away: no drag from t on
             mb = device_m(I, I[ai + IA_ARG])
@@ -126,7 +126,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
                 align = True
         elif kind == ACT_AERO_CONFIG:
             M[stage_m(st) + MS_AERO_CFG] = I[ai + IA_ARG]
-        elif kind == ACT_BANK_DEG:               # issue 13: the lift turned about v_A
+        elif kind == ACT_BANK_DEG:               # the lift turned about v_A
             M[M_BANK] = val * RAD
             M[M_BANK_T0] = math.nan
         elif kind == ACT_BANK_SCHEDULE:          # the bank schedule, from now

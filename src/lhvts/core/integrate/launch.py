@@ -38,7 +38,7 @@ def start(P, I, T, M, y):
     whether the flight starts descending (an initial state going down)."""
     M[M_BOTTOM] = 0.0
     M[M_DYN] = I[I_DYN0]
-    for k in range(I[I_N_XSTATE]):                # issue 14: the extra states' initial values
+    for k in range(I[I_N_XSTATE]):                # a routine's extra states' initial values
         y[NSTATE + k] = P[I[I_XS_INIT_P] + k]
     M[M_FRAME] = I[I_FRAME]
     M[M_PITCH_RATE] = P[P_START_PITCH_DPS] * RAD

@@ -151,7 +151,7 @@ def fill_row(t, y, aux, P, I, M, row):
     row[O_TEMP] = aux[X_TEMP_K]
     row[O_SOUND] = aux[X_SOUND_MPS] if aux[X_SOUND_MPS] > 0 else NAN
     row[O_THETA] = math.atan2(b_y, b_x)
-    # issue 14 item 4: heating and flow quantities
+    # heating and flow quantities (heat flux and load, wall temperature: with a nose radius)
     if has_nose(P, I):
         row[O_HEAT_FLUX] = aux[X_HEAT_FLUX]
         row[O_HEAT_LOAD] = y[HEAT_LOAD]
@@ -168,7 +168,7 @@ def fill_row(t, y, aux, P, I, M, row):
     row[O_WIND_EAST] = w_x * e_x + w_y * e_y
     row[O_WIND_NORTH] = w_x * n_x + w_y * n_y + w_z * n_z
     rigid_columns(y, aux, M, row)
-    for k in range(NSTATE, y.shape[0]):   # issue 14: the extra states, after the columns
+    for k in range(NSTATE, y.shape[0]):   # a routine's extra states, after the columns
         row[NCOL + k - NSTATE] = y[k]
 
 
@@ -271,7 +271,7 @@ def plausibility(y, aux, P, I, T, M, S):
                 ny = int(T[off + 1])
                 if a == a and a > T[off + 2 + nx + ny - 1]:
                     w |= WARN_ALPHA
-    if (I[I_RT_ELEV_ADDR] != 0 and int(M[M_DYN]) == DYN_PROGRAM      # issue 14: an elevation
+    if (I[I_RT_ELEV_ADDR] != 0 and int(M[M_DYN]) == DYN_PROGRAM      # an elevation
             and abs(aux[X_USER_ELEV_RATE]) > P[P_MAX_PITCH_RATE_DPS]):  # routine beyond the limit
         w |= WARN_ELEV_RATE
     S[Y_WARN] = w
@@ -296,7 +296,7 @@ def record_burnouts(t, y, aux, P, I, M, S, row):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def record_deployments(t, y, aux, P, I, M, S, row):
     """Deployment states (time, altitude, air speed, dynamic pressure) of the recovery devices
-    deployed by t and not recorded yet, and the first deployment (issue 12 item 4)."""
+    deployed by t and not recorded yet, and the first deployment."""
     for d in range(I[I_N_DEVICES]):
         t_d = M[device_m(I, d) + MR_DEPLOY_T]
         yb = device_y(I, d)
