@@ -26,21 +26,6 @@ ALPHA_ASCENT_TOP_M = 80e3   # ascent alpha: from rail exit up to this altitude
 ALPHA_REENTRY_TOP_M = 100e3  # re-entry alpha: descent below this altitude
 MACH_ALT_TOP_KM = 100.0     # Mach vs altitude: shown up to this altitude
 
-# file name -> what it shows (the order figures() writes them)
-FIGURES = {
-    "altitude_downrange.png": "altitude vs downrange (paper Figs. 4a, 5a)",
-    "velocity_time.png": "inertial, Earth-relative and air-relative speed vs time (Figs. 4b, 5b)",
-    "dynamic_pressure_time.png": "dynamic pressure vs time (Figs. 4c, 5d)",
-    "mach_time.png": "Mach vs time (Figs. 4d, 5c)",
-    "alpha_ascent.png": "angle of attack vs time on ascent (Fig. 6a; only when a stage has lift)",
-    "alpha_reentry.png": "angle of attack vs time on re-entry (Fig. 6b; only when a stage has lift)",
-    "mach_altitude.png": "altitude vs Mach with the activation window (Fig. 7)",
-    "heating_time.png": "stagnation-point heat flux and heat load vs time, activation window "
-                        "shaded (only when the topmost stage has a nose radius)",
-    "stability_time.png": "rigid body: alpha, sideslip, total alpha and the static margin vs "
-                          "time on ascent (lhvts.stabilityplots; only with a rigid-body phase)",
-}
-
 
 # ---------------------------------------------------------------------------------------------
 # Helpers
@@ -299,8 +284,13 @@ def _finite_count(y) -> int:
 def figures(trajs: Sequence, out_dir, window=None, labels: Sequence[str] | None = None,
             missions: Sequence | None = None, notes: list | None = None,
             inspect: Callable | None = None) -> list[Path]:
-    """Write the figure set (:data:`FIGURES`) for ``trajs`` (one or more Trajectory objects,
-    overlaid) into ``out_dir``; ``window`` (the mission's [window]: spec.Window or a mapping)
+    """Write the figure set for ``trajs`` (one or more Trajectory objects, overlaid) into
+    ``out_dir``, in this order: altitude_downrange.png (paper Figs. 4a, 5a), velocity_time.png
+    (inertial, Earth-relative and air-relative speed; Figs. 4b, 5b), dynamic_pressure_time.png
+    (Figs. 4c, 5d), mach_time.png (Figs. 4d, 5c), alpha_ascent.png and alpha_reentry.png (Fig. 6;
+    only when a stage has lift), mach_altitude.png (with the activation window; Fig. 7),
+    heating_time.png (heat flux and load, the window shaded; only with a nose radius),
+    stability_time.png (lhvts.stabilityplots; only with a rigid-body phase); ``window`` (the mission's [window]: spec.Window or a mapping)
     shades the activation window; ``labels`` name the curves (default: the mission names);
     ``missions`` (the Mission of each trajectory) name the events on the time plots and tell
     whether alpha can act (a CL table or slope).

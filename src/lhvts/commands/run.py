@@ -4,7 +4,7 @@
 Writes into ``--out`` (default ``./lhvts-out/<mission name>/``): ``history.csv`` (or
 ``history.parquet``), ``summary.json``, ``events.json``, ``track.geojson`` and ``track.kml``
 (ground track, events, impact and the mission's range-safety area; docs/geodesy.md) and, unless
-``--no-plots``, the figures (``lhvts.plots.FIGURES`` and ``ground_track.png``). With ``--compare B`` the second mission B (without the ``--set``
+``--no-plots``, the figures (``lhvts.plots.figures`` and ``ground_track.png``). With ``--compare B`` the second mission B (without the ``--set``
 overrides, which apply to MISSION only) is flown too; its files and the overlay figures (both
 missions on the same axes) go to ``<out>/compare-<B name>/``.
 
