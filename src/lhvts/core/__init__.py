@@ -10,8 +10,11 @@ Where things go (each a module of this package):
   ``aerodynamics`` (drag, lift), then ``phases`` (the dynamic models: ramp, turning, free,
   program). A new force model is a function beside these, added in ``dynamics.specific_force``;
   a new dynamic phase is a function in ``phases`` with a ``DYN_`` code.
-- ``integrate``: the steppers, events, actions, the located summary (``integrate.extrema``: a
-  new summary quantity is located there), the observer (history rows, warnings) and the loop.
+- ``integrate``: the steppers, events, actions, the one locator (``integrate.locator``: every
+  search inside a step), the located quantities (``integrate.located``, declared in the
+  registry's ``LOCATED`` table: a new located maximum is a row there plus its monitor's formula
+  in ``integrate.extrema``), the summary's bookkeeping (``integrate.summary``), the observer
+  (history rows, warnings) and the loop.
 - ``compile``: a validated mission to the flat arrays.
 
 Cache guard: numba's on-disk cache keys a compiled function by its own source file only, so a

@@ -15,6 +15,7 @@ from numba import njit
 from lhvts.core import registry as _R
 
 globals().update(_R.constants())
+globals().update(_R.located())          # the locator's constant tuples (registry LOCATED)
 
 COLUMNS = tuple(_R.column_name(s) for s in _R.COLUMN_BLOCK.slots)
 CONDITION_CODES = dict(_R.CODES["COND_"])
@@ -30,11 +31,11 @@ WARNING_TEXT = tuple((1 << i, text) for i, (_, text) in enumerate(_R.WARNINGS))
 # summary keys (dotted paths into the JSON summary) -> index in the summary vector
 SUMMARY_KEYS = {s.key: i for i, s in enumerate(_R.SUMMARY.slots) if s.key}
 BURNOUT_KEYS = {s.key: i for i, s in enumerate(_R.BURNOUT.slots) if s.key}
-RECOVERY_KEYS = {s.key: i for i, s in enumerate(_R.RECOVERY_Y.slots)}   # issue 12 item 4
+RECOVERY_KEYS = {s.key: i for i, s in enumerate(_R.RECOVERY_Y.slots)}   # per deployment
 # the three aerodynamic tables of a stage: (offset slot, kind slot), in I's stage block
 AERO_TABLES = ((IS_CD_TAB, IS_CD_KIND), (IS_CL_TAB, IS_CL_KIND),  # noqa: F821 (generated)
                (IS_CDP_TAB, IS_CDP_KIND))                         # noqa: F821
-# issue 12 item 4: the same three tables of an alternative configuration, in I's config block
+# the same three tables of an alternative aerodynamic configuration, in I's config block
 CONFIG_TABLES = ((IC_CD_TAB, IC_CD_KIND), (IC_CL_TAB, IC_CL_KIND),  # noqa: F821 (generated)
                  (IC_CDP_TAB, IC_CDP_KIND))                         # noqa: F821
 
@@ -90,7 +91,7 @@ def action_i(I, a):
     return I_NG + I[I_N_STAGES] * IS_N + I[I_N_EVENTS] * IE_N + a * IA_N  # noqa: F821
 
 
-# issue 12 item 4: recovery devices and aerodynamic configurations (after the actions)
+# recovery devices and alternative aerodynamic configurations (after the actions)
 
 @njit(cache=True, inline="always", _nrt=False)
 def device_p(I, d):

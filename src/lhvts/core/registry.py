@@ -52,6 +52,7 @@ from typing import Any
 from lhvts.core.registry_outputs import (   # the output blocks, listed in BLOCKS
     BURNOUT, COLUMN_BLOCK, MONITOR, RECOVERY_Y, SUMMARY, WINDOW_TRACKER,
 )
+from lhvts.core.registry_outputs import LOCATED, MONITOR_ROWS, STAGE_ROWS
 from lhvts.core.slots import Block, Slot, _b, _y  # noqa: F401  (the registry's types)
 
 # ---- the state vector y (its derivative dy has the same layout)
@@ -477,7 +478,8 @@ AUX = _b("X_", "NX", "aux values of f(t, y)", [
 BLOCKS = (STATE, P_GLOBAL, P_STAGE, P_EVENT, P_ACTION, I_GLOBAL, I_STAGE, I_EVENT, I_ACTION,
           M_GLOBAL, M_STAGE, AUX, COLUMN_BLOCK, SUMMARY, BURNOUT, WINDOW_TRACKER,
           MONITOR,
-          P_RECOVERY, I_RECOVERY, I_AERO_CONFIG, M_RECOVERY, RECOVERY_Y)   # issue 12 item 4
+          P_RECOVERY, I_RECOVERY, I_AERO_CONFIG, M_RECOVERY, RECOVERY_Y,   # issue 12 item 4
+          STAGE_ROWS, MONITOR_ROWS)
 
 
 def column_name(slot: Slot) -> str:
@@ -530,6 +532,8 @@ CODES: dict[str, dict[str, int]] = {
             "waiting": 3},                                # not armed yet: its after condition
     # the during-routine hooks, for M_RT_BAD (a non-finite output)
     "RT_": {"none": 0, "force": 1, "pitch_rate": 2, "elevation": 3, "alpha": 4, "states": 5},
+    # how the locator finds a located quantity (registry_outputs.LOCATED)
+    "LOC_": {"peak": 0, "trials": 1, "edge": 2},
 }
 
 STATUS = (   # engine status codes: (name, text); ST_OK first
@@ -607,6 +611,48 @@ def constants() -> dict[str, Any]:
     return out
 
 
+def located() -> dict[str, Any]:
+    """The locator's tables from ``LOCATED`` (``layout`` exports them; numba compiles them in as
+    constant tuples): per monitor (index MON_*) how it is located, its tolerance (s) and its
+    trials at most; the peaks ``located.watch`` locates in its generic loop; the (aux value,
+    summary value) slots of the plain maxima ``extrema.candidate`` keeps."""
+    mon = MONITOR.index()
+    rows = {r[0]: r for r in LOCATED}
+    if set(rows) != set(mon) or len(rows) != len(LOCATED):
+        raise ValueError("registry: LOCATED must declare every monitor once")
+    aux, summ = AUX.index(), SUMMARY.index()
+    for r in LOCATED:
+        if r[6] == "max" and not (r[4] and [s.name[len(r[5]) - 2:] for s in
+                                            SUMMARY.slots[summ[r[5]] + 1:summ[r[5]] + 3]]
+                                  == ["_T", "_ALT"]):
+            raise ValueError(f"registry: the plain maximum {r[5]} needs an aux value and its "
+                             "_T and _ALT slots after it")
+    order = [rows[s.name] for s in MONITOR.slots]
+    return {
+        "LOCATE_MODE": tuple(CODES["LOC_"][r[1]] for r in order),
+        "LOCATE_TOL_S": tuple(float(r[2]) for r in order),
+        "LOCATE_MAX_ITER": tuple(int(r[3]) for r in order),
+        "WATCHED_PEAKS": tuple(mon[r[0]] for r in LOCATED if r[1] == "peak" and r[7] == "watch"),
+        "PLAIN_MAXIMA": tuple((aux[r[4]], summ[r[5]]) for r in LOCATED if r[6] == "max"),
+    }
+
+
+LOCATED_HOW = ("Located quantities: a new located maximum is one `LOCATED` row plus its formula. "
+               "(1) Its monitor: a `MON_` row of `registry_outputs.MONITOR`, the rate whose "
+               "downward zero is the maximum, and the rate's formula in "
+               "`core/integrate/extrema.monitor_values` (forward differences along the flow: "
+               "`FLOW_EPS_S`). (2) Its value: an aux slot (`X_`) that `dynamics.evaluate` "
+               "fills, and its summary slots (`Y_..._V`, `Y_..._T`, `Y_..._ALT`, consecutive, "
+               "with their JSON keys) in `SUMMARY`. (3) Its `LOCATED` row in "
+               "`registry_outputs`: how `peak`, where `watch`, keep `max`, its tolerance. "
+               "`located.watch` then locates it inside every step (one Illinois search, "
+               "`core/integrate/locator.locate`) and `extrema.candidate` keeps its running "
+               "maximum at every step end and located point. A maximum that needs a guard or "
+               "its own bookkeeping names the kernel function that keeps it (keep) and locates "
+               "it (where). An event condition is located by the same search: its function "
+               "goes in `core/integrate/events.level_g`, its word in `CODES[\"COND_\"]`.")
+
+
 def markdown() -> str:
     """The registry as Markdown tables (for the docs)."""
     lines = ["# Engine layout", "",
@@ -634,6 +680,12 @@ def markdown() -> str:
     lines += [f"| `{n}` | {i} | {t} |" for i, (n, t) in enumerate(STATUS)]
     lines += ["", "## Warning bits", "", "| constant | bit | meaning |", "|---|---:|---|"]
     lines += [f"| `{n}` | {1 << i} | {t} |" for i, (n, t) in enumerate(WARNINGS)]
+    lines += ["", "## Located quantities", "", LOCATED_HOW, "",
+              "| monitor | how | tolerance (s) | trials at most | value | summary | kept by | "
+              "located by | meaning |", "|---|---|---:|---:|---|---|---|---|---|"]
+    for mon, how, tol, n, x, y, keep, where, meaning in LOCATED:
+        lines.append(f"| `{mon}` | {how} | {tol:g} | {n} | {f'`{x}`' if x else ''} | "
+                     f"{f'`{y}`' if y else ''} | {keep} | {where} | {meaning} |")
     return "\n".join(lines) + "\n"
 
 

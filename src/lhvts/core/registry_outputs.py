@@ -293,3 +293,61 @@ MONITOR = _b("MON_", "NMON", "monitors", [
     ("MON_ALPHA_T_RATE", "rad/s", "A", "d(total angle of attack)/dt along the flow before the "
      "first apogee (a downward zero is a local max)"),
 ])
+
+# ---- rows of the flight loop's work arrays (``loop.work_arrays``)
+STAGE_ROWS = _b("K_", "K_N", "rows of the stage work array K (each as long as the state)", [
+    ("K_SCRATCH", "", "", "scratch: the state a flow step ahead (the monitors' forward "
+     "differences)"),
+    ("K_F2", "", "", "f at stage 2 of a step (RK4, Dormand-Prince); between steps the full "
+     "derivative the monitors need under the paper's split turning scheme"),
+    ("K_F3", "", "", "f at stage 3"),
+    ("K_F4", "", "", "f at stage 4"),
+    ("K_F5", "", "", "f at stage 5 (Dormand-Prince)"),
+    ("K_F6", "", "", "f at stage 6 (Dormand-Prince)"),
+    ("K_F7", "", "", "f(t + h, y_new), the Dormand-Prince step's last stage (first same as last); "
+     "the derivative of an output sample (scratch)"),
+    ("K_STAGE", "", "", "the state of a stage; the derivative at a locator's trial point"),
+])
+
+MONITOR_ROWS = _b("MV_", "MV_N", "rows of the monitors' array (each NMON values, MON_*)", [
+    ("MV_AT_T", "", "", "the monitors at the step's start t"),
+    ("MV_AT_END", "", "", "the monitors at the step's end t + h"),
+    ("MV_TRIAL", "", "", "scratch: the monitors at a locator's trial point"),
+])
+
+# ---- located quantities: what the locator (core/integrate/locator.py) finds inside a step on
+# the integrator's own one-step map, by the zero of which monitor. Columns: the monitor (MONITOR);
+# how (LOC_ codes: ``peak``, a downward zero of the rate is a local maximum, located to the
+# tolerance; ``trials``, at most max_iter Illinois trials, each trial point a candidate, for a
+# value that is flat at its maximum; ``edge``, a zero in either direction, located to the
+# tolerance); the tolerance of the step fraction (s); max_iter; the aux slot of the value (""
+# none); the summary slot of its value (its time and altitude follow it); keep: ``max`` (the
+# running maximum of the aux value where it is > 0, kept at every candidate point by
+# ``extrema.candidate``) or the kernel function that keeps it; where: the kernel function that
+# locates it (``watch``: the generic loop of ``located.watch`` over every such peak).
+LOCATED = (
+    ("MON_Q_RATE", "peak", 1e-7, 200, "X_Q_PA", "Y_QD_V", "max", "watch",
+     "max dynamic pressure since the highest apogee (a higher apogee moves it to the ascent "
+     "slots, extrema.restart_descent)"),
+    ("MON_MACH_RATE", "peak", 1e-7, 200, "X_MACH", "Y_MD_V", "extrema.mach_candidate", "watch",
+     "max Mach where q >= 100 Pa (a maximum cut by the threshold: MON_Q_CUT)"),
+    ("MON_HEAT_RATE", "peak", 1e-7, 200, "X_HEAT_FLUX", "Y_QH_V", "max", "watch",
+     "max stagnation-point heat flux (inside the window also its extremes there)"),
+    ("MON_SPEED_RATE", "trials", 1e-3, 4, "X_SPEED_E_MPS", "Y_VMAX_V", "design.design_candidate",
+     "located.design_peak (guard design.may_exceed)", "max Earth-relative speed"),
+    ("MON_LOAD_AXIAL_RATE", "trials", 1e-3, 4, "X_F_AXIAL", "Y_NXD_V", "design.design_candidate",
+     "located.design_peak (guard design.may_exceed)", "largest axial load factor"),
+    ("MON_LOAD_NORMAL_RATE", "trials", 1e-3, 4, "X_F_NORMAL", "Y_NND_V", "design.design_candidate",
+     "located.design_peak (guard design.may_exceed)", "largest normal load factor"),
+    ("MON_WINDOW", "edge", 1e-10, 200, "", "Y_W_T0", "extrema.open_window, close_window",
+     "located.window_edges", "the activation window's edges"),
+    ("MON_WINDOW_TOP", "edge", 1e-10, 200, "X_MACH", "Y_W_MACH_AT", "located.window_edges",
+     "located.window_edges", "Mach descending through the window's top altitude"),
+    ("MON_Q_CUT", "edge", 1e-10, 200, "X_MACH", "Y_MD_CUT", "extrema.mach_candidate",
+     "located.cutoff_mach", "the q = 100 Pa cut-off of the Mach maxima and stability extrema"),
+    ("MON_MARGIN_FALL", "peak", 1e-7, 200, "X_MARGIN_CAL", "Y_SMP_V",
+     "stability.stability_candidate", "located.stability_peaks (guard stability.may_beat)",
+     "min static margin over the powered flight"),
+    ("MON_ALPHA_T_RATE", "peak", 1e-7, 200, "", "Y_ATM_V", "stability.stability_candidate",
+     "located.stability_peaks (guard stability.may_beat)", "max total angle of attack on ascent"),
+)

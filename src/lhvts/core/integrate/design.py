@@ -1,4 +1,4 @@
-"""The summary's design figures (issue 12 item 7): max Earth-relative speed, the lift-off state,
+"""The summary's design figures: max Earth-relative speed, the lift-off state,
 the largest axial and normal load factors (ascent and descent), and each motor's curve and
 delivered impulse.
 
@@ -9,8 +9,9 @@ delivered impulse.
   (d|u_E|/dt, exact from the full derivative) and MON_LOAD_*_RATE (f df/dt of each body
   component of the specific non-gravitational force, a forward difference along the flow) go
   from > 0 to <= 0 over a step that holds a local maximum of the speed or of |load factor|,
-  found by a few Illinois iterations on their zero on the integrator's own step
-  (``located.design_peak``: every trial state is a candidate). The speed's rate is formed where
+  found by a few Illinois trials on their zero on the integrator's own step
+  (``located.design_peak``, a G_TRIALS search of ``locator.locate``: every trial state is a
+  candidate; the registry's LOCATED table gives its tolerance and trials). The speed's rate is formed where
   q >= 1 Pa, like those of q and Mach; the load factors' where q >= LOAD_RATE_Q_MIN_PA (100 Pa,
   where Mach maxima count too): above, drag and lift are below about 0.001 g for a sounding
   rocket, and thrust over mass changes its trend at breakpoints only, which are step ends. A load factor's maximum is the largest magnitude, kept with its sign: axial positive is
@@ -45,6 +46,7 @@ from lhvts.core.layout import (
     Y_NND_ALT, Y_NND_T, Y_NND_V, Y_NXA_ALT, Y_NXA_T, Y_NXA_V, Y_NXD_ALT, Y_NXD_T, Y_NXD_V,
     Y_VMAX_ALT, Y_VMAX_T, Y_VMAX_V, burnout_y, stage_i, stage_m, stage_p,
 )
+from lhvts.core.layout import MV_AT_END, MV_AT_T
 from lhvts.core.layout import X_F_SIDE, Y_NNA_PITCH, Y_NNA_SIDE, Y_NND_PITCH, Y_NND_SIDE
 from lhvts.core.propulsion import burn_time, thrust_of
 
@@ -84,13 +86,6 @@ def design_rates(y, dy, scratch, air, aux, eps, P, I, T, M, g, want):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def no_design_rates(g):
-    g[MON_SPEED_RATE] = NAN
-    g[MON_LOAD_AXIAL_RATE] = NAN
-    g[MON_LOAD_NORMAL_RATE] = NAN
-
-
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def _rate(g, f):
     """d(f)/dt from the monitor g = f df/dt."""
     return g / f if f != 0.0 else 0.0
@@ -105,20 +100,20 @@ def may_exceed(kind, hs, aux, aux_end, mon, S):
     if kind == MON_SPEED_RATE:
         x0 = aux[X_SPEED_E_MPS]
         x1 = aux_end[X_SPEED_E_MPS]
-        r0 = mon[0, kind]
-        r1 = mon[1, kind]
+        r0 = mon[MV_AT_T, kind]
+        r1 = mon[MV_AT_END, kind]
         best = S[Y_VMAX_V]
     elif kind == MON_LOAD_AXIAL_RATE:
         x0 = abs(aux[X_F_AXIAL])
         x1 = abs(aux_end[X_F_AXIAL])
-        r0 = _rate(mon[0, kind], aux[X_F_AXIAL])
-        r1 = _rate(mon[1, kind], aux_end[X_F_AXIAL])
+        r0 = _rate(mon[MV_AT_T, kind], aux[X_F_AXIAL])
+        r1 = _rate(mon[MV_AT_END, kind], aux_end[X_F_AXIAL])
         best = abs(S[Y_NXD_V]) * G0_MPS2
     else:
         x0 = normal_magnitude(aux)
         x1 = normal_magnitude(aux_end)
-        r0 = _rate(mon[0, kind], x0)
-        r1 = _rate(mon[1, kind], x1)
+        r0 = _rate(mon[MV_AT_T, kind], x0)
+        r1 = _rate(mon[MV_AT_END, kind], x1)
         best = abs(S[Y_NND_V]) * G0_MPS2
     bound = max(x0, x1) + hs * max(abs(r0), abs(r1))
     if kind != MON_SPEED_RATE and bound < LOAD_LOCATE_MIN_G * G0_MPS2:

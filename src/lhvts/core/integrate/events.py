@@ -1,9 +1,9 @@
-"""Events: the event functions g (a sign change marks the condition), their arming at the
-start, and the location of a crossing on the integrator's own one-step map.
+"""Events: the event functions g (a sign change marks the condition) and their arming at the
+start; ``locator.detect`` finds their crossings over a step.
 
 A state event (rail exit, lift-off, apogee, impact, altitude / Mach / q crossings, the switches
-of an attitude command under its limits: ``guidance``) fires where
-its g changes sign over a step; the crossing is located by an Illinois root search, re-taking
+of an attitude command under its limits: ``guidance``) fires where its g changes sign over a
+step; the crossing is located by the locator's Illinois search (``locator.locate``), re-taking
 the step with the shorter length, to ROOT_TOL. Timed conditions (time:, ignition, burnout) are
 breakpoints: they become pending with a time and the integrator lands on it.
 
@@ -20,30 +20,23 @@ import math
 
 from numba import njit
 
-from lhvts.core.dynamics import evaluate
 from lhvts.core.earth import ground_altitude_m
-from lhvts.core.integrate.design import record_lift_off   # issue 12 item 7: summary
-from lhvts.core.integrate.extrema import monitor_value
-from lhvts.core.roots import illinois   # also the flight-path hold's solve (fpa)
-from lhvts.core.integrate.steppers import K_STAGE, step
+from lhvts.core.integrate.design import record_lift_off   # the summary's lift-off state
 from lhvts.core.layout import NSTATE, NX
 from lhvts.core.layout import (
     COND_ALL, COND_ALTITUDE_ABOVE, COND_ALTITUDE_BELOW, COND_APOGEE, COND_BURNOUT,
     COND_DYNAMIC_PRESSURE_ABOVE, COND_DYNAMIC_PRESSURE_BELOW, COND_GUIDANCE, COND_HEIGHT_ABOVE,
-    COND_HEIGHT_BELOW, COND_IGNITION,
-    COND_IMPACT, COND_LIFTOFF, COND_MACH_ABOVE, COND_MACH_BELOW, COND_QUANTITY, COND_RAIL_EXIT,
-    COND_TIME, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, EV_WAITING, IE_ARMS, IE_COND,
-    IE_FIRST_PART, IE_INERT, IE_N_PARTS, IE_PART_OF, IE_STAGE, I_METHOD, MS_BURN_END_T,
-    MS_IGNITION_T,
-    I_N_EVENTS, I_START, METHOD_RK4, M_DYN, M_HELD, M_LIFTED, PE_DELAY_S, PE_VALUE,
+    COND_HEIGHT_BELOW, COND_IGNITION, COND_IMPACT, COND_LIFTOFF, COND_MACH_ABOVE,
+    COND_MACH_BELOW, COND_QUANTITY, COND_RAIL_EXIT, COND_TIME, EV_ARMED, EV_DONE, EV_PENDING,
+    EV_WAITING, IE_ARMS, IE_COND, IE_FIRST_PART, IE_INERT, IE_N_PARTS, IE_PART_OF, IE_STAGE,
+    MS_BURN_END_T, MS_IGNITION_T, I_N_EVENTS, I_START, M_HELD, M_LIFTED, PE_DELAY_S, PE_VALUE,
     P_HOLD_SPEED_MPS, P_RAIL_LENGTH_M, START_RAIL, WARN_RAIL, X_ALT_M, X_FREE_CLIMB, X_GUIDE_G,
-    X_MACH, X_Q_PA, X_RAIL_ACC, X_RAIL_S_M, X_SPEED_E_MPS, X_VA_MPS, X_VR_MPS, Y_RAIL_T, Y_RAIL_V,
-    Y_WARN, event_i, event_p, stage_m,
+    X_MACH, X_Q_PA, X_RAIL_ACC, X_RAIL_S_M, X_SPEED_E_MPS, X_VA_MPS, X_VR_MPS, Y_RAIL_T,
+    Y_RAIL_V, Y_WARN, event_i, event_p, stage_m,
 )
 
 ROOT_TOL = 1e-10         # state-event location tolerance (s)
 EVENT_ARM = 1e-9         # an event function must be this far from 0 before a crossing counts
-MAX_ROOT_ITER = 200
 RAIL_SPEED_MIN_MPS = 15.0  # a rail exit slower than this is a plausibility warning
 NAN = math.nan
 
@@ -101,7 +94,7 @@ def level_g(kind, value, t, y, aux, P, I):
         return aux[X_Q_PA] - value
     if kind == COND_GUIDANCE:
         return aux[X_GUIDE_G]
-    if kind >= COND_QUANTITY:        # issue 14: above:/below:<quantity>: aux slot (kind - Q) // 2
+    if kind >= COND_QUANTITY:        # above:/below:<quantity>: aux slot (kind - Q) // 2
         q = (kind - COND_QUANTITY) // 2
         if q >= NX:                  # an extra state: slot NX + k is y[NSTATE + k]
             return y[NSTATE + q - NX] - value
@@ -195,7 +188,7 @@ def lift_off(t, aux, P, I, M, S, ev_state, ev_t):
     lift-off, along the launch axis; with a hold it moves along the axis until the hold speed."""
     M[M_HELD] = 0.0
     M[M_LIFTED] = 1.0
-    record_lift_off(t, aux, P, I, M, S)                  # issue 12 item 7: summary
+    record_lift_off(t, aux, P, I, M, S)                  # the summary's lift-off state
     for e in range(I[I_N_EVENTS]):
         kind = I[event_i(I, e) + IE_COND]
         if kind == COND_LIFTOFF:
@@ -211,38 +204,6 @@ def lift_off(t, aux, P, I, M, S, ev_state, ev_t):
                     S[Y_WARN] = int(S[Y_WARN]) | WARN_RAIL
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def locate(kind, value, monitor, down, g0, g1, tol, t, y, hs, k1, P, I, T, M, K, yev, aux, gmon):
-    """The step length in (0, hs] at which the event function of condition ``kind`` (or, with
-    ``monitor``, the monitor ``kind``) reaches 0, by an Illinois search on the one-step map;
-    g0 < 0 <= g1 are its values at the ends, oriented (``down``: negated). Returns (length,
-    RHS calls)."""
-    rhs_per_try = 4 if I[I_METHOD] == METHOD_RK4 else 7
-    a_ = 0.0
-    b_ = hs
-    ga = g0
-    gb = g1
-    side = 0
-    nrhs = 0
-    for it in range(MAX_ROOT_ITER):
-        if b_ - a_ <= tol:
-            break
-        c_ = (a_ * gb - b_ * ga) / (gb - ga)
-        if not (a_ < c_ < b_):
-            c_ = 0.5 * (a_ + b_)
-        step(t, y, c_, k1, P, I, T, M, K, yev, aux)
-        evaluate(t + c_, yev, P, I, T, M, False, K[K_STAGE], aux)
-        nrhs += rhs_per_try
-        if monitor:
-            gc = monitor_value(kind, yev, K[K_STAGE], aux, P, I, T, M, K, gmon)
-        else:
-            gc = event_g(kind, value, t + c_, yev, aux, P, I)
-        if down:
-            gc = -gc
-        a_, b_, ga, gb, side = illinois(a_, b_, ga, gb, side, c_, gc)
-    return b_, nrhs
-
-
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def carried_g(kind, g_old, g_new):
     """The event function's value to carry into the next step: g_new, except when g was on the
@@ -254,39 +215,6 @@ def carried_g(kind, g_old, g_new):
     if a < -EVENT_ARM and -EVENT_ARM <= b < 0.0:
         return g_old
     return g_new
-
-
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev, gnew, hloc):
-    """State events over the step (t, t + hs]: for each armed state event whose g changes sign
-    (from a definite sign, EVENT_ARM), its located crossing in hloc (else NaN); g at the step's
-    end in gnew. Returns (the earliest crossing or inf, RHS calls)."""
-    hmin = math.inf
-    nrhs = 0
-    on_ramp = int(M[M_DYN]) == DYN_RAMP
-    for e in range(I[I_N_EVENTS]):
-        kind = I[event_i(I, e) + IE_COND]
-        hloc[e] = NAN
-        gnew[e] = NAN
-        if ev_state[e] != EV_ARMED or not is_state_event(kind):
-            continue
-        if (kind == COND_RAIL_EXIT or kind == COND_LIFTOFF) and not on_ramp:
-            continue
-        val = g_value(P, I, e)
-        g1 = event_g(kind, val, t + hs, ynew, aux_end, P, I)
-        gnew[e] = g1
-        g0 = gprev[e]
-        if downward(kind):
-            g0 = -g0
-            g1 = -g1
-        if not (g0 < -EVENT_ARM and g1 >= 0.0):   # armed only by a definite sign
-            continue
-        hloc[e], n = locate(kind, val, False, downward(kind), g0, g1, ROOT_TOL, t, y, hs, k1, P, I,
-                            T, M, K, yev, aux, gnew)
-        nrhs += n
-        if hloc[e] < hmin:
-            hmin = hloc[e]
-    return hmin, nrhs
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)

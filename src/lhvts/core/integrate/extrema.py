@@ -4,10 +4,11 @@ running maxima.
 Every headline figure is located on the integrator's own step, never read from output samples:
 
 - max q and max Mach: at every step end where q >= 1 Pa the rates dq/dt and dMach/dt along the
-  flow (a forward difference of the air data along f(t, y), FLOW_EPS_S) are monitored; a step over which a rate
-  goes from > 0 to <= 0 holds a local maximum, located as the zero of the rate by the event
-  locator on the one-step map; every step boundary is a candidate too (maxima at breakpoints,
-  e.g. at burnout, sit on one).
+  flow (a forward difference of the air data along f(t, y), FLOW_EPS_S) are monitored; a step
+  over which a rate goes from > 0 to <= 0 holds a local maximum, located as the zero of the rate
+  by the locator (``locator.locate``) on the one-step map; every step boundary is a candidate
+  too (maxima at breakpoints, e.g. at burnout, sit on one). The registry declares each monitor's
+  search and the plain maxima ``candidate`` keeps (``registry_outputs.LOCATED``).
 - the activation window: each edge is a zero of the window margin min(Mach - mach_min,
   alt_max - alt, alt - alt_min), located; the Mach number descending through alt_max is taken at
   the located crossing.
@@ -23,22 +24,20 @@ from numba import njit
 
 from lhvts.core.environment import AIR_MACH, AIR_Q, AIR_RHO, AIR_VA, air_state
 from lhvts.core.heating import has_nose, stagnation_heat_flux, unit_reynolds
-from lhvts.core.integrate.design import (    # issue 12 item 7: summary
-    design_candidate, design_rates, design_restart, no_design_rates,
-)
+from lhvts.core.integrate.design import design_candidate, design_rates, design_restart
 from lhvts.core.integrate.steppers import turning_split
 from lhvts.core.phases import true_rates
 from lhvts.core.layout import (
     MON_HEAT_RATE, MON_MACH_RATE, MON_Q_RATE, MON_SPEED_RATE, MON_WINDOW, MON_WINDOW_TOP,
-    M_APOGEES, P_WINDOW_ALT_MAX_M, P_WINDOW_ALT_MIN_M, P_WINDOW_MACH, W_ALT0, W_IN_RUN, W_QA_MAX,
-    W_QA_MIN, W_QH_MAX, W_QH_MIN, W_RE_MAX, W_RE_MIN, W_T0, X_ALT_M, X_HEAT_FLUX, X_MACH, X_Q_PA,
-    X_RHO, X_SOUND_MPS, X_TEMP_K, X_VA_MPS, Y_MA_ALT, Y_MA_T, Y_MA_V, Y_MD_ALT, Y_MD_T, Y_MD_V,
-    Y_QA_ALT, Y_QA_T, Y_QA_V, Y_QD_ALT, Y_QD_T, Y_QD_V, Y_QH_ALT, Y_QH_T, Y_QH_V, Y_WQA_MAX,
-    Y_WQA_MIN, Y_WQH_MAX, Y_WQH_MIN, Y_WRE_MAX, Y_WRE_MIN, Y_W_BOT, Y_W_MACH_AT, Y_W_T0, Y_W_T1,
-    Y_W_TOP,
+    M_APOGEES, P_WINDOW_ALT_MAX_M, P_WINDOW_ALT_MIN_M, P_WINDOW_MACH, W_ALT0, W_IN_RUN,
+    W_QA_MAX, W_QA_MIN, W_QH_MAX, W_QH_MIN, W_RE_MAX, W_RE_MIN, W_T0, X_ALT_M, X_HEAT_FLUX,
+    X_MACH, X_Q_PA, X_RHO, X_SOUND_MPS, X_TEMP_K, X_VA_MPS, Y_MA_ALT, Y_MA_T, Y_MA_V, Y_MD_ALT,
+    Y_MD_T, Y_MD_V, Y_QA_ALT, Y_QA_T, Y_QA_V, Y_QD_ALT, Y_QD_T, Y_QD_V, Y_WQA_MAX, Y_WQA_MIN,
+    Y_WQH_MAX, Y_WQH_MIN, Y_WRE_MAX, Y_WRE_MIN, Y_W_BOT, Y_W_MACH_AT, Y_W_T0, Y_W_T1, Y_W_TOP,
 )
 from lhvts.core.integrate.observer import alpha_deg
 from lhvts.core.layout import MON_Q_CUT, Y_MA_CUT, Y_MD_CUT
+from lhvts.core.layout import K_F2, K_SCRATCH, NMON, PLAIN_MAXIMA
 from lhvts.core.layout import MON_ALPHA_T_RATE, MON_LOAD_NORMAL_RATE, MON_MARGIN_FALL
 from lhvts.core.integrate.stability import stability_rates
 
@@ -67,11 +66,11 @@ def monitor_values(y, dy, aux, P, I, T, M, scratch, g, want):
     g[MON_WINDOW] = window_margin(aux[X_ALT_M], aux[X_MACH], P)
     g[MON_WINDOW_TOP] = aux[X_ALT_M] - P[P_WINDOW_ALT_MAX_M]
     g[MON_Q_CUT] = aux[X_Q_PA] - MACH_Q_MIN_PA
-    if has_nose(P, I):               # issue 14 item 4: heating
+    if has_nose(P, I):               # the heat flux's rate (a nose radius is given)
         g[MON_HEAT_RATE] = (stagnation_heat_flux(air[AIR_RHO], air[AIR_VA], P, I) - aux[X_HEAT_FLUX]) / FLOW_EPS_S
     else:
         g[MON_HEAT_RATE] = NAN
-    if want < 0 or MON_SPEED_RATE <= want <= MON_LOAD_NORMAL_RATE:      # issue 12 item 7
+    if want < 0 or MON_SPEED_RATE <= want <= MON_LOAD_NORMAL_RATE:      # the design maxima
         design_rates(y, dy, scratch, air, aux, FLOW_EPS_S, P, I, T, M, g, want)
     if want < 0 or want == MON_MARGIN_FALL or want == MON_ALPHA_T_RATE:
         stability_rates(y, aux, scratch, air, FLOW_EPS_S, P, I, T, M, g)
@@ -80,30 +79,27 @@ def monitor_values(y, dy, aux, P, I, T, M, scratch, g, want):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def monitors(y, dy, aux, P, I, T, M, K, g):
     """The monitors at a step's end from the integrator's derivative dy. With the paper's split
-    turning scheme dy lacks the normal acceleration: it is put back first (into K[1]). Where q is
-    below Q_MONITOR_MIN_PA (the thin upper atmosphere) the rates are not formed (NaN): maxima of q
-    below 1 Pa are not located, the step boundaries bound them."""
+    turning scheme dy lacks the normal acceleration: it is put back first (into K[K_F2], free
+    between steps). Where q is below Q_MONITOR_MIN_PA (the thin upper atmosphere) the rates are
+    not formed (NaN): maxima below 1 Pa are not located, the step boundaries bound them; the
+    crossings (window edges, window top, cut-off) are monitored everywhere."""
     if aux[X_Q_PA] < Q_MONITOR_MIN_PA:
-        g[MON_Q_RATE] = NAN
-        g[MON_MACH_RATE] = NAN
+        for k in range(NMON):
+            g[k] = NAN
         g[MON_WINDOW] = window_margin(aux[X_ALT_M], aux[X_MACH], P)
         g[MON_WINDOW_TOP] = aux[X_ALT_M] - P[P_WINDOW_ALT_MAX_M]
-        g[MON_HEAT_RATE] = NAN
         g[MON_Q_CUT] = aux[X_Q_PA] - MACH_Q_MIN_PA
-        no_design_rates(g)                                              # issue 12 item 7
-        g[MON_MARGIN_FALL] = NAN
-        g[MON_ALPHA_T_RATE] = NAN
         return
     if turning_split(I, M):
-        true_rates(y, dy, P, I, T, M, K[1])
-        dy = K[1]
-    monitor_values(y, dy, aux, P, I, T, M, K[0], g, -1)
+        true_rates(y, dy, P, I, T, M, K[K_F2])
+        dy = K[K_F2]
+    monitor_values(y, dy, aux, P, I, T, M, K[K_SCRATCH], g, -1)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def monitor_value(kind, y, dy, aux, P, I, T, M, K, g):
     """One monitor's value (for the locator; dy the full derivative)."""
-    monitor_values(y, dy, aux, P, I, T, M, K[0], g, kind)
+    monitor_values(y, dy, aux, P, I, T, M, K[K_SCRATCH], g, kind)
     return g[kind]
 
 
@@ -118,15 +114,16 @@ def keep_max(S, i_value, i_time, i_alt, value, t, alt_m):
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def candidate(t, aux, S):
-    """A point of the trajectory: the running maxima of q and Mach since the highest apogee."""
-    q = aux[X_Q_PA]
+    """A point of the trajectory: the running maxima (the plain maxima of the registry's
+    LOCATED table, layout.PLAIN_MAXIMA: max q since the highest apogee, max heat flux; max Mach
+    since the highest apogee; the design figures)."""
     alt = aux[X_ALT_M]
-    if q > 0.0:
-        keep_max(S, Y_QD_V, Y_QD_T, Y_QD_ALT, q, t, alt)
-    if aux[X_SOUND_MPS] > 0.0 and q >= MACH_Q_MIN_PA:
+    for x, yv in PLAIN_MAXIMA:       # its value where > 0, then its time and altitude
+        if aux[x] > 0.0:
+            keep_max(S, yv, yv + 1, yv + 2, aux[x], t, alt)
+    if aux[X_SOUND_MPS] > 0.0 and aux[X_Q_PA] >= MACH_Q_MIN_PA:
         mach_candidate(t, aux, S, 0.0)
-    heat_candidate(t, aux, S)
-    design_candidate(t, aux, S)                                         # issue 12 item 7
+    design_candidate(t, aux, S)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -140,14 +137,7 @@ def mach_candidate(t, aux, S, cut):
         S[Y_MD_CUT] = cut
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def heat_candidate(t, aux, S):
-    """A point of the trajectory: the whole flight's max heat flux (0: no nose radius)."""
-    if aux[X_HEAT_FLUX] > 0.0:
-        keep_max(S, Y_QH_V, Y_QH_T, Y_QH_ALT, aux[X_HEAT_FLUX], t, aux[X_ALT_M])
-
-
-# ---- issue 14 item 4: heating and flow quantities in the activation window
+# ---- heating and flow quantities in the activation window
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def keep_range(W, i_min, i_max, value):
@@ -225,7 +215,7 @@ def restart_descent(t, aux, S, W, margin):
               Y_W_T0, Y_W_T1, Y_W_MACH_AT, Y_WQH_MIN, Y_WQH_MAX, Y_WQA_MIN, Y_WQA_MAX, Y_WRE_MIN,
               Y_WRE_MAX):
         S[i] = NAN
-    design_restart(S)                                                   # issue 12 item 7
+    design_restart(S)                              # the load factors' ascent and descent
     W[W_IN_RUN] = 0.0
     candidate(t, aux, S)
     if margin >= 0.0:

@@ -14,15 +14,18 @@ instant t, then takes one step:
    reads them);
 4. the end conditions (stop, max time, zero mass, the ground, never leaving the rail, budget);
 5. one step not past ``tb`` (``steppers``; adaptive steps retried until accepted), the state
-   events over it located and the step truncated at the first (``events.detect``); then the
-   monitors (``extrema``): maxima of q and Mach and the window edges located inside the step,
-   an event hidden under a peak located (the step truncated there); dense output samples,
-   acceptance, and the located state events fire.
+   events over it located and the step truncated at the first (``locator.detect``), an event
+   hidden under a peak of q or Mach located (the step truncated there); then the monitors
+   (``located.watch``): the maxima, the window edges and the cut-off located inside the step;
+   dense output samples, acceptance, and the located state events fire (their summary entries:
+   ``summary.record_located``).
 
-The start (``launch.start``) and the quantities located inside a step (``located``: peaks,
-hidden crossings, the monitors' zeros) live beside this module. The RK4 step is the step asked for: output samples between steps come from the cubic Hermite
-interpolant of (y, f) at the step's ends, for both methods, so the steps never depend on the
-output grid.
+The start (``launch.start``), the one locator (``locator``: every search inside a step), the
+quantities it locates (``located``) and the summary's bookkeeping (``summary``) live beside this
+module. The RK4 step is the step asked for: output samples between steps come from the cubic
+Hermite interpolant of (y, f) at the step's ends, for both methods, so the steps never depend on
+the output grid. Every right-hand-side call (``dynamics.evaluate``) is counted in the summary's
+cost.rhs_calls (``steppers.step_rhs``, ``steppers.trial_rhs``).
 """
 
 from __future__ import annotations
@@ -35,54 +38,47 @@ from numba import njit, prange
 from lhvts.core.dynamics import evaluate
 from lhvts.core.guidance import switch as guidance_switch
 from lhvts.core.aerodynamics import recovery_breakpoint
-from lhvts.core.earth import earth_relative_velocity, ground_altitude_m, track_angle, turns_now
+from lhvts.core.earth import ground_altitude_m, track_angle, turns_now
 from lhvts.core.integrate.actions import do_actions
-from lhvts.core.position import lat_lon, range_of
 from lhvts.core.userfn import alpha_at, elevation_start
-from lhvts.core.integrate.design import burn_impulse, design_finish, design_start
+from lhvts.core.integrate.design import burn_impulse, design_start
 from lhvts.core.integrate.events import (
-    EVENT_ARM, RAIL_SPEED_MIN_MPS, carried_g, ROOT_TOL, arm_events, arm_target, detect, event_g,
-    g_value, is_state_event, lift_off, release_acceleration,
+    EVENT_ARM, carried_g, ROOT_TOL, arm_events, arm_target, event_g, g_value, is_state_event,
+    lift_off, release_acceleration,
 )
-from lhvts.core.integrate.extrema import (
-    candidate, finish_extrema, monitors, open_window, restart_descent,
-)
+from lhvts.core.integrate.extrema import candidate, monitors, open_window
 from lhvts.core.integrate.extrema import track_point
-from lhvts.core.heating import has_nose, nose_wall_temperature_K
 from lhvts.core.integrate.launch import start
 from lhvts.core.integrate.located import hidden_crossing, peak, watch
+from lhvts.core.integrate.locator import detect
 from lhvts.core.integrate.observer import (
     TIME_TOL, fill_row, plausibility, record_burnouts, record_deployments,
 )
-from lhvts.core.integrate.steppers import K_STAGE, project_attitude, step, turning_split
+from lhvts.core.integrate.steppers import project_attitude, step, step_rhs, trial_rhs
+from lhvts.core.integrate.steppers import turning_split
+from lhvts.core.integrate.summary import finish, record_impact, record_located
 from lhvts.core.layout import (
-    B_N, COND_APOGEE, COND_DYNAMIC_PRESSURE_ABOVE, COND_GUIDANCE, COND_IMPACT, COND_LIFTOFF,
-    COND_MACH_ABOVE, COND_RAIL_EXIT, DYN_PROGRAM, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING,
-    EV_WAITING, M_RT_BAD, M_RT_BAD_T, Y_RT_BAD, Y_RT_BAD_T, GUIDE_NONE, GUIDE_ROUTINE,
-    GUIDE_SCHEDULE_TIME, HEAT_LOAD, IE_COND, IE_N_ACTIONS, IE_REPEAT, I_BANK_TAB, I_MAX_STEPS,
-    I_METHOD, I_N_DEVICES, I_N_EVENTS, I_N_STAGES, I_N_XSTATE, I_PROGRAM_TAB, I_SCHEDULE_TAB,
-    I_START, METHOD_RK4, MON_MACH_RATE, MON_Q_RATE, MON_WINDOW, MR_N, MS_BURNING, MS_BURN_END_T,
-    MS_N, M_APOGEES, M_BANK_T0, M_DYN, M_GUIDE, M_GUIDE_LIMITED, M_GUIDE_T0, M_GUIDE_VALUE, M_HELD,
-    M_LAST_ANGLE, M_LIFTED, M_NG, M_RT_ALPHA_START, M_RT_ELEV_START, M_STOP, M_TURNS, M_T_MID,
-    NCOL, NMON, NSTATE, NW, NX, NY_G, O_ALT, O_CROSSRANGE, O_DOWNRANGE, O_LAT, O_LON, O_MASS,
-    O_TIME, O_VEL_EAST, O_VEL_NORTH, O_VEL_UP, PE_DELAY_S, P_EARTH_GM, P_EARTH_OMEGA, P_MAX_TIME_S,
-    P_OUTPUT_STEP_S, P_STEP_S, RY_N, R_X, R_Y, R_Z, START_RAIL, ST_HISTORY_FULL, ST_MASS,
-    ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_RAIL, ST_RAIL_TIME, ST_SPEED, ST_STEP, V_X, V_Y, V_Z,
-    WARN_CUT_OFF, WARN_RAIL, W_IN_RUN, X_ALT_M, X_GUIDE_G, X_MACH, X_MASS_KG, X_Q_PA, X_VA_MPS,
-    X_VR_MPS, Y_APO_ALT, Y_APO_CR, Y_APO_DR, Y_APO_LAT, Y_APO_LON, Y_APO_T, Y_DEPLOY_T,
-    Y_DESCENT_S, Y_FAIL_CODE, Y_FAIL_PHASE, Y_FAIL_T, Y_F_ALT, Y_F_CR, Y_F_DR, Y_F_LAT, Y_F_LON,
-    Y_F_MASS, Y_F_T, Y_F_VE, Y_F_VN, Y_F_VU, Y_HEAT_LOAD, Y_IMP_CR, Y_IMP_DR, Y_IMP_LAT, Y_IMP_LON,
-    Y_IMP_T, Y_IMP_V, Y_QH_ALT, Y_QH_T, Y_QH_V, Y_RAIL_T, Y_RAIL_V, Y_RHS, Y_STEPS, Y_TW_ALT,
-    Y_TW_T, Y_TW_V, Y_WARN, event_i, event_p, stage_m,
+    B_N, COND_DYNAMIC_PRESSURE_ABOVE, COND_GUIDANCE, COND_IMPACT, COND_LIFTOFF,
+    COND_MACH_ABOVE, DYN_PROGRAM, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, EV_WAITING,
+    GUIDE_NONE, GUIDE_ROUTINE, GUIDE_SCHEDULE_TIME, IE_COND, IE_N_ACTIONS, IE_REPEAT,
+    I_BANK_TAB, I_MAX_STEPS, I_METHOD, I_N_DEVICES, I_N_EVENTS, I_N_STAGES, I_N_XSTATE,
+    I_PROGRAM_TAB, I_SCHEDULE_TAB, I_START, METHOD_RK4, MON_MACH_RATE, MON_Q_RATE, MON_WINDOW,
+    MR_N, MS_BURNING, MS_BURN_END_T, MS_N, M_APOGEES, M_BANK_T0, M_DYN, M_GUIDE,
+    M_GUIDE_LIMITED, M_GUIDE_T0, M_GUIDE_VALUE, M_HELD, M_LAST_ANGLE, M_LIFTED, M_NG,
+    M_RT_ALPHA_START, M_RT_ELEV_START, M_STOP, M_TURNS, M_T_MID, NCOL, NMON, NSTATE, NW, NX,
+    NY_G, O_TIME, PE_DELAY_S, P_EARTH_GM, P_MAX_TIME_S, P_OUTPUT_STEP_S, P_STEP_S, RY_N, R_X,
+    R_Y, R_Z, START_RAIL, ST_HISTORY_FULL, ST_MASS, ST_MAXSTEPS, ST_NONFINITE, ST_OK, ST_RAIL,
+    ST_SPEED, ST_STEP, V_X, V_Y, V_Z, X_ALT_M, X_GUIDE_G, X_MACH, X_MASS_KG, X_Q_PA, X_VA_MPS,
+    X_VR_MPS, Y_RAIL_T, Y_WARN, event_i, event_p, stage_m,
 )
+from lhvts.core.layout import K_F7, K_N, K_STAGE, MV_AT_END, MV_AT_T, MV_N, MV_TRIAL
 from lhvts.core.layout import M_SPEED_REACH
-from lhvts.core.integrate.stability import stability_finish, stability_rail_exit, stability_start
+from lhvts.core.integrate.stability import stability_rail_exit, stability_start
 from lhvts.core.guidance import start as guidance_start
 from lhvts.core.propulsion import next_breakpoint as propulsion_breakpoint
 from lhvts.core.propulsion import set_burning_flags
 from lhvts.core.tables import next_breakpoint1
 
-RAD = math.pi / 180.0
 NAN = math.nan
 HISTORY_ROWS_MAX = 2_000_000  # initial capacity cap of the history (it grows if needed)
 LOG_EXTRA = 64           # room in the event log beyond one entry per event (repeated apogees)
@@ -133,7 +129,7 @@ def next_breakpoint(t, P, I, T, M, ev_state, ev_t):
         tb = recovery_breakpoint(t, tb, P, I, T, M, TIME_TOL)
     if int(M[M_DYN]) == DYN_PROGRAM:
         tb = min(tb, next_breakpoint1(T, I[I_PROGRAM_TAB], t + TIME_TOL))
-    if M[M_BANK_T0] == M[M_BANK_T0]:              # issue 13: the bank schedule's points
+    if M[M_BANK_T0] == M[M_BANK_T0]:              # the bank schedule's points (since its start)
         t0 = M[M_BANK_T0]
         tb = min(tb, t0 + next_breakpoint1(T, I[I_BANK_TAB], t - t0 + TIME_TOL))
     if int(M[M_GUIDE]) == GUIDE_SCHEDULE_TIME:    # the alpha schedule's points (since its start)
@@ -145,7 +141,7 @@ def next_breakpoint(t, P, I, T, M, ev_state, ev_t):
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t):
     """Mode flags for the interval (t, tb) (mid time, burning motors), f(t, y) into k1, and
-    lift-off when the thrust now exceeds the axial weight."""
+    lift-off when the thrust now exceeds the axial weight. Returns RHS calls."""
     tm = 0.5 * (t + min(tb, t + h))
     M[M_T_MID] = tm
     set_burning_flags(tm, I, M)
@@ -154,6 +150,7 @@ def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t):
         lift_off(t, aux, P, I, M, S, ev_state, ev_t)
         if S[Y_RAIL_T] == t:                   # no rail and no hold: the rail exit is here
             stability_rail_exit(t, aux, P, I, T, M, S)
+    return 1
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -202,27 +199,9 @@ def on_ground(t, y, k1, aux, P, I, M, S, ev_state, ev_t):
             ev_state[e] = EV_PENDING
             ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
             hit = True
-    if hit and not (S[Y_IMP_T] == S[Y_IMP_T]):
-        S[Y_IMP_T] = t
-        record_position(S, Y_IMP_DR, Y_IMP_CR, Y_IMP_LAT, Y_IMP_LON, y, t, P, I, M)
-        S[Y_IMP_V] = impact_speed(y, P)
+    if hit:
+        record_impact(t, y, P, I, M, S)
     return hit
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)
-def record_position(S, i_dr, i_cr, i_lat, i_lon, y, t, P, I, M):
-    """Downrange, crossrange, latitude and longitude of state y at t into the summary."""
-    S[i_dr], S[i_cr] = range_of(y, t, P, I, M)
-    lat, lon = lat_lon(y, t, P)
-    S[i_lat] = lat / RAD
-    S[i_lon] = lon / RAD
-
-
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def impact_speed(y, P):
-    """Earth-relative speed of state y (m/s): the summary's speed at impact."""
-    u_x, u_y, u_z = earth_relative_velocity(y, P[P_EARTH_OMEGA])
-    return math.sqrt(u_x * u_x + u_y * u_y + u_z * u_z)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -239,7 +218,7 @@ def attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end):
             hs = tb - t
             landing = True
         err = step(t, y, hs, k1, P, I, T, M, K, ynew, aux_end)
-        nrhs += 3 if rk4 else 6
+        nrhs += step_rhs(I)
         if rk4 or err <= 1.0:
             return hs, err, landing, nrhs, ST_OK
         h = hs * max(STEP_SHRINK_MIN, STEP_SAFETY * err ** -0.2)
@@ -276,7 +255,7 @@ def dense_samples(told, hs, jout, y, ynew, k1, f_end, rows, nrows, row, P, I, T,
         for i in range(y.shape[0]):
             ys[i] = h00 * y[i] + h10 * hs * k1[i] + h01 * ynew[i] + h11 * hs * f_end[i]
         project_attitude(to, ys, P, I, T, M, aux)    # a commanded attitude, not interpolated
-        evaluate(to, ys, P, I, T, M, False, K[6], aux)
+        evaluate(to, ys, P, I, T, M, False, K[K_F7], aux)
         nrhs += 1
         nrows = observe(to, ys, aux, P, I, M, rows, nrows, row)
         if nrows < 0:
@@ -302,29 +281,13 @@ def fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gpr
             gprev[e] = event_g(kind, g_value(P, I, e), t, y, aux, P, I)   # reference once armed
             continue
         if hloc[e] == hloc[e] and hloc[e] <= hs + ROOT_TOL:
-            if kind == COND_APOGEE and not (aux[X_ALT_M] <= S[Y_APO_ALT]):   # the highest
-                S[Y_APO_T] = t
-                S[Y_APO_ALT] = aux[X_ALT_M]
-                record_position(S, Y_APO_DR, Y_APO_CR, Y_APO_LAT, Y_APO_LON, y, t, P, I, M)
-                M[M_APOGEES] += 1.0
-                restart_descent(t, aux, S, W, mon[MON_WINDOW])
-                if W[W_IN_RUN] != 0.0:            # the window opened again here
-                    track_point(W, y, aux, P, I)
-            if kind == COND_IMPACT and not (S[Y_IMP_T] == S[Y_IMP_T]):
-                S[Y_IMP_T] = t
-                record_position(S, Y_IMP_DR, Y_IMP_CR, Y_IMP_LAT, Y_IMP_LON, y, t, P, I, M)
-                S[Y_IMP_V] = impact_speed(y, P)
+            record_located(kind, t, y, aux, P, I, M, S, W, mon[MON_WINDOW])
             if kind == COND_LIFTOFF:
                 lift_off(t, aux, P, I, M, S, ev_state, ev_t)
             if kind == COND_GUIDANCE:
-                if M[M_GUIDE] == GUIDE_ROUTINE:  # issue 14: an alpha routine's, at (t, y)
+                if M[M_GUIDE] == GUIDE_ROUTINE:  # an alpha routine's command, at (t, y)
                     alpha_at(t, y, P, I, T, M, aux)
                 guidance_switch(t, y, aux, P, I, T, M)
-            if kind == COND_RAIL_EXIT and not (S[Y_RAIL_T] == S[Y_RAIL_T]):
-                S[Y_RAIL_T] = t
-                S[Y_RAIL_V] = aux[X_VA_MPS]
-                if aux[X_VA_MPS] < RAIL_SPEED_MIN_MPS:
-                    S[Y_WARN] = int(S[Y_WARN]) | WARN_RAIL
             fired = True
             if I[event_i(I, e) + IE_REPEAT] != 0 and I[event_i(I, e) + IE_N_ACTIONS] == 0:
                 if nlog >= log_t.shape[0]:
@@ -346,21 +309,20 @@ def fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gpr
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P, I, T, M,
+def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P, I, T, M, S,
               ev_state, gprev, gnew, hloc):
     """One step from t (``attempt``), f at its end, the mass, finiteness and speed checks, the
     state events over it (the step truncated at the earliest located crossing, or at an event
     hidden under a peak of q or Mach), and the monitors at its end. Returns (length, next step
     size, landing on tb, truncated, RHS calls, status)."""
-    rk4 = I[I_METHOD] == METHOD_RK4
     hs, err, landing, nrhs, status = attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end)
     if status != ST_OK:
         return hs, h, landing, False, nrhs, status
-    if rk4:
+    if I[I_METHOD] == METHOD_RK4:
         evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
         nrhs += 1
     else:
-        copy_into(f_end, K[6])
+        copy_into(f_end, K[K_F7])
         h = next_step_size(hs, err)
     if aux_end[X_MASS_KG] <= 0.0:
         return hs, h, landing, False, nrhs, ST_MASS
@@ -371,39 +333,39 @@ def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P,
     if (v2 * math.sqrt(r2) > SPEED_ESCAPE_FACTOR ** 2 * 2.0 * P[P_EARTH_GM]
             and v2 > (SPEED_ESCAPE_FACTOR * M[M_SPEED_REACH]) ** 2):
         return hs, h, landing, False, nrhs, ST_SPEED
-    hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev, gnew,
-                     hloc)
+    hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, S, K, yev, aux, aux_end, ev_state, gprev,
+                     gnew, hloc, mon[MV_TRIAL])
     nrhs += n
     truncated = hmin < math.inf and hmin < hs - ROOT_TOL
     if truncated:
         hs = hmin
         landing = False
-        nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4)
+        nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K)
         # the shorter step can reveal a crossing the full one hid (an altitude_above value
         # just below an apogee that the step was truncated at): detect again over it
-        hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, K, yev, aux, aux_end, ev_state, gprev,
-                         gnew, hloc)
+        hmin, n = detect(t, y, hs, ynew, k1, P, I, T, M, S, K, yev, aux, aux_end, ev_state,
+                         gprev, gnew, hloc, mon[MV_TRIAL])
         nrhs += n
         if hmin < hs - ROOT_TOL:
             hs = hmin
-            nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4)
-    monitors(ynew, f_end, aux_end, P, I, T, M, K, mon[1])
+            nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K)
+    monitors(ynew, f_end, aux_end, P, I, T, M, K, mon[MV_AT_END])
     for quantity in (COND_DYNAMIC_PRESSURE_ABOVE, COND_MACH_ABOVE):
         if not armed_kind(quantity, I, ev_state):
             continue
         kind = MON_Q_RATE if quantity == COND_DYNAMIC_PRESSURE_ABOVE else MON_MACH_RATE
-        c, n = peak(kind, t, y, hs, k1, mon, P, I, T, M, K, yev, aux_c)
+        c, n = peak(kind, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c)
         nrhs += n
         if c > 0.0:
             cx, n = hidden_crossing(t, y, hs, k1, c, aux_c[X_Q_PA], aux_c[X_MACH], quantity, P, I,
-                                    T, M, K, yev, aux_c, ev_state, gprev, hloc, mon)
+                                    T, M, S, K, yev, aux_c, ev_state, gprev, hloc, mon)
             nrhs += n
             if cx < hs - ROOT_TOL:
                 hs = cx
                 landing = False
                 truncated = True
-                nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4)
-                monitors(ynew, f_end, aux_end, P, I, T, M, K, mon[1])
+                nrhs += end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K)
+                monitors(ynew, f_end, aux_end, P, I, T, M, K, mon[MV_AT_END])
     return hs, h, landing, truncated, nrhs, ST_OK
 
 
@@ -417,11 +379,11 @@ def armed_kind(kind, I, ev_state):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K, rk4):
+def end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K):
     """The step re-taken with length hs: its end state, f and aux values. Returns RHS calls."""
     step(t, y, hs, k1, P, I, T, M, K, ynew, aux_end)
     evaluate(t + hs, ynew, P, I, T, M, turning_split(I, M), f_end, aux_end)
-    return 4 if rk4 else 7
+    return trial_rhs(I)
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -430,49 +392,6 @@ def update_turns(y, t, P, M):
     ang = track_angle(y[R_X], y[R_Y], y[R_Z], t, P, M)
     M[M_TURNS] = turns_now(ang, M)
     M[M_LAST_ANGLE] = ang
-
-
-@njit(cache=True, error_model="numpy", _nrt=False)
-def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
-    """The summary's end: the extrema and the window, the final state, the cost, the failure."""
-    finish_extrema(t, aux, M, S, W)
-    if has_nose(P, I):                    # issue 14 item 4: heating
-        S[Y_HEAT_LOAD] = y[HEAT_LOAD]
-        S[Y_TW_V] = nose_wall_temperature_K(S[Y_QH_V], P, I)
-        if S[Y_TW_V] == S[Y_TW_V]:
-            S[Y_TW_T] = S[Y_QH_T]
-            S[Y_TW_ALT] = S[Y_QH_ALT]
-    design_finish(P, M, S)                        # issue 12 item 7: summary
-    stability_finish(S)
-    fill_row(t, y, aux, P, I, M, row)
-    S[Y_F_T] = t
-    S[Y_F_ALT] = row[O_ALT]
-    S[Y_F_DR] = row[O_DOWNRANGE]
-    S[Y_F_CR] = row[O_CROSSRANGE]
-    S[Y_F_LAT] = row[O_LAT]
-    S[Y_F_LON] = row[O_LON]
-    S[Y_F_VN] = row[O_VEL_NORTH]
-    S[Y_F_VE] = row[O_VEL_EAST]
-    S[Y_F_VU] = row[O_VEL_UP]
-    S[Y_F_MASS] = row[O_MASS]
-    S[Y_STEPS] = nsteps
-    S[Y_RHS] = nrhs
-    nx = I[I_N_XSTATE]                            # issue 14: the extra states' final values
-    for k in range(nx):
-        S[S.shape[0] - nx + k] = y[NSTATE + k]
-    if S[Y_IMP_T] == S[Y_IMP_T] and S[Y_DEPLOY_T] == S[Y_DEPLOY_T]:    # issue 12 item 4
-        S[Y_DESCENT_S] = S[Y_IMP_T] - S[Y_DEPLOY_T]
-    if status == ST_OK and int(M[M_DYN]) == DYN_RAMP and I[I_START] == START_RAIL:
-        status = ST_RAIL_TIME if M[M_LIFTED] != 0.0 and t >= P[P_MAX_TIME_S] - TIME_TOL else ST_RAIL
-    if status == ST_OK and not (S[Y_IMP_T] == S[Y_IMP_T]) and t >= P[P_MAX_TIME_S] - TIME_TOL:
-        S[Y_WARN] = int(S[Y_WARN]) | WARN_CUT_OFF
-    if status != ST_OK:
-        S[Y_FAIL_T] = t
-        S[Y_FAIL_CODE] = status
-        S[Y_FAIL_PHASE] = M[M_DYN]
-    S[Y_RT_BAD] = M[M_RT_BAD]                     # a during-routine's non-finite output
-    S[Y_RT_BAD_T] = M[M_RT_BAD_T]
-    return status
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -519,11 +438,12 @@ def work_arrays(P, I, capacity, log_capacity):
     #                                               B_*, RY_*), then the extra states' final values
     S[Y_WARN] = 0.0
     W = np.zeros(NW)                              # the window tracker (layout W_*)
-    n = NSTATE + I[I_N_XSTATE]                    # issue 14: the extra states after the built-in
+    n = NSTATE + I[I_N_XSTATE]                    # a routine's extra states after the built-in
     states = np.zeros((5, n))                     # state, step end, event trial, f(t), f(t + h)
-    K = np.zeros((K_STAGE + 1, n))                # stages of a step (row 0: scratch)
+    K = np.zeros((K_N, n))                        # stages of a step (layout K_*)
     auxes = np.zeros((3, NX))                     # aux values at t, at the step's end, at a root
-    mon = np.zeros((4, NMON))                     # monitors at t, at the step's end; scratch
+    mon = np.zeros((MV_N, NMON))                  # monitors (layout MV_*: at t, at the step's
+    #                                               end, at a locator's trial)
     row = np.zeros(NCOL + I[I_N_XSTATE])          # the columns (layout O_*), then the extra states
     rows = np.empty((capacity, NCOL + I[I_N_XSTATE]))
     log_t = np.full(log_capacity, NAN)            # the event log: instant and event index
@@ -561,11 +481,7 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
     nsteps = 0
     nrhs = 0
     status = ST_OK
-    if start(P, I, T, M, y):
-        M[M_APOGEES] = 1.0                        # starting downwards: all of it is descent
-    arm_events(P, I, M, ev_state, ev_t)
-    design_start(P, I, T, S)                      # issue 12 item 7: summary
-    stability_start(P, I, T, M, S)
+    begin_flight(P, I, T, M, S, y, ev_state, ev_t)
     t = 0.0
     h = P[P_STEP_S]
     tb = P[P_MAX_TIME_S]
@@ -583,22 +499,15 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
         k1_valid = k1_valid and not fired
         # 2. a new interval: its end, the flags of the coming interval, f(t, y), the monitors
         if not k1_valid:
-            tb = new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev_t,
-                              gprev, row)
-            nrhs += 1
+            tb, n = new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev_t,
+                                 gprev, row)
+            nrhs += n
             k1_valid = True
-        # 3. samples (recording): on the output grid and at every event instant; without
-        # recording, at the event instants only (the state of each event in the summary)
-        if record:
-            nrows = sample_instant(t, first, y, aux, P, I, M, rows, nrows, row, log_t, nlog)
-            if nrows < 0:
-                return ST_HISTORY_FULL, 0, 0
-        elif nlog > 0 and log_t[nlog - 1] == t:
-            if nrows > 0 and rows[nrows - 1, O_TIME] == t:
-                nrows -= 1                        # the state after every event of the instant
-            nrows = observe(t, y, aux, P, I, M, rows, nrows, row)
-            if nrows < 0:
-                return ST_HISTORY_FULL, 0, 0
+        # 3. samples: on the output grid and at every event instant (recording), or at the
+        # event instants only (the state of each event in the summary)
+        nrows = sample_instant(t, first, record, y, aux, P, I, M, rows, nrows, row, log_t, nlog)
+        if nrows < 0:
+            return ST_HISTORY_FULL, 0, 0
         first = False
         # 4. the end
         if status == ST_OK and on_ground(t, y, k1, aux, P, I, M, S, ev_state, ev_t):
@@ -609,14 +518,14 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
             break
         # 5. one step, not past the next breakpoint, truncated at the first state event
         hs, h, landing, truncated, n, status = take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux,
-                                                         aux_end, aux_c, mon, P, I, T, M,
+                                                         aux_end, aux_c, mon, P, I, T, M, S,
                                                          ev_state, gprev, gnew, hloc)
         nrhs += n
         if status != ST_OK:
             t = t + hs if status == ST_MASS else t
             break
         nrhs += watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev, aux_c)
-        burn_impulse(t, hs, aux, aux_end, P, I, T, M, S)        # issue 12 item 7: summary
+        burn_impulse(t, hs, aux, aux_end, P, I, T, M, S)        # the delivered impulse
         plausibility(ynew, aux_end, P, I, T, M, S)
         if record:
             nrows, jout, n = dense_samples(t, hs, jout, y, ynew, k1, f_end, rows, nrows, row, P,
@@ -629,49 +538,69 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
         accept(t, y, ynew, k1, f_end, aux, aux_end, mon, P, M)
         nsteps += 1
         fired, nlog = fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gprev,
-                                   gnew, hloc, mon[0], log_t, log_e, nlog)
+                                   gnew, hloc, mon[MV_AT_T], log_t, log_e, nlog)
         if nlog < 0:
             return ST_HISTORY_FULL, 0, 0
         fired_any = fired or landing
         k1_valid = not fired_any         # flags or tables change at a breakpoint or an event
     status = finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs)
-    if record and (nrows == 0 or rows[nrows - 1, O_TIME] != t):
-        if nrows >= rows.shape[0]:
+    if record and (nrows == 0 or rows[nrows - 1, O_TIME] != t):   # the final state's row
+        nrows = append_row(rows, nrows, row)
+        if nrows < 0:
             return ST_HISTORY_FULL, 0, 0
-        copy_into(rows[nrows], row)
-        nrows += 1
     return status, nrows, nlog
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def begin_flight(P, I, T, M, S, y, ev_state, ev_t):
+    """The flight's start: the initial state (a start downwards is all descent), the events
+    armed, the motors' curve impulses and the stability block's start in the summary."""
+    if start(P, I, T, M, y):
+        M[M_APOGEES] = 1.0
+    arm_events(P, I, M, ev_state, ev_t)
+    design_start(P, I, T, S)
+    stability_start(P, I, T, M, S)
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def append_row(rows, nrows, row):
+    """``row`` appended to the history. Returns nrows, -1 if the history is full."""
+    if nrows >= rows.shape[0]:
+        return -1
+    copy_into(rows[nrows], row)
+    return nrows + 1
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev_t, gprev, row):
-    """A new interval from t (after a breakpoint or an event): its end (returned), the mode flags,
-    f(t, y) into k1, the deployments just made, the monitors at t; at the start also the event
-    functions and the summary's first candidate."""
+    """A new interval from t (after a breakpoint or an event): its end, the mode flags, f(t, y)
+    into k1 (again after a start of a routine's command or a change of the guidance mode), the
+    deployments just made, the monitors at t; at the start also the event functions and the
+    summary's first candidate. Returns (the interval's end, RHS calls)."""
     tb = next_breakpoint(t, P, I, T, M, ev_state, ev_t)
-    begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
-    if M[M_RT_ELEV_START] != 0.0:     # issue 14: the axis onto an elevation routine's command
+    nrhs = begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
+    if M[M_RT_ELEV_START] != 0.0:     # the axis set onto an elevation routine's command
         elevation_start(t, y, aux, P, I, M)
-        begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
-    if M[M_RT_ALPHA_START] != 0.0:    # issue 14: an alpha routine's command starts, on its value
-        M[M_RT_ALPHA_START] = 0.0     # at (t, y) (begin_interval has just called it)
+        nrhs += begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
+    if M[M_RT_ALPHA_START] != 0.0:    # an alpha routine's command starts, on its value at
+        M[M_RT_ALPHA_START] = 0.0     # (t, y) (begin_interval has just called it)
         guidance_start(GUIDE_ROUTINE, M[M_GUIDE_VALUE], t, y, P, I, T, M)
-        begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
+        nrhs += begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
     if guidance_settle(t, y, aux, P, I, T, M, ev_state, gprev):   # the mode changed: again
-        begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
+        nrhs += begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
         guidance_settle(t, y, aux, P, I, T, M, ev_state, gprev)
     if I[I_N_DEVICES] > 0:
         record_deployments(t, y, aux, P, I, M, S, row)
-    monitors(y, k1, aux, P, I, T, M, K, mon[0])
+    monitors(y, k1, aux, P, I, T, M, K, mon[MV_AT_T])
     if first:
         initial_g(t, y, aux, P, I, gprev)
         candidate(t, aux, S)
         if I[I_START] != START_RAIL:          # free from the start: the rail-exit values here
             stability_rail_exit(t, aux, P, I, T, M, S)
-        if mon[0, MON_WINDOW] >= 0.0:
+        if mon[MV_AT_T, MON_WINDOW] >= 0.0:
             open_window(S, W, t, aux[X_ALT_M])
             track_point(W, y, aux, P, I)
-    return tb
+    return tb, nrhs
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -693,12 +622,20 @@ def guidance_settle(t, y, aux, P, I, T, M, ev_state, gprev):
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def sample_instant(t, first, y, aux, P, I, M, rows, nrows, row, log_t, nlog):
-    """Recording: a row at t if t is the start, on the output grid or an event instant. Returns
-    nrows, -1 if the history is full."""
+def sample_instant(t, first, record, y, aux, P, I, M, rows, nrows, row, log_t, nlog):
+    """A row at t: recording, if t is the start, on the output grid or an event instant; without
+    recording, at an event instant (replacing a row at t: the state after every event of the
+    instant). Returns nrows, -1 if the history is full."""
+    event_now = nlog > 0 and log_t[nlog - 1] == t
+    if not record:
+        if not event_now:
+            return nrows
+        if nrows > 0 and rows[nrows - 1, O_TIME] == t:
+            nrows -= 1
+        return observe(t, y, aux, P, I, M, rows, nrows, row)
     k = round(t / P[P_OUTPUT_STEP_S])
     on_grid = abs(t - k * P[P_OUTPUT_STEP_S]) <= TIME_TOL
-    if first or on_grid or nlog > 0 and log_t[nlog - 1] == t:
+    if first or on_grid or event_now:
         return observe(t, y, aux, P, I, M, rows, nrows, row)
     return nrows
 
@@ -709,7 +646,7 @@ def accept(t, y, ynew, k1, f_end, aux, aux_end, mon, P, M):
     copy_into(y, ynew)
     copy_into(k1, f_end)
     copy_into(aux, aux_end)
-    copy_into(mon[0], mon[1])
+    copy_into(mon[MV_AT_T], mon[MV_AT_END])
     update_turns(y, t, P, M)
 
 
@@ -743,10 +680,7 @@ def observe(t, y, aux, P, I, M, rows, nrows, row):
     """One row of the history at t. Returns the number of rows, -1 if the history is full (the
     flight is then flown again with more room)."""
     fill_row(t, y, aux, P, I, M, row)
-    if nrows >= rows.shape[0]:
-        return -1
-    copy_into(rows[nrows], row)
-    return nrows + 1
+    return append_row(rows, nrows, row)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

@@ -17,6 +17,7 @@ from lhvts.core.layout import (
     I_METHOD, I_RT_ELEV_ADDR, I_SCHEME, I_XS_ERR, METHOD_RK4, M_DYN, M_FRAME, M_GUIDE,
     NSTATE, P_ATOL, P_EARTH_OMEGA, P_RTOL, R_X, R_Y, SCHEME_PAPER, V_X, V_Y, V_Z,
 )
+from lhvts.core.layout import K_F2, K_F3, K_F4, K_F5, K_F6, K_F7, K_STAGE
 from lhvts.core.userfn import alpha_at
 
 # Dormand & Prince (1980) RK5(4)7M coefficients (Hairer, Norsett, Wanner, Solving ODE I, Table 5.2)
@@ -28,10 +29,26 @@ A61, A62, A63, A64, A65 = 9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 
 B1, B3, B4, B5, B6 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
 E1, E3, E4, E5, E6, E7 = (71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40)
 THETA_ATOL_FACTOR = 1e-6   # the axis angle's absolute tolerance is atol * this (rad)
-N_ERR = 5                  # the error norm is the RMS over the 5 degrees of freedom of a flight in
-                           # a plane (2 position, 2 velocity, the axis' angle), the out-of-plane
-                           # errors added in: the equatorial flight keeps the 2-D engine's steps
-K_STAGE = 7                # row of the stage work array K that holds the stage state
+ERR_DIVISOR = 5            # the error norm's mean-square divisor: the number of error terms of a
+                           # flight in a plane (2 position, 2 velocity, the axis' angle); the
+                           # out-of-plane terms add to the sum without raising it, so a flight
+                           # whose out-of-plane errors vanish (equatorial) takes the planar steps
+RK4_STEP_RHS = 3           # right-hand sides of one RK4 step past k1 = f(t, y), which is given
+DOPRI_STEP_RHS = 6         # of one Dormand-Prince step: 5 stages past k1, then f(t + h, y_new)
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def step_rhs(I):
+    """Right-hand-side calls of one step of the mission's method (f(t, y) given)."""
+    return RK4_STEP_RHS if I[I_METHOD] == METHOD_RK4 else DOPRI_STEP_RHS
+
+
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def trial_rhs(I):
+    """Right-hand-side calls of one step and f at its end: a locator's trial, a step re-taken
+    shorter (the adaptive step's f(t + h, y_new) is its last stage, which the trial's own
+    evaluation repeats with the aux values of the end)."""
+    return step_rhs(I) + 1
 
 
 @njit(cache=True, inline="always", error_model="numpy", _nrt=False)
@@ -78,7 +95,7 @@ def rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, split):
     """Classical RK4 from (t, y) with k1 = f(t, y) given; fills ynew."""
     if y.shape[0] == NSTATE:     # the built-in state: a loop length the compiler knows
         rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, NSTATE)
-    else:                        # with a routine's extra states (issue 14)
+    else:                        # with a routine's extra states
         rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, y.shape[0])
 
 
@@ -87,23 +104,23 @@ def rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, n):
     """The RK4 step over the first n slots of the state (all of them)."""
     for i in range(n):
         K[K_STAGE, i] = y[i] + 0.5 * h * k1[i]
-    evaluate(t + 0.5 * h, K[K_STAGE], P, I, T, M, split, K[1], aux)
+    evaluate(t + 0.5 * h, K[K_STAGE], P, I, T, M, split, K[K_F2], aux)
     for i in range(n):
-        K[K_STAGE, i] = y[i] + 0.5 * h * K[1, i]
-    evaluate(t + 0.5 * h, K[K_STAGE], P, I, T, M, split, K[2], aux)
+        K[K_STAGE, i] = y[i] + 0.5 * h * K[K_F2, i]
+    evaluate(t + 0.5 * h, K[K_STAGE], P, I, T, M, split, K[K_F3], aux)
     for i in range(n):
-        K[K_STAGE, i] = y[i] + h * K[2, i]
-    evaluate(t + h, K[K_STAGE], P, I, T, M, split, K[3], aux)
+        K[K_STAGE, i] = y[i] + h * K[K_F3, i]
+    evaluate(t + h, K[K_STAGE], P, I, T, M, split, K[K_F4], aux)
     for i in range(n):
-        ynew[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * K[1, i] + 2.0 * K[2, i] + K[3, i])
+        ynew[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * K[K_F2, i] + 2.0 * K[K_F3, i] + K[K_F4, i])
     if split:
         eq10(y, ynew, P, I, T, M)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def dopri_step(t, y, h, k1, P, I, T, M, K, ynew, aux):
-    """Dormand-Prince 5(4) from (t, y) with k1 given; fills ynew and K[6] = f(t + h, ynew)
-    (FSAL); returns the scaled RMS error norm (accept when <= 1)."""
+    """Dormand-Prince 5(4) from (t, y) with k1 given; fills ynew and K[K_F7] = f(t + h,
+    ynew) (FSAL); returns the scaled RMS error norm (accept when <= 1)."""
     if y.shape[0] == NSTATE:     # the built-in state: a loop length the compiler knows
         return dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, NSTATE)
     return dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, y.shape[0])
@@ -114,55 +131,55 @@ def dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, n):
     """The Dormand-Prince step over the first n slots of the state (all of them); the error
     norm over the position, the velocity, the axis' angle and, under error control, the extra
     states."""
-    S = K_STAGE
+    S = K_STAGE                        # the stage state's row
     for i in range(n):
         K[S, i] = y[i] + h * A21 * k1[i]
-    evaluate(t + h / 5, K[S], P, I, T, M, False, K[1], aux)
+    evaluate(t + h / 5, K[S], P, I, T, M, False, K[K_F2], aux)
     for i in range(n):
-        K[S, i] = y[i] + h * (A31 * k1[i] + A32 * K[1, i])
-    evaluate(t + 3 * h / 10, K[S], P, I, T, M, False, K[2], aux)
+        K[S, i] = y[i] + h * (A31 * k1[i] + A32 * K[K_F2, i])
+    evaluate(t + 3 * h / 10, K[S], P, I, T, M, False, K[K_F3], aux)
     for i in range(n):
-        K[S, i] = y[i] + h * (A41 * k1[i] + A42 * K[1, i] + A43 * K[2, i])
-    evaluate(t + 4 * h / 5, K[S], P, I, T, M, False, K[3], aux)
+        K[S, i] = y[i] + h * (A41 * k1[i] + A42 * K[K_F2, i] + A43 * K[K_F3, i])
+    evaluate(t + 4 * h / 5, K[S], P, I, T, M, False, K[K_F4], aux)
     for i in range(n):
-        K[S, i] = y[i] + h * (A51 * k1[i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
-    evaluate(t + 8 * h / 9, K[S], P, I, T, M, False, K[4], aux)
+        K[S, i] = y[i] + h * (A51 * k1[i] + A52 * K[K_F2, i] + A53 * K[K_F3, i] + A54 * K[K_F4, i])
+    evaluate(t + 8 * h / 9, K[S], P, I, T, M, False, K[K_F5], aux)
     for i in range(n):
-        K[S, i] = y[i] + h * (A61 * k1[i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i]
-                              + A65 * K[4, i])
-    evaluate(t + h, K[S], P, I, T, M, False, K[5], aux)
+        K[S, i] = y[i] + h * (A61 * k1[i] + A62 * K[K_F2, i] + A63 * K[K_F3, i] + A64 * K[K_F4, i]
+                              + A65 * K[K_F5, i])
+    evaluate(t + h, K[S], P, I, T, M, False, K[K_F6], aux)
     for i in range(n):
-        ynew[i] = y[i] + h * (B1 * k1[i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i]
-                              + B6 * K[5, i])
-    evaluate(t + h, ynew, P, I, T, M, False, K[6], aux)
+        ynew[i] = y[i] + h * (B1 * k1[i] + B3 * K[K_F3, i] + B4 * K[K_F4, i] + B5 * K[K_F5, i]
+                              + B6 * K[K_F6, i])
+    evaluate(t + h, ynew, P, I, T, M, False, K[K_F7], aux)
     rtol = P[P_RTOL]
     atol = P[P_ATOL]
     acc = 0.0
     for i in range(B_X):               # position and velocity (the quadratures never steer)
-        e = h * (E1 * k1[i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i]
-                 + E7 * K[6, i])
+        e = h * (E1 * k1[i] + E3 * K[K_F3, i] + E4 * K[K_F4, i] + E5 * K[K_F5, i] + E6 * K[K_F6, i]
+                 + E7 * K[K_F7, i])
         sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
         acc += (e / sc) ** 2
     eb = 0.0                           # the axis' error as one angle (rad): |delta b|
     for i in range(B_X, B_Z + 1):
-        e = h * (E1 * k1[i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i]
-                 + E7 * K[6, i])
+        e = h * (E1 * k1[i] + E3 * K[K_F3, i] + E4 * K[K_F4, i] + E5 * K[K_F5, i] + E6 * K[K_F6, i]
+                 + E7 * K[K_F7, i])
         eb += e * e
     sc = atol * THETA_ATOL_FACTOR + rtol * max(axis_angle_x(y), axis_angle_x(ynew))
     acc += eb / (sc * sc)
     if I[I_XS_ERR] == 0 or n == NSTATE:
-        return math.sqrt(acc / N_ERR)
-    for i in range(NSTATE, n):   # issue 14: extra states under error control
-        e = h * (E1 * k1[i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i]
-                 + E7 * K[6, i])
+        return math.sqrt(acc / ERR_DIVISOR)
+    for i in range(NSTATE, n):   # a routine's extra states under error control
+        e = h * (E1 * k1[i] + E3 * K[K_F3, i] + E4 * K[K_F4, i] + E5 * K[K_F5, i] + E6 * K[K_F6, i]
+                 + E7 * K[K_F7, i])
         acc += (e / (atol + rtol * max(abs(y[i]), abs(ynew[i])))) ** 2
-    return math.sqrt(acc / (N_ERR + n - NSTATE))
+    return math.sqrt(acc / (ERR_DIVISOR + n - NSTATE))
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def step(t, y, h, k1, P, I, T, M, K, ynew, aux):
-    """One step of the mission's method; returns the error norm (adaptive) or 0 (RK4). K is an
-    (8, n) work array, n = NSTATE + I_N_XSTATE the flight's state length."""
+    """One step of the mission's method; returns the error norm (adaptive) or 0 (RK4). K is the
+    (K_N, n) stage work array (rows K_*), n = NSTATE + I_N_XSTATE the flight's state length."""
     if I[I_METHOD] == METHOD_RK4:
         rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, turning_split(I, M))
         err = 0.0
@@ -177,7 +194,7 @@ def project_attitude(t, y, P, I, T, M, aux):
     """An attitude that is a command, not an integral, set onto it at (t, y): the command an
     axis follows (guidance), or the pitch program's (the program model)."""
     if M[M_GUIDE] != GUIDE_NONE:     # an axis following its command is the command
-        if M[M_GUIDE] == GUIDE_ROUTINE:          # issue 14: an alpha routine's, at (t, y)
+        if M[M_GUIDE] == GUIDE_ROUTINE:          # an alpha routine's command, at (t, y)
             alpha_at(t, y, P, I, T, M, aux)
         project(t, y, P, I, T, M)
     elif int(M[M_DYN]) == DYN_PROGRAM and I[I_RT_ELEV_ADDR] == 0:
