@@ -1,22 +1,23 @@
-"""The summary's design figures: max Earth-relative speed, the lift-off state,
-the largest axial and normal load factors (ascent and descent), and each motor's curve and
-delivered impulse.
+"""The summary's design figures: max Earth-relative speed, the lift-off state, the largest
+axial and normal load factors (ascent and descent), and each motor's curve and delivered
+impulse.
 
 - max speed and the load factors are running maxima (the normal one: the whole specific force
   normal to the axis, pitch and side components, so a banked lift counts; its monitor is
-  f_perp . d(f_perp)/dt) over every step end and every located
-  maximum inside a step, like max q and Mach (``extrema``): the monitors MON_SPEED_RATE
-  (d|u_E|/dt, exact from the full derivative) and MON_LOAD_*_RATE (f df/dt of each body
-  component of the specific non-gravitational force, a forward difference along the flow) go
-  from > 0 to <= 0 over a step that holds a local maximum of the speed or of |load factor|,
-  found by a few Illinois trials on their zero on the integrator's own step
-  (``located.design_peak``, a G_TRIALS search of ``locator.locate``: every trial state is a
-  candidate; the registry's LOCATED table gives its tolerance and trials). The speed's rate is formed where
-  q >= 1 Pa, like those of q and Mach; the load factors' where q >= LOAD_RATE_Q_MIN_PA (100 Pa,
-  where Mach maxima count too): above, drag and lift are below about 0.001 g for a sounding
-  rocket, and thrust over mass changes its trend at breakpoints only, which are step ends. A load factor's maximum is the largest magnitude, kept with its sign: axial positive is
-  a forward acceleration (thrust wins), negative a deceleration (drag wins); normal signed like
-  alpha (the history columns ``load_factor_axial`` / ``load_factor_normal``).
+  f_perp . d(f_perp)/dt) over every step end and every located maximum inside a step, like max q
+  and Mach (``extrema``): the monitors MON_SPEED_RATE (d|u_E|/dt, exact from the full
+  derivative) and MON_LOAD_*_RATE (f df/dt of each body component of the specific
+  non-gravitational force, a forward difference along the flow) go from > 0 to <= 0 over a step
+  that holds a local maximum of the speed or of |load factor|, found by a few Illinois trials on
+  their zero on the integrator's own step (``located.design_peak``, a G_TRIALS search of
+  ``locator.locate``: every trial state is a candidate; the registry's LOCATED table gives its
+  tolerance and trials). The speed's rate is formed where q >= 1 Pa, like those of q and Mach;
+  the load factors' where q >= LOAD_RATE_Q_MIN_PA (100 Pa, where Mach maxima count too): above,
+  drag and lift are below about 0.001 g for a sounding rocket, and thrust over mass changes its
+  trend at breakpoints only, which are step ends. A load factor's maximum is the largest
+  magnitude, kept with its sign: axial positive is a forward acceleration (thrust wins),
+  negative a deceleration (drag wins); normal signed like alpha (the history columns
+  ``load_factor_axial`` / ``load_factor_normal``).
 - lift-off: mass, thrust and thrust / (mass g) at the lift-off instant, g the model's
   gravitational acceleration at the vehicle (``earth.gravity_radial``: radial, with J2, without
   the centrifugal term).
@@ -42,7 +43,7 @@ from lhvts.core.layout import (
     M_SITE_RHO, M_SITE_Z, PS_CONST_THRUST_N, PS_PROP_KG, PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE,
     P_EARTH_A_M, P_EARTH_GM, P_EARTH_J2, P_EARTH_OMEGA, P_G0_MPS2, R_X, R_Y, V_X, V_Y, V_Z,
     X_ALT_M, X_F_AXIAL, X_F_NORMAL, X_MASS_KG, X_PRESSURE_PA, X_Q_PA, X_SPEED_E_MPS, X_THRUST_N,
-    X_TIME_S, Y_LO_G, Y_LO_MASS, Y_LO_T, Y_LO_THRUST, Y_LO_TW, Y_NNA_ALT, Y_NNA_T, Y_NNA_V,
+    X_TIME_S, Y_LO_G, Y_LO_MASS, Y_LO_T, Y_LO_THRUST, Y_LO_TW, Y_NNA_V,
     Y_NND_ALT, Y_NND_T, Y_NND_V, Y_NXA_ALT, Y_NXA_T, Y_NXA_V, Y_NXD_ALT, Y_NXD_T, Y_NXD_V,
     Y_VMAX_ALT, Y_VMAX_T, Y_VMAX_V, burnout_y, stage_i, stage_m, stage_p,
 )
