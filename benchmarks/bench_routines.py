@@ -26,7 +26,7 @@ def _with_and_without(name: str):
     import copy
 
     from lhvts.core.compile import compile_mission
-    from lhvts.io.mission import load_mission, mission_from_dict
+    from lhvts.input import load_mission, mission_from_dict
     path = ROUTINE_EXAMPLES / name
     m = load_mission(path, ["integrator.method=adaptive"], allow_code=True)
     raw = copy.deepcopy(m.raw)

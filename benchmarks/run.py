@@ -221,7 +221,7 @@ def mark(n): T.append((n, time.perf_counter()))
 import numpy; mark("import numpy")
 import numba; mark("import numba")
 import lhvts.cli; mark("import lhvts.cli")
-from lhvts.io.mission import load_mission; mark("import lhvts.io.mission")
+from lhvts.input import load_mission; mark("import lhvts.input")
 m = load_mission("vsb30-v07"); mark("load_mission (TOML, validation)")
 from lhvts.core.compile import compile_mission; c = compile_mission(m); mark("compile_mission")
 from lhvts.flight import ensure_compiled, run_compiled; import lhvts.core.integrate; mark("import simulate, integrate")
@@ -401,7 +401,7 @@ def table_variant(kind: str, n: int):
     import copy
 
     from lhvts.core.compile import compile_mission
-    from lhvts.io.mission import load_mission, mission_from_dict
+    from lhvts.input import load_mission, mission_from_dict
     m = load_mission(MISSION)
     raw = copy.deepcopy(m.raw)
     for st in raw["stage"]:

@@ -34,7 +34,7 @@ from test_engine_physics import kepler_ballistic
 
 from lhvts.core.earth import WGS84_OMEGA_RADPS as OMEGA
 from lhvts.flight import simulate
-from lhvts.io.mission import mission_from_dict
+from lhvts.input import mission_from_dict
 
 R = 6371000.0                   # the test sphere's radius, m
 G0 = 9.80665                    # constant gravity of the Coriolis cases, m/s^2

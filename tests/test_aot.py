@@ -9,7 +9,7 @@ import pytest
 
 from lhvts import _aot
 from lhvts.core.compile import compile_mission
-from lhvts.io.mission import load_mission
+from lhvts.input import load_mission
 
 
 def test_engine_token_changes_with_the_sources(tmp_path):

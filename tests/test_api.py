@@ -16,7 +16,7 @@ import pytest
 
 import lhvts
 from lhvts.errors import InputError
-from lhvts.io.mission import builtin_path, load_mission
+from lhvts.input import builtin_path, load_mission
 import clirun
 
 FAST = {"integrator.method": "adaptive"}

@@ -8,7 +8,7 @@ import pytest
 
 from lhvts.errors import InputError
 from lhvts.flight import simulate
-from lhvts.io.mission import mission_from_dict
+from lhvts.input import mission_from_dict
 from test_3d_oracles import GLIDE_ENV, GLIDE_SITES, GLIDE_STATE, GLIDER, _glide_mission, _numbers
 
 

@@ -14,7 +14,7 @@ import pytest
 
 from lhvts import _aot
 from lhvts.core.compile import compile_mission
-from lhvts.io.mission import load_mission
+from lhvts.input import load_mission
 from lhvts.studies import aotpool
 from lhvts.studies.batch import batch_kernel, ensure_batch_compiled, parameter_matrix
 from lhvts.studies.dispersion import sample

@@ -14,7 +14,7 @@ import tomllib
 import numpy as np
 import pytest
 
-from lhvts.io.mission import BUILTIN_DIR, builtin_missions
+from lhvts.input import BUILTIN_DIR, builtin_missions
 from lhvts.geography import inside_polygon
 
 SITES = ("vsb30-alcantara", "vsb30-esrange")

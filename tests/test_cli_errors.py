@@ -85,7 +85,7 @@ def test_montecarlo_n_beyond_the_bound(tmp_path):
 def test_montecarlo_n_beyond_the_memory():
     """Below MAX_FLIGHTS but above this machine's memory: refused by the estimate."""
     from lhvts.errors import InputError
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     from lhvts.studies.montecarlo import MAX_FLIGHTS, check_size
     m = load_mission("vsb30-v07")
     check_size(1000, m)

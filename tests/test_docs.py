@@ -71,7 +71,7 @@ def _without_fences(text: str) -> str:
 
 
 def test_reference_page_is_generated_from_the_current_schema():
-    """Oracle: lhvts.io.reference.render() on the schema of lhvts.io.mission as it is now."""
+    """Oracle: lhvts.io.reference.render() on the schema of lhvts.input as it is now."""
     from lhvts.io.reference import render
 
     page = DOCS / "mission-reference.md"
@@ -92,23 +92,23 @@ def test_reference_module_prints_the_page():
 
 
 def test_reference_describes_every_schema_entry_and_nothing_else():
-    """Oracle: the validator's schema objects (lhvts.io.mission); a key, section, condition or
+    """Oracle: the validator's schema objects (lhvts.input); a key, section, condition or
     action without a description (or a description of one that no longer exists) fails."""
-    from lhvts.io import mission as M
+    from lhvts.input.schema import _ACTION_FORMS, _COND_FORMS, _COND_NUMBER, _COND_PLAIN, _COND_QUANTITY, _COND_STAGE, _SCHEMA, _TOP_KEYS
     from lhvts.io import reference as R
 
-    keys = {(s, k) for s, ks in M._SCHEMA.items() for k in ks}
+    keys = {(s, k) for s, ks in _SCHEMA.items() for k in ks}
     assert keys - set(R.KEYS) == set(), "add descriptions to lhvts/io/reference_text.py KEYS"
     assert set(R.KEYS) - keys == set(), "remove stale entries from lhvts/io/reference_text.py KEYS"
-    assert set(M._TOP_KEYS) | set(M._SCHEMA) == set(R.SECTIONS)
-    conditions = (set(M._COND_PLAIN) | set(M._COND_STAGE) | set(M._COND_NUMBER)
-                  | set(M._COND_QUANTITY))
+    assert set(_TOP_KEYS) | set(_SCHEMA) == set(R.SECTIONS)
+    conditions = (set(_COND_PLAIN) | set(_COND_STAGE) | set(_COND_NUMBER)
+                  | set(_COND_QUANTITY))
     assert conditions == set(R.CONDITIONS)
-    assert {f.split(":", 1)[0] for f in M._ACTION_FORMS} == set(R.ACTIONS)
+    assert {f.split(":", 1)[0] for f in _ACTION_FORMS} == set(R.ACTIONS)
     page = R.render()
     for sec, key in keys:
         assert f"| `{key}` |" in page, (sec, key)
-    for form in M._COND_FORMS:
+    for form in _COND_FORMS:
         assert f"`{form}`" in page, form
 
 
@@ -129,7 +129,7 @@ def test_documented_dispersion_forms_validate():
     """Oracle: the validator (mission_from_dict) accepts each form the reference documents and
     rejects an undocumented key."""
     from lhvts.errors import InputError
-    from lhvts.io.mission import mission_from_dict
+    from lhvts.input import mission_from_dict
 
     base = {"stage": [{"name": "a", "inert_mass_kg": 10.0,
                        "aero": {"reference_area_m2": 1.0, "cd": {"mach": [0.0], "value": [0.3]}}}]}

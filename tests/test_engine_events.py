@@ -146,7 +146,7 @@ def test_crossing_at_a_step_end_is_not_lost():
     import copy
 
     from lhvts.flight import resolve, simulate
-    from lhvts.io.mission import mission_from_dict
+    from lhvts.input import mission_from_dict
     base = resolve("vsb30-v07", [])
     for method in ("rk4", "adaptive"):
         raw = copy.deepcopy(dict(base.raw))

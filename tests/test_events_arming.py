@@ -22,7 +22,7 @@ import pytest
 
 import lhvts
 from lhvts.errors import InputError
-from lhvts.io.mission import builtin_path, check_mission, mission_from_dict
+from lhvts.input import builtin_path, check_mission, mission_from_dict
 from lhvts.spec import Condition, Event
 
 G0 = 9.80665
@@ -113,7 +113,7 @@ def test_compound_parameter_paths_move_the_levels():
     one of them at its value."""
     raw = _v07_with_drogue({"when": ["altitude_below:100000", "mach_above:6"],
                             "after": "apogee", "do": ["deploy:drogue"]})
-    from lhvts.io.mission import numeric_paths
+    from lhvts.input import numeric_paths
     assert numeric_paths(raw)["event.4.when.1.value"] == 6.0
     (e0,) = _entry(_fly(raw, record=False), "event[4]")
     tr = lhvts.simulate(mission_from_dict(raw), overrides=["event.4.when.0.value=50000"],

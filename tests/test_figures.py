@@ -16,7 +16,7 @@ import pytest
 
 from lhvts import plots
 from lhvts.flight import simulate
-from lhvts.io.mission import load_mission
+from lhvts.input import load_mission
 from lhvts.studies.batch import FLAT
 import clirun
 
@@ -166,7 +166,7 @@ def test_velocity_figure_shows_inertial_earth_relative_and_air_speeds(pair, tmp_
     _, (m_v, t_v) = pair
     import tomllib
 
-    from lhvts.io.mission import builtin_path, mission_from_dict
+    from lhvts.input import builtin_path, mission_from_dict
     raw = tomllib.loads(builtin_path("vsb30-v07").read_text(encoding="utf-8"))
     raw["environment"]["wind"] = {"altitude_m": [0.0, 300e3], "east_mps": [30.0, 30.0]}
     m_w = mission_from_dict(raw, source="windy.toml")

@@ -13,7 +13,7 @@ import pytest
 from test_guidance import alpha_cmd, at, glider, guidance_times, since
 from lhvts.errors import InputError
 from lhvts.flight import simulate
-from lhvts.io.mission import mission_from_dict
+from lhvts.input import mission_from_dict
 from lhvts.spec import Action, Environment, Guidance
 import clirun
 

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 from lhvts.errors import InputError
-from lhvts.io.mission import builtin_path, check_mission, mission_from_dict
+from lhvts.input import builtin_path, check_mission, mission_from_dict
 from tomlw import dumps as toml_dumps
 import clirun
 

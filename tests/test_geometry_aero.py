@@ -17,7 +17,7 @@ import pytest
 import lhvts
 from lhvts import geometry_aero as ga
 from lhvts.errors import InputError
-from lhvts.io.mission import apply_overrides, load_mission, mission_from_dict
+from lhvts.input import apply_overrides, load_mission, mission_from_dict
 
 
 
@@ -467,7 +467,7 @@ def test_geometry_parameter_paths():
     dispersions) as stage.<name>.geometry.nose.<key> or .<part>.<i>.<key>, carries its schema
     range, and a set value reaches the tables (span 0.15 m: x_cp at Mach 0 as the module
     computes it for that fin); a misspelt key is refused with a suggestion."""
-    from lhvts.io.mission import get_path, path_rule
+    from lhvts.input import get_path, path_rule
     raw = _calisto_raw()
     assert get_path(raw, "stage.calisto.geometry.fins.0.span_m") == 0.11
     assert get_path(raw, "stage.calisto.geometry.nose.length_m") == 0.55829

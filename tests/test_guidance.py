@@ -12,7 +12,7 @@ import pytest
 from helpers import table
 from lhvts.errors import InputError
 from lhvts.flight import simulate
-from lhvts.io.mission import BUILTIN_DIR, load_mission, mission_from_dict
+from lhvts.input import BUILTIN_DIR, load_mission, mission_from_dict
 from lhvts.spec import (Action, Aero, Condition, Dynamics, Environment, Event, Guidance,
                         InitialState, Integrator, Mission, Stage)
 import clirun
@@ -261,7 +261,7 @@ def test_guidance_paths_reach_studies():
     assert "guidance.max_alpha_deg" in c.paths and "event.0.do.0" in c.paths
     assert c.P[c.paths["event.0.do.0"]] == 5.0
     m2 = dataclasses.replace(m, guidance=Guidance(max_alpha_deg=100.0))
-    from lhvts.io.mission import check_mission
+    from lhvts.input import check_mission
     with pytest.raises(InputError):
         check_mission(m2)
     assert load_mission  # the file path is covered by the built-in missions

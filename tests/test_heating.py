@@ -23,7 +23,7 @@ import lhvts
 from helpers import vsb30
 from lhvts.core import heating as H
 from lhvts.errors import InputError
-from lhvts.io.mission import BUILTIN_DIR, load_mission, mission_from_dict
+from lhvts.input import BUILTIN_DIR, load_mission, mission_from_dict
 import clirun
 
 RN = 0.05

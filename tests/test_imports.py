@@ -34,7 +34,7 @@ FORBIDDEN = {
     "lhvts.core": ("lhvts.io", "lhvts.studies", "lhvts.commands", "lhvts.cli", "lhvts.plots",
                    "lhvts.geoplots", "lhvts.windplots", "lhvts.trajectory", "lhvts.flight",
                    "lhvts.routines", "lhvts.validation", "lhvts.reproduction", "lhvts.reference"),
-    "lhvts.io.mission": ("lhvts.studies", "lhvts.commands", "lhvts.cli", "lhvts.trajectory",
+    "lhvts.input": ("lhvts.studies", "lhvts.commands", "lhvts.cli", "lhvts.trajectory",
                          "lhvts.flight", "lhvts.plots"),
     "lhvts.io": ("lhvts.studies", "lhvts.commands", "lhvts.cli"),
     "lhvts.geography": ("lhvts.studies", "lhvts.commands", "lhvts.cli", "lhvts.io"),

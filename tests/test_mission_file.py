@@ -1,4 +1,4 @@
-"""Mission files (lhvts.io.mission): the contract of docs/mission-reference.md.
+"""Mission files (lhvts.input): the contract of docs/mission-reference.md.
 
 Truth source: docs/mission-reference.md (key names, sections, event grammar, parameter paths) and the
 brief's validation rules; the corpus in tests/missions/ holds one file per kind of bad input.
@@ -20,8 +20,8 @@ from hypothesis import strategies as st
 
 from lhvts import spec
 from lhvts.errors import InputError
-from lhvts.io.mission import (BUILTIN_DIR, apply_overrides, builtin_missions, get_path, input_hash,
-                           load_mission, mission_from_dict, numeric_paths, parse_value, set_path)
+from lhvts.input import (BUILTIN_DIR, apply_overrides, builtin_missions, get_path, input_hash,
+                         load_mission, mission_from_dict, numeric_paths, parse_value, set_path)
 import clirun
 
 MISSIONS = Path(__file__).parent / "missions"

@@ -20,7 +20,7 @@ import pytest
 
 from lhvts.core import layout as L
 from lhvts.errors import InputError
-from lhvts.io.mission import builtin_path, mission_from_dict
+from lhvts.input import builtin_path, mission_from_dict
 from lhvts.studies.batch import FLAT, run_batch
 from lhvts.studies.dispersion import sample
 from lhvts.studies.montecarlo import prepare, run_montecarlo

@@ -15,7 +15,7 @@ from lhvts.core import layout as L
 from lhvts.core.compile import compile_mission
 from lhvts.errors import InputError
 from lhvts.flight import simulate
-from lhvts.io.mission import load_mission, mission_from_dict
+from lhvts.input import load_mission, mission_from_dict
 from lhvts.studies.batch import run_batch
 
 MISSIONS = Path(__file__).parent / "missions"
@@ -151,6 +151,6 @@ def test_new_keys_are_parameters_of_set_and_studies():
                                                     alpha_deg=alpha)), record=False).summary()
         assert r.summary(i)["final"] == pytest.approx(one["final"], rel=1e-12)
     raw = copy.deepcopy(m.raw)
-    from lhvts.io.mission import apply_overrides
+    from lhvts.input import apply_overrides
     tr = simulate(mission_from_dict(apply_overrides(raw, ["initial_state.flight_path_angle_deg=45"])))
     assert tr["flight_path_angle_air_deg"][0] == pytest.approx(45.0, abs=1e-9)

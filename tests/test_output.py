@@ -146,7 +146,7 @@ def test_unknown_history_format_is_refused(tmp_path):
 
 def test_metadata_for_a_mission():
     import lhvts
-    from lhvts.io.mission import input_hash, load_mission
+    from lhvts.input import input_hash, load_mission
 
     m = load_mission("vsb30-v07")
     md = output.metadata_for(m)

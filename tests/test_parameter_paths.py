@@ -23,7 +23,7 @@ import pytest
 import lhvts
 from lhvts.core import layout as L
 from lhvts.core.compile import compile_mission
-from lhvts.io.mission import builtin_path, get_path, load_mission, numeric_paths, set_path
+from lhvts.input import builtin_path, get_path, load_mission, numeric_paths, set_path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import tomlw  # noqa: E402

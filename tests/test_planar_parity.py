@@ -37,7 +37,7 @@ from pathlib import Path
 import pytest
 
 from lhvts.flight import simulate
-from lhvts.io.mission import load_mission
+from lhvts.input import load_mission
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = sorted((ROOT / "tests" / "fixtures" / "planar").glob("*.json"))

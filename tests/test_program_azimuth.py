@@ -8,7 +8,7 @@ import pytest
 
 from lhvts.errors import InputError
 from lhvts.flight import simulate
-from lhvts.io.mission import mission_from_dict
+from lhvts.input import mission_from_dict
 
 PROGRAM = {"time_s": [0.0, 10.0, 20.0], "elevation_deg": [80.0, 60.0, 40.0]}
 

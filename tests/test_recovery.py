@@ -24,7 +24,7 @@ import lhvts
 from lhvts.core.compile import compile_mission
 from lhvts.errors import InputError
 from lhvts.flight import ensure_compiled, resolve
-from lhvts.io.mission import builtin_path, load_mission, mission_from_dict
+from lhvts.input import builtin_path, load_mission, mission_from_dict
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import tomlw  # noqa: E402

@@ -221,7 +221,7 @@ def test_spin_action_in_a_mission_file(tmp_path):
     900 deg/s from rail exit on while the rigid model flies (NaN after it, in the free flight
     of the later phases), to 1e-9; its number is the parameter path event.<i>.do.0 (set to 3:
     1080 deg/s)."""
-    from lhvts.io.mission import builtin_path
+    from lhvts.input import builtin_path
     text = builtin_path("vsb30-esrange").read_text()
     path = tmp_path / "spin.toml"
     path.write_text(text + '\n[[event]]\nwhen = "rail_exit"\ndo = ["spin_rps:2.5"]\n')

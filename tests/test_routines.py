@@ -23,7 +23,7 @@ import pytest
 from lhvts.cli import main
 from lhvts.errors import InputError
 from lhvts.flight import simulate
-from lhvts.io.mission import load_mission
+from lhvts.input import load_mission
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "routines"
 BEFORE = EXAMPLES / "payload-geometry.toml"
@@ -357,7 +357,7 @@ def test_below_mass_fires_at_the_closed_form_time(method):
 def test_quantity_condition_value_is_a_parameter_path_and_names_are_checked(capsys, tmp_path):
     """Oracles: --set event.<i>.value rewrites the number of a three-part condition (as for
     the two-part ones); an unknown quantity is exit 2 naming the key and the known names."""
-    from lhvts.io.mission import get_path
+    from lhvts.input import get_path
     m = load_mission("vsb30-v07", ['event.2.when="below:mass_kg:1500"', "event.2.value=1400"])
     assert m.raw["event"][2]["when"] == "below:mass_kg:1400"
     assert get_path(m.raw, "event.2.value") == 1400.0

@@ -1,4 +1,4 @@
-"""Soundings (``lhvts.io.sounding``).
+"""Soundings (``lhvts.input.sounding``).
 
 Oracles: the University of Wyoming listing of station 72493 (Oakland) at 00Z 26 Sep 2001 (four of
 its published levels, tests/fixtures/soundings/oak_2001092600.txt) parses to the published
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from lhvts.errors import InputError
-from lhvts.io.sounding import KNOT_MPS, read_sounding
+from lhvts.input.sounding import KNOT_MPS, read_sounding
 
 FIX = Path(__file__).parent / "fixtures" / "soundings"
 
@@ -63,7 +63,7 @@ def test_bad_sounding_names_the_file_and_column(tmp_path, text, key, what):
 
 
 def _mission_with(tmp_path, env_lines: str):
-    from lhvts.io.mission import builtin_path
+    from lhvts.input import builtin_path
     text = builtin_path("vsb30-v07").read_text()
     text = text.replace("[environment]\n", "[environment]\n" + env_lines + "\n", 1)
     p = tmp_path / "m.toml"

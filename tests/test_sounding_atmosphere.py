@@ -18,8 +18,8 @@ import pytest
 import lhvts
 from lhvts.core import soundatm as S
 from lhvts.core.atmosphere import MODEL_CODES, atmosphere_state
-from lhvts.io.mission import builtin_path, mission_from_dict
-from lhvts.io.sounding import read_sounding
+from lhvts.input import builtin_path, mission_from_dict
+from lhvts.input.sounding import read_sounding
 
 OAK = Path(__file__).parent / "fixtures" / "soundings" / "oak_2001092600.txt"
 US76 = MODEL_CODES["us1976"]

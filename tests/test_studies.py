@@ -11,7 +11,7 @@ import sys
 import pytest
 
 from lhvts.errors import InputError
-from lhvts.io.mission import load_mission
+from lhvts.input import load_mission
 from lhvts.flight import simulate
 from lhvts.studies.calibrate import calibrate, parse_targets
 from lhvts.studies.sizing import size_payload

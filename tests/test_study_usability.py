@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from lhvts import _aot
-from lhvts.io.mission import builtin_path
+from lhvts.input import builtin_path
 
 SRC = str(Path(__file__).resolve().parents[1] / "src")
 

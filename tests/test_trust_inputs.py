@@ -1,6 +1,6 @@
 """Trust in the inputs: a Mission built or edited in Python gets the mission file's rules, keys
 ignored by their selector are refused, and the small conveniences of reading files and
-overrides. Oracle: the rules of the schema (``lhvts.io.mission._SCHEMA``) and the messages the
+overrides. Oracle: the rules of the schema (``lhvts.input._SCHEMA``) and the messages the
 same mistake gets in a TOML file (docs/mission-reference.md: one message naming file, key and reason)."""
 
 import dataclasses
@@ -11,7 +11,7 @@ import pytest
 
 import lhvts
 from lhvts.errors import InputError
-from lhvts.io.mission import BUILTIN_DIR, load_mission, mission_from_dict
+from lhvts.input import BUILTIN_DIR, load_mission, mission_from_dict
 import clirun
 
 V07 = BUILTIN_DIR / "vsb30-v07.toml"
@@ -173,7 +173,7 @@ def test_edits_in_python_are_not_lost_to_the_file_dict(v07):
     """A Mission edited with dataclasses.replace keeps its old raw TOML dict; code that
     re-builds the mission from that dict (overrides, the Dask payload) would silently fly the
     file's values. Oracle: the compiled arrays of the Mission and of its dict."""
-    from lhvts.io.mission import raw_is_current
+    from lhvts.input import raw_is_current
     edited = dataclasses.replace(v07, launch=dataclasses.replace(v07.launch, elevation_deg=80.0))
     assert raw_is_current(v07) and not raw_is_current(edited)
     with pytest.raises(InputError, match="edited in Python"):

@@ -204,8 +204,8 @@ def test_7_an_event_under_a_peak_fires():
     """Oracle: the located max q. dynamic_pressure_above at 862 000 Pa fires on the adaptive
     flight although no step ends above it (the peak is 862.8 kPa inside a step), and at a time
     before the peak's."""
-    from lhvts.io.mission import load_mission, mission_from_dict
-    from lhvts.io.mission import builtin_path
+    from lhvts.input import load_mission, mission_from_dict
+    from lhvts.input import builtin_path
     import tomllib
     raw = tomllib.loads(builtin_path("vsb30-v07").read_text())
     raw["integrator"]["method"] = "adaptive"
@@ -306,7 +306,7 @@ def test_implied_isp_outside_100_500_s_is_warned():
     the stage and the number."""
     ok = _summary("vsb30-v07", FAST)
     assert not [w for w in ok["warnings"] if "implies Isp" in w]
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     m = load_mission("vsb30-v07", {**FAST})
     prop = m.stages[0].motor.propellant_mass_kg
     s = _summary("vsb30-v07", {**FAST, "stage.S31.motor.propellant_mass_kg": prop * 10})
@@ -333,7 +333,7 @@ def test_7_an_altitude_just_below_the_apogee_is_crossed():
     """Oracle: the located apogee. altitude_above at 1 m below the apogee fires, before the
     apogee: the step truncated at the apogee reveals the crossing the full step hid."""
     import tomllib
-    from lhvts.io.mission import builtin_path, mission_from_dict
+    from lhvts.input import builtin_path, mission_from_dict
     apo = _summary("vsb30-v07", FAST)["apogee"]
     raw = tomllib.loads(builtin_path("vsb30-v07").read_text())
     raw["integrator"]["method"] = "adaptive"

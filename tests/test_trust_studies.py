@@ -16,7 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from lhvts.errors import InputError
-from lhvts.io.mission import BUILTIN_DIR, mission_from_dict, set_path
+from lhvts.input import BUILTIN_DIR, mission_from_dict, set_path
 from lhvts.studies.batch import ST_INVALID, run_batch
 import clirun
 

@@ -22,7 +22,7 @@ import pytest
 
 import lhvts
 from lhvts.errors import InputError
-from lhvts.io.mission import BUILTIN_DIR, mission_from_dict
+from lhvts.input import BUILTIN_DIR, mission_from_dict
 import clirun
 
 V07 = BUILTIN_DIR / "vsb30-v07.toml"
@@ -84,7 +84,7 @@ def test_a_rail_launch_below_the_ground_is_an_input_error():
 
 def test_a_study_sample_below_the_ground_is_refused():
     """Oracle: the rule, per sample of a study (the same check as the file's)."""
-    from lhvts.io.mission import sample_violations
+    from lhvts.input import sample_violations
     m = mission_from_dict(_raw(V07), source=str(V07))
     why = sample_violations(m, {"environment.ground_altitude_m": np.array([-10.0, 300.0])})
     assert why[0] is None and "launch.altitude_m" in why[1]

@@ -43,7 +43,7 @@ def test_still_air_weathercock_is_the_paper_manoeuvre_bit_for_bit():
 def test_default_frame_is_weathercock():
     """Oracle: the documented default of [dynamics] turning_frame."""
     assert Dynamics().turning_frame == "weathercock"
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     assert load_mission("vsb30-v07").dynamics.turning_frame == "weathercock"
 
 

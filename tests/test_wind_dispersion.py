@@ -46,7 +46,7 @@ def test_monte_carlo_disperses_the_east_bias():
     flight's impact along its track, so the downrange spread grows and the bias is ranked."""
     import tomllib
 
-    from lhvts.io.mission import builtin_path, mission_from_dict
+    from lhvts.input import builtin_path, mission_from_dict
     raw = tomllib.loads(builtin_path("vsb30-v07").read_text())
     raw.setdefault("integrator", {})["method"] = "adaptive"
     plain = mission_from_dict(raw, source="v07-plain")

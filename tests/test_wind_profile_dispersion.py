@@ -21,7 +21,7 @@ import pytest
 
 import lhvts
 from lhvts.errors import InputError
-from lhvts.io.mission import builtin_path, mission_from_dict
+from lhvts.input import builtin_path, mission_from_dict
 from lhvts.studies import winddisp as W
 
 LEVELS = [0.0, 1500.0, 4000.0, 9000.0]

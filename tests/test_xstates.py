@@ -211,7 +211,7 @@ def test_state_and_after_quantity_names_must_differ(tmp_path):
     """Oracle: the mission file's rule -- the summary's user block holds both the extra states'
     final values and after-routines' quantities, so one name cannot be both (exit 2)."""
     import shutil
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     folder = tmp_path
     shutil.copy(PITCH.parent / "pitch_dynamics.py", folder / "pitch_dynamics.py")
     (folder / "after.py").write_text("def f(t, p):\n    return {'q_dps': 1.0}\n")

@@ -14,7 +14,7 @@ def __getattr__(name):  # lazy: `import lhvts` stays light
         from lhvts.flight import simulate
         return simulate
     if name == "load_mission":
-        from lhvts.io.mission import load_mission
+        from lhvts.input import load_mission
         return load_mission
     if name == "optimize":
         from lhvts.studies.optimize import optimize

@@ -23,18 +23,18 @@ def resolve(mission, overrides=(), allow_code: bool = False) -> Mission:
     ``overrides`` (``"PATH=VALUE"`` strings, one such string, or a mapping path -> value).
 
     A Mission built or edited in Python (``dataclasses.replace``) gets the mission file's rules
-    (``lhvts.io.mission.check_mission``): bad values raise InputError naming the key.
+    (``lhvts.input.check_mission``): bad values raise InputError naming the key.
     ``allow_code``: the mission's routines may run (docs/routines.md); without it (and unless
     the Mission was read with it) a mission with routines raises InputError naming the files."""
-    from lhvts.io.mission import check_mission
+    from lhvts.input import check_mission
     if isinstance(mission, Mission):
         if allow_code and mission.routines and not mission.allow_code:
             import dataclasses
             mission = dataclasses.replace(mission, allow_code=True)
         allow_code = allow_code or mission.allow_code
         if overrides:
-            from lhvts.io.mission import mission_from_dict, apply_overrides
-            from lhvts.io.mission import raw_is_current
+            from lhvts.input import mission_from_dict, apply_overrides
+            from lhvts.input import raw_is_current
             if mission.raw is None:
                 raise InputError("overrides apply to a mission read from a file; this Mission was "
                                  "built in Python (change it with dataclasses.replace instead)",
@@ -50,7 +50,7 @@ def resolve(mission, overrides=(), allow_code: bool = False) -> Mission:
                                      base_dir=Path(mission.source).parent if mission.source else None,
                                      allow_code=allow_code)
         return check_mission(mission)
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     return load_mission(mission, overrides, allow_code=allow_code)
 
 
@@ -345,6 +345,6 @@ def simulate(mission, overrides=(), record: bool = True, *, allow_code: bool = F
     lets the mission's ``[[routine]]`` files run (docs/routines.md); without it a mission that
     names routine files raises InputError."""
     m = resolve(mission, overrides, allow_code=allow_code)
-    from lhvts.io.mission import check_code_allowed
+    from lhvts.input import check_code_allowed
     check_code_allowed(m)
     return run_compiled(compile_mission(m), record=record)

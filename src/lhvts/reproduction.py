@@ -46,7 +46,7 @@ def within(value: float, paper: float, tol) -> bool:
 def compute():
     from lhvts.flight import simulate
     from lhvts.studies.sizing import size_payload
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
 
     v = simulate("vsb30-v07", record=False).summary()
     h = simulate(HYPERSONIC, record=False).summary()
@@ -74,7 +74,7 @@ def _action_text(a) -> str:
 def manoeuvre(name: str = HYPERSONIC) -> str:
     """Which manoeuvre produced the hypersonic rows: the mission's attitude events after the
     S30 jettison, read from the mission itself (and its alpha schedule)."""
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
 
     m = load_mission(name)
     attitude = ("dynamics", "turning_frame", "pitch_rate_dps", "elevation_deg", "alpha_deg",

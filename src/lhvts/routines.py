@@ -47,7 +47,8 @@ def routine(kind: str, file: str | Path, function: str, parameters: Mapping[str,
     """A :class:`lhvts.spec.Routine` for a Mission built in Python: reads ``file`` (relative to
     ``base_dir``, default the working directory, with the mission file's rules: inside that
     folder, no '..', no absolute path) and records its text and sha256."""
-    from lhvts.io.mission import _Ctx, _routine
+    from lhvts.input.context import _Ctx
+    from lhvts.input.usercode import _routine
     d: dict[str, Any] = {"kind": kind, "file": str(file), "function": function}
     if parameters:
         d["parameters"] = dict(parameters)
@@ -72,7 +73,7 @@ def _label(i: int, r: Routine) -> str:
 
 
 def _check(m: Mission) -> None:
-    from lhvts.io.mission import check_code_allowed
+    from lhvts.input import check_code_allowed
     check_code_allowed(m)
 
 
@@ -298,7 +299,7 @@ def _before_values(c, i: int, r: Routine, P: np.ndarray) -> dict[str, float]:
 
 def _apply(c, P: np.ndarray, values: dict[str, float], label: str) -> str | None:
     """Write the values into P; the mission file's rules on them (None, or why they break)."""
-    from lhvts.io.mission import sample_violations
+    from lhvts.input import sample_violations
     if values:
         why = sample_violations(c.mission, {k: np.array([v]) for k, v in values.items()})[0]
         if why is not None:
@@ -333,7 +334,7 @@ def apply_before_matrix(c, Pm: np.ndarray) -> tuple[np.ndarray, dict[int, str]]:
     """Every row of a study's parameter matrix through the before-routines (one Python call per
     row and routine; the mission file's rules checked on all rows at once); rows whose values
     break them are reported (row -> why) and not flown."""
-    from lhvts.io.mission import sample_violations
+    from lhvts.input import sample_violations
     m = c.mission
     if not has_before(m):
         return Pm, {}

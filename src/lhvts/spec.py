@@ -1,6 +1,6 @@
 """The validated mission: plain immutable data, no I/O and no integration.
 
-``lhvts.io.mission`` turns a TOML file into a :class:`Mission`; ``lhvts.core.compile`` turns a
+``lhvts.input`` turns a TOML file into a :class:`Mission`; ``lhvts.core.compile`` turns a
 :class:`Mission` into the flat arrays the compiled engine flies. Units are SI and carried in
 the field names; angles are in degrees where the name says ``_deg``.
 """

@@ -94,7 +94,7 @@ def _overrides(overrides) -> dict:
     InputError (exit 2) for a string without ``=``."""
     if hasattr(overrides, "items"):
         return dict(overrides)
-    from lhvts.io.mission import parse_override
+    from lhvts.input import parse_override
     return dict(parse_override(o) for o in overrides)
 
 

@@ -42,7 +42,7 @@ def main(args) -> int:
             raise InputError(f"give at least one {opt} {form} (or a --campaign file)", key=opt)
     if args.mission is None:
         args.mission = "vsb30-v07"
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     from lhvts.studies.calibrate import calibrate, reproduce_command
 
     from lhvts.studies.calibrate import DEFAULT_TOLERANCE, parse_bounds, parse_targets

@@ -51,7 +51,7 @@ def main(args) -> int:
     bounds = parse_bounds(getattr(args, "bounds", None) or [])
     camp = load_campaign(args.campaign, default_mission=args.mission)
     add_cli_items(camp, args.param, args.target, bounds)
-    from lhvts.io.mission import parse_override
+    from lhvts.input import parse_override
     for item in args.overrides:
         path, value = parse_override(item)
         for f in camp.flights:

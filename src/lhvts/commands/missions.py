@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 def main(args) -> int:
-    from lhvts.io.mission import builtin_missions, builtin_path
+    from lhvts.input import builtin_missions, builtin_path
 
     name = getattr(args, "path", None)
     if name:

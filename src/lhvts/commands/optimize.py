@@ -35,7 +35,7 @@ def main(args) -> int:
     from lhvts.commands.common import usable_out_dir
     from lhvts.commands.run import _ground_track, _write_run, folder_name
     from lhvts.flight import simulate
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     from lhvts.studies.optimize import optimize, parse_constraints, parse_objective
 
     parse_objective(args.objective)                 # bad input before any flight

@@ -164,7 +164,7 @@ def main(args) -> int:
     with redirect:
         from lhvts.commands.common import usable_out_dir
         from lhvts.flight import simulate
-        from lhvts.io.mission import load_mission
+        from lhvts.input import load_mission
 
         # every input (missions, --out) is checked before any compilation or flight
         allow = bool(getattr(args, "allow_code", False))

@@ -70,7 +70,7 @@ def main(args) -> int:
     from lhvts.commands.common import usable_out_dir
     from lhvts.commands.run import folder_name
     from lhvts.errors import InputError
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     from lhvts.studies.sizing import size_payload
 
     mission = load_mission(args.mission, args.overrides,

@@ -25,7 +25,7 @@ def _safe(name: str) -> str:
 
 
 def main(args) -> int:
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     from lhvts.studies.sweep import parse_values, plot_sweep, sweep, table_rows, write_csv
 
     from lhvts.commands.common import usable_out_dir

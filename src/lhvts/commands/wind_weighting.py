@@ -59,8 +59,8 @@ def main(args) -> int:
     from lhvts.commands.common import usable_out_dir
     from lhvts.commands.run import folder_name
     from lhvts.errors import InputError
-    from lhvts.io.mission import load_mission
-    from lhvts.io.sounding import read_sounding
+    from lhvts.input import load_mission
+    from lhvts.input.sounding import read_sounding
     from lhvts.studies.windweight import DEFAULT_LAYERS_M, wind_weighting
 
     target = _pair(args.target, "--target") if args.target else None

@@ -43,7 +43,7 @@ def _mission(mission, overrides, allow_code: bool = False) -> Mission:
     _check_type(mission)
     from lhvts.flight import resolve
     m = resolve(mission, _overrides(overrides), allow_code=allow_code)
-    from lhvts.io.mission import check_code_allowed
+    from lhvts.input import check_code_allowed
     check_code_allowed(m)
     return m
 

@@ -101,7 +101,7 @@ def invalid_reasons(c: Compiled, values: dict[str, np.ndarray], n: int | None = 
     """Flight index -> why its parameters break the mission file's rules (the schema's ranges
     per path, vectorised; for the paths flown by re-validating the mission, the validator's
     message). Flights not listed are valid."""
-    from lhvts.io.mission import sample_violations
+    from lhvts.input import sample_violations
     if n is None:
         n = len(next(iter(values.values()))) if values else 1
     arrays = {k: np.broadcast_to(np.asarray(v, dtype=float), (n,)) for k, v in values.items()}
@@ -122,7 +122,7 @@ def _slow_mission(c: Compiled, slow: dict[str, np.ndarray], i: int) -> Compiled:
     """The mission re-validated and compiled with flight i's values of the ``slow`` paths."""
     from pathlib import Path
 
-    from lhvts.io.mission import mission_from_dict, set_path
+    from lhvts.input import mission_from_dict, set_path
     m = c.mission
     raw = m.raw
     for k, v in slow.items():
@@ -372,7 +372,7 @@ def nominal_value(c: Compiled, path: str) -> float:
     """The mission's value of a parameter path."""
     if path in c.paths:
         return float(c.P[c.paths[path]])
-    from lhvts.io.mission import get_path
+    from lhvts.input import get_path
     v = get_path(c.mission.raw, path, file=c.mission.source)
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         raise InputError("not a numeric parameter", file=c.mission.source, key=path)

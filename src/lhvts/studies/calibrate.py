@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lhvts.errors import InputError
-from lhvts.io.mission import check_path_used, path_bounds
+from lhvts.input import check_path_used, path_bounds
 from lhvts.studies.batch import FLAT, compile_mission, ensure_batch_compiled, nominal_value, run_batch
 
 REL_STEP = 1e-4
@@ -355,7 +355,7 @@ def _check_valid(c, parameters: dict[str, float]) -> None:
     """The fitted values must make a valid mission (the kernel does not re-validate inputs)."""
     from pathlib import Path
 
-    from lhvts.io.mission import apply_overrides, mission_from_dict
+    from lhvts.input import apply_overrides, mission_from_dict
     m = c.mission
     raw = apply_overrides(m.raw, parameters, file=m.source)
     mission_from_dict(raw, source=m.source, base_dir=Path(m.source).parent if m.source else None,

@@ -248,7 +248,7 @@ class _CampaignProblem:
 def _compile(f: CampaignFlight, src) -> None:
     from lhvts.core.compile import compile_mission
     from lhvts.flight import resolve
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     try:
         m = load_mission(f.mission, f.overrides)
     except InputError as exc:
@@ -259,7 +259,7 @@ def _compile(f: CampaignFlight, src) -> None:
 def _shared_bounds(camp: Campaign, flights) -> tuple[list, np.ndarray, np.ndarray, np.ndarray]:
     """The parameter groups, their start values and bounds: the campaign's bounds within every
     flight mission's own rules (``path_bounds``)."""
-    from lhvts.io.mission import path_bounds
+    from lhvts.input import path_bounds
     from lhvts.studies.batch import nominal_value
     groups, x0, lb, ub = [], [], [], []
     for text, p in camp.parameters.items():

@@ -66,7 +66,7 @@ def _compiled(token: str, payload):
         from lhvts.core.compile import compile_mission
         kind = payload[0]
         if kind == "raw":
-            from lhvts.io.mission import mission_from_dict
+            from lhvts.input import mission_from_dict
             _, raw, source, base_dir = payload
             m = mission_from_dict(raw, source=source, base_dir=Path(base_dir) if base_dir else None)
         # (a mission with routines arrives whole: its code is checked against its sha256 and
@@ -147,7 +147,7 @@ class DaskRun:
                 raise InputError(f"no Dask worker joined the scheduler at {address!r} within "
                                  f"{WORKER_WAIT_S} s", key="--scheduler") from None
             self.token = mission_token(mission)
-            from lhvts.io.mission import raw_is_current
+            from lhvts.input import raw_is_current
             # a mission with routines travels whole: the routine source by value (text and
             # sha256, checked and compiled on the worker), with its allow_code flag
             if mission.raw is not None and not mission.routines and raw_is_current(mission):

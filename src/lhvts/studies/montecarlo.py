@@ -92,7 +92,7 @@ def prepare(mission, overrides: Iterable[str] | dict = (), method: str | None = 
     the integrator method applied. InputError if it has no [dispersion]. ``allow_code``: its
     routines may run (docs/routines.md)."""
     from lhvts.flight import resolve
-    from lhvts.io.mission import set_path
+    from lhvts.input import set_path
     m = resolve(mission, overrides, allow_code=allow_code)     # validated (Missions built in Python too), overrides applied
     if method is not None:
         if method not in ("rk4", "adaptive"):
@@ -108,7 +108,7 @@ def prepare(mission, overrides: Iterable[str] | dict = (), method: str | None = 
 
 def mission_token(m: Mission) -> str:
     """A hash of everything that determines the flights (inputs, method), for caches and resume."""
-    from lhvts.io.mission import input_hash
+    from lhvts.input import input_hash
     h = hashlib.sha256()
     if m.raw is not None:
         h.update(input_hash(m).encode())

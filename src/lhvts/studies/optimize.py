@@ -195,7 +195,7 @@ def _evolution(prob: _Problem, n: int, seed: int, generations: int):
 
 
 def _parse_params(c, params) -> tuple[list, np.ndarray, np.ndarray]:
-    from lhvts.io.mission import check_path_used, path_bounds
+    from lhvts.input import check_path_used, path_bounds
     from lhvts.studies.batch import nominal_value
     items = [params] if isinstance(params, str) else list(params)
     bounds = parse_bounds(params if isinstance(params, dict) else items)

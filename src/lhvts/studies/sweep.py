@@ -82,7 +82,7 @@ def _check_path(c, path: str) -> None:
     without gravity = "constant") is bad input: the sweep would fly identical rows. Values the
     mission file's rules refuse (a negative mass) are not: their rows are failed flights with
     the reason (``studies.batch.invalid_reasons``)."""
-    from lhvts.io.mission import check_path_used
+    from lhvts.input import check_path_used
     check_path_used(c.mission.raw, path, file=c.mission.source)
 
 

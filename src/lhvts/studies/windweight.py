@@ -200,7 +200,7 @@ def go_no_go(m, corrected: dict, impact: dict, limits: dict, converged: bool) ->
 def wind_weighting(mission, sounding=None, *, layers=DEFAULT_LAYERS_M, target=None,
                    tolerance_m: float = 100.0, max_iterations: int = 10, limits=None) -> dict:
     """Weighting factors, ballistic wind, predicted and flown impacts and corrected settings
-    (module docstring). ``sounding``: a :class:`lhvts.io.sounding.Sounding` (None: the mission's
+    (module docstring). ``sounding``: a :class:`lhvts.input.sounding.Sounding` (None: the mission's
     own wind); ``target``: (latitude, longitude) of the wanted impact (None: the no-wind one)."""
     if not (math.isfinite(tolerance_m) and tolerance_m > 0):
         raise InputError("must be a number > 0", key="--tolerance-m")

@@ -18,7 +18,10 @@ import numpy as np
 
 from lhvts import geometry_aero as ga
 from lhvts import spec
-from lhvts.io import mission as M
+from lhvts.input.context import _applies, _fmt, _section
+from lhvts.input.paths import _Slot
+from lhvts.input.schema import _SCHEMA
+from lhvts.input.stages import _table_list
 
 
 def _items(raw, key: str, kind: str, ctx) -> list[dict]:
@@ -26,15 +29,15 @@ def _items(raw, key: str, kind: str, ctx) -> list[dict]:
     if raw is None:
         return []
     out = []
-    for j, d in enumerate(M._table_list(raw, key, f"[[stage.geometry.{kind}]]", ctx)):
-        out.append(M._section(d, M._SCHEMA[kind], f"{key}[{j}]", ctx))
+    for j, d in enumerate(_table_list(raw, key, f"[[stage.geometry.{kind}]]", ctx)):
+        out.append(_section(d, _SCHEMA[kind], f"{key}[{j}]", ctx))
     return out
 
 
 def _nose(raw, key: str, ctx) -> ga.Nose | None:
     if raw is None:
         return None
-    v = M._section(raw, M._SCHEMA["nose"], key, ctx)
+    v = _section(raw, _SCHEMA["nose"], key, ctx)
     if v["shape"] == "power" and v["power"] is None:
         raise ctx.err("shape = \"power\" needs power (r = R (x / L)^power, 0 < power <= 1)",
                       f"{key}.power")
@@ -43,7 +46,7 @@ def _nose(raw, key: str, ctx) -> ga.Nose | None:
 
 def _parts(raw, prefix: str, ctx) -> dict:
     """A stage's parts as written (fins without their body diameter yet)."""
-    v = M._section(raw, M._SCHEMA["geometry"], prefix, ctx)
+    v = _section(raw, _SCHEMA["geometry"], prefix, ctx)
     bodies = [ga.Body(b["diameter_m"], b["length_m"], b["position_m"])
               for b in _items(v["body"], f"{prefix}.body", "body", ctx)]
     trans = [ga.Transition(t["fore_diameter_m"], t["aft_diameter_m"], t["length_m"],
@@ -70,7 +73,7 @@ def _body_diameter(x: float, bodies, key: str, ctx) -> float:
         if b.position_m - 1e-9 <= x <= b.position_m + b.length_m + 1e-9:
             return b.diameter_m
     raise ctx.err(f"no [[stage.geometry.body]] of the stack lies under this fin set's root "
-                  f"chord (its mid-point is {M._fmt(x)} m aft of the nose tip): the fins' body "
+                  f"chord (its mid-point is {_fmt(x)} m aft of the nose tip): the fins' body "
                   "diameter is needed for the fin-body interference", f"{key}.position_m")
 
 
@@ -204,22 +207,22 @@ def geometry_slots(name: str, st: dict):
     prefix = f"stage.{name}.geometry"
     nose = geo.get("nose")
     if isinstance(nose, dict):
-        for key, ks in M._SCHEMA["nose"].items():
-            yield M._Slot(f"{prefix}.nose.{key}", key, ks, lambda create, d=nose: d,
-                          M._applies(ks, nose, M._SCHEMA["nose"]))
+        for key, ks in _SCHEMA["nose"].items():
+            yield _Slot(f"{prefix}.nose.{key}", key, ks, lambda create, d=nose: d,
+                          _applies(ks, nose, _SCHEMA["nose"]))
     for kind in _ARRAYS:
         items = geo.get(kind)
         for j, d in enumerate(items if isinstance(items, list) else []):
             if isinstance(d, dict):
-                for key, ks in M._SCHEMA[kind].items():
-                    yield M._Slot(f"{prefix}.{kind}.{j}.{key}", key, ks,
+                for key, ks in _SCHEMA[kind].items():
+                    yield _Slot(f"{prefix}.{kind}.{j}.{key}", key, ks,
                                   lambda create, d=d: d, True)
 
 
 def geometry_rule(parts: list[str]):
     """The schema rule of a geometry parameter path (split at its dots), or None."""
     if len(parts) == 5 and parts[3] == "nose":
-        return M._SCHEMA["nose"].get(parts[4])
+        return _SCHEMA["nose"].get(parts[4])
     if len(parts) == 6 and parts[3] in _ARRAYS and parts[4].isdigit():
-        return M._SCHEMA[parts[3]].get(parts[5])
+        return _SCHEMA[parts[3]].get(parts[5])
     return None
