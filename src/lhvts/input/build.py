@@ -3,22 +3,23 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import numpy as np
 from pathlib import Path
 from typing import Mapping
 
 from lhvts import spec
 from lhvts.errors import InputError
-from lhvts.input.checks import (
-    _check_ground, _check_initial_velocity, _check_integrator, _check_launch, _check_window, _range_safety)
+from lhvts.input.checks import _range_safety
 from lhvts.input.context import _Ctx, _check_unknown, _section, _what
 from lhvts.input.dispersion import _dispersion, _wind_dispersion
+from lhvts.input.events import device_owners
 from lhvts.input.grammar import _events
 from lhvts.input.schema import _SCHEMA, _TOP_KEYS
 from lhvts.input.stages import _stages
 from lhvts.input.tables import _table
 from lhvts.input.usercode import _routines, code_refusal
-from lhvts.input.validate import _check_guidance
+from lhvts.input.validate import check_rules
 
 
 # ---------------------------------------------------------------------------------------------
@@ -85,17 +86,52 @@ def _sounding_air(s, atmosphere: str, ctx):
 
 
 def _build(raw, ctx, source, allow_code=False) -> spec.Mission:
+    """The sections of a raw mission dict into a Mission, then the semantic rules on it
+    (``input.validate.check_rules``, the same as for a Mission built in Python)."""
     if not isinstance(raw, dict):
         raise ctx.err(f"a mission is a table of sections, got {_what(raw)}")
     _check_unknown(raw, _TOP_KEYS, "", ctx, noun="section")
     m = _section(raw.get("mission", {}), _SCHEMA["mission"], "mission", ctx)
     name = m["name"] if m["name"] is not None else (Path(source).stem if source else "mission")
-    if not name.strip():
-        raise ctx.err("must not be empty", "mission.name")
+    environment, sounding_air = _environment(raw, ctx)
+    launch, initial_state = _start(raw, ctx)
+    integrator = spec.Integrator(**_section(raw.get("integrator", {}), _SCHEMA["integrator"],
+                                            "integrator", ctx))
+    dynamics = spec.Dynamics(**_section(raw.get("dynamics", {}), _SCHEMA["dynamics"], "dynamics", ctx))
+    pitch_program, program_azimuth = _pitch_program(raw, ctx)
+    guidance = _guidance(raw, ctx)
+    stages = _stages(raw.get("stage"), environment.atmosphere, ctx)
+    routines = _routines(raw.get("routine"), ctx)     # first: events may name extra states
+    events = _with_device_stages(_events(raw.get("event"), ctx), stages)
+    window = None
+    if "window" in raw:
+        window = spec.Window(**_section(raw["window"], _SCHEMA["window"], "window", ctx))
+    dispersion = _dispersion(raw.get("dispersion"), raw, ctx)
+    range_safety = _range_safety(raw["range_safety"], ctx) if "range_safety" in raw else None
+    mission = spec.Mission(
+        name=name, description=m["description"], stages=stages, environment=environment,
+        launch=launch, initial_state=initial_state, integrator=integrator, dynamics=dynamics,
+        events=events, window=window, pitch_program=pitch_program, guidance=guidance,
+        pitch_program_azimuth=program_azimuth,
+        dispersion=dispersion, routines=routines, allow_code=bool(allow_code and routines),
+        range_safety=range_safety, wind_dispersion=_wind_dispersion(raw.get("dispersion"), ctx),
+        sounding_atmosphere=sounding_air,
+        source=str(source) if source is not None else None, raw=copy.deepcopy(dict(raw)),
+        warnings=tuple(ctx.warnings))
+    given = (set(raw["launch"]) if isinstance(raw.get("launch"), dict) else set(),
+             set(raw["initial_state"]) if isinstance(raw.get("initial_state"), dict) else set())
+    check_rules(mission, {s.name: s for s in stages}, ctx, *given)
+    if routines and not allow_code:
+        raise code_refusal(routines, ctx.label)
+    return mission
 
+
+def _environment(raw, ctx) -> tuple[spec.Environment, spec.SoundingAtmosphere | None]:
+    """[environment], with its wind from [environment.wind] (east, and north as a column or
+    as environment.wind_north) or from a sounding file."""
     e = _section(raw.get("environment", {}), _SCHEMA["environment"], "environment", ctx)
     w_raw, wind_north = e["wind"], None
-    if isinstance(w_raw, dict) and "north_mps" in w_raw:     # issue 13: the north column
+    if isinstance(w_raw, dict) and "north_mps" in w_raw:     # the north column
         if e["wind_north"] is not None:
             raise ctx.err("give the north wind either as a north_mps column of [environment.wind] "
                           "or as environment.wind_north, not both", "environment.wind.north_mps")
@@ -111,81 +147,52 @@ def _build(raw, ctx, source, allow_code=False) -> spec.Mission:
             raise ctx.err("give the wind either as a sounding or as environment.wind, not both",
                           "environment.sounding")
         wind, wind_north, sounding_air = _sounding_wind(e["sounding"], ctx, e["atmosphere"])
-    environment = spec.Environment(**{**e, "wind": wind, "wind_north": wind_north})
+    return spec.Environment(**{**e, "wind": wind, "wind_north": wind_north}), sounding_air
 
-    if "launch" in raw and "initial_state" in raw:
-        raise ctx.err("give either [launch] (start on a rail) or [initial_state], not both",
-                      "initial_state")
+
+def _start(raw, ctx) -> tuple[spec.Launch | None, spec.InitialState | None]:
+    """[launch] (the default: a start on a rail) or [initial_state]."""
     launch = initial_state = None
     if "initial_state" in raw:
         initial_state = spec.InitialState(**_section(raw["initial_state"], _SCHEMA["initial_state"],
                                                      "initial_state", ctx))
-        _check_initial_velocity(initial_state, set(raw["initial_state"]), environment, ctx)
-    else:
+    if "launch" in raw or initial_state is None:
         launch = spec.Launch(**_section(raw.get("launch", {}), _SCHEMA["launch"], "launch", ctx))
-        _check_launch(launch, set(raw.get("launch", {})), ctx)
+    return launch, initial_state
 
-    _check_ground(environment, launch, initial_state, ctx)
-    integrator = spec.Integrator(**_section(raw.get("integrator", {}), _SCHEMA["integrator"],
-                                            "integrator", ctx))
-    _check_integrator(integrator, ctx)
-    dynamics = spec.Dynamics(**_section(raw.get("dynamics", {}), _SCHEMA["dynamics"], "dynamics", ctx))
 
-    pitch_program = program_azimuth = None
-    if "pitch_program" in raw:
-        pp = raw["pitch_program"]
-        if isinstance(pp, dict) and "azimuth_deg" in pp:     # issue 13: the axis azimuth too
-            pp = dict(pp)
-            program_azimuth = _table({"time_s": pp.get("time_s"), "azimuth_deg": pp.pop("azimuth_deg")},
-                                     "pitch_program_azimuth", "pitch_program", ctx)
-            if not (np.all(program_azimuth.values >= -360.0)
-                    and np.all(program_azimuth.values <= 720.0)):
-                raise ctx.err("azimuths must be in [-360, 720] deg", "pitch_program.azimuth_deg")
-        pitch_program = _table(pp, "pitch_program", "pitch_program", ctx)
-    if initial_state is not None and initial_state.dynamics == "program" and pitch_program is None:
-        raise ctx.err("dynamics 'program' needs a [pitch_program] table", "initial_state.dynamics")
+def _pitch_program(raw, ctx) -> tuple[spec.Table | None, spec.Table | None]:
+    """[pitch_program]: the elevation table and, with an azimuth_deg column, the axis azimuth."""
+    if "pitch_program" not in raw:
+        return None, None
+    pp, azimuth = raw["pitch_program"], None
+    if isinstance(pp, dict) and "azimuth_deg" in pp:
+        pp = dict(pp)
+        azimuth = _table({"time_s": pp.get("time_s"), "azimuth_deg": pp.pop("azimuth_deg")},
+                         "pitch_program_azimuth", "pitch_program", ctx)
+    return _table(pp, "pitch_program", "pitch_program", ctx), azimuth
 
+
+def _guidance(raw, ctx) -> spec.Guidance:
     g = _section(raw.get("guidance", {}), _SCHEMA["guidance"], "guidance", ctx)
-    if g["alpha_schedule"] is not None:
-        g["alpha_schedule"] = _table(g["alpha_schedule"], "alpha_schedule",
-                                     "guidance.alpha_schedule", ctx)
-    if g["bank_schedule"] is not None:                                      # issue 13
-        g["bank_schedule"] = _table(g["bank_schedule"], "bank_schedule",
-                                    "guidance.bank_schedule", ctx)
-        b = g["bank_schedule"].values
-        if not (np.all(b >= -180.0) and np.all(b <= 180.0)):
-            raise ctx.err("bank angles must be in [-180, 180] deg",
-                          "guidance.bank_schedule.bank_deg")
-    guidance = spec.Guidance(**g)
+    for kind in ("alpha_schedule", "bank_schedule"):
+        if g[kind] is not None:
+            g[kind] = _table(g[kind], kind, f"guidance.{kind}", ctx)
+    return spec.Guidance(**g)
 
-    stages = _stages(raw.get("stage"), environment.atmosphere, ctx)
-    routines = _routines(raw.get("routine"), ctx)     # first: events may name extra states
-    events = _events(raw.get("event"), stages, launch is not None, pitch_program is not None, ctx,
-                     guidance.alpha_schedule is not None)
-    _check_guidance(events, guidance, ctx)
-    for i, e in enumerate(events):
-        if any(a.kind == "bank_schedule" for a in e.actions) and guidance.bank_schedule is None:
-            raise ctx.err("'bank_schedule' needs a [guidance.bank_schedule] table", f"event.{i}.do")
 
-    window = None
-    if "window" in raw:
-        window = spec.Window(**_section(raw["window"], _SCHEMA["window"], "window", ctx))
-        _check_window(window, ctx)
+def _with_device_stages(events, stages) -> tuple[spec.Event, ...]:
+    """``deploy:<device>`` names a device without its stage: the stage is the one stage that
+    has it (none or several: left empty, and ``input.events`` says which)."""
+    def fill(a: spec.Action) -> spec.Action:
+        if a.kind in ("deploy", "release") and a.stage is None:
+            owners = device_owners(a.target, stages)
+            if len(owners) == 1:
+                return dataclasses.replace(a, stage=owners[0])
+        return a
+    return tuple(dataclasses.replace(ev, actions=tuple(fill(a) for a in ev.actions))
+                 for ev in events)
 
-    dispersion = _dispersion(raw.get("dispersion"), raw, ctx)
-    range_safety = _range_safety(raw["range_safety"], ctx) if "range_safety" in raw else None
-    if routines and not allow_code:
-        raise code_refusal(routines, ctx.label)
-    return spec.Mission(
-        name=name, description=m["description"], stages=stages, environment=environment,
-        launch=launch, initial_state=initial_state, integrator=integrator, dynamics=dynamics,
-        events=events, window=window, pitch_program=pitch_program, guidance=guidance,
-        pitch_program_azimuth=program_azimuth,
-        dispersion=dispersion, routines=routines, allow_code=bool(allow_code and routines),
-        range_safety=range_safety, wind_dispersion=_wind_dispersion(raw.get("dispersion"), ctx),
-        sounding_atmosphere=sounding_air,
-        source=str(source) if source is not None else None, raw=copy.deepcopy(dict(raw)),
-        warnings=tuple(ctx.warnings))
 
 def raw_is_current(m: spec.Mission) -> bool:
     """Whether ``m.raw`` (the TOML dict it was read from) still describes ``m``: False after a

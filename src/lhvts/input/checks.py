@@ -106,13 +106,12 @@ def _check_integrator(integrator: spec.Integrator, ctx) -> None:
 
 
 def _range_safety(d, ctx) -> spec.RangeSafety:
-    """[range_safety] of a file: the section's keys, then the polygon (``_check_range_safety``)."""
+    """[range_safety] of a file: the section's keys (the polygon's rules, ``_check_range_safety``,
+    apply to the Mission: ``input.validate.check_rules``)."""
     v = _section(d, _SCHEMA["range_safety"], "range_safety", ctx)
     lat = _num_list(v["latitude_deg"], "range_safety.latitude_deg", ctx)
     lon = _num_list(v["longitude_deg"], "range_safety.longitude_deg", ctx)
-    rs = spec.RangeSafety(latitude_deg=tuple(lat), longitude_deg=tuple(lon), name=v["name"])
-    _check_range_safety(rs, ctx)
-    return rs
+    return spec.RangeSafety(latitude_deg=tuple(lat), longitude_deg=tuple(lon), name=v["name"])
 
 
 def _check_range_safety(rs: spec.RangeSafety, ctx) -> None:

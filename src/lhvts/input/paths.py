@@ -18,9 +18,10 @@ from lhvts.errors import InputError
 from lhvts.input.checks import ground_violation
 from lhvts.input.context import (
     _OPS, _applies, _fmt, _is_number, _needs_message, _spec_value, _what)
-from lhvts.input.grammar import _action_ranges, _split
+from lhvts.input.grammar import _split
 from lhvts.input.schema import (
-    _ACTION_NUMBER, _COND_NUMBER, _COND_QUANTITY, _Key, _PLAIN_SECTIONS, _REQ, _SCALAR, _SCHEMA, _TEXT_NUMBER)
+    _ACTION_NUMBER, _ACTION_RANGES, _COND_NUMBER, _COND_QUANTITY, _Key, _PLAIN_SECTIONS, _REQ,
+    _SCALAR, _SCHEMA, _TEXT_NUMBER)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -321,7 +322,7 @@ def path_rule(mission: spec.Mission, path: str) -> _Key | None:
             return _Key("number", ranges=_COND_NUMBER.get(c.kind, ()))
         if parts[2] == "do" and len(parts) == 4 and parts[3].isdigit() and int(parts[3]) < len(ev.actions):
             a = ev.actions[int(parts[3])]
-            return _Key("number", ranges=_action_ranges(a.kind))
+            return _Key("number", ranges=_ACTION_RANGES.get(a.kind, ()))
     return None
 
 

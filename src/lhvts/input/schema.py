@@ -7,9 +7,19 @@ from dataclasses import dataclass
 from typing import Any
 
 from lhvts import spec
+from lhvts.core.registry import CODES     # plain Python (no numba): the engine's named codes
 
 
 RK4_STEP_MAX_S = 1.0      # the longest fixed step accepted (the adaptive first step may be longer)
+
+# The words the engine has codes for (core/registry.py CODES): a new dynamic model, turning
+# frame, action or method is declared there once, and the mission file accepts its name.
+_DYNAMICS_MODELS = tuple(CODES["DYN_"])
+_TURNING_FRAMES = tuple(CODES["FRAME_"])
+_METHODS = tuple(CODES["METHOD_"])
+_SCHEMES = tuple(CODES["SCHEME_"])
+_INTERNAL_ACTIONS = ("after_rail",)     # set by the engine itself, never written in a file
+_ACTION_NAMES = tuple(k for k in CODES["ACT_"] if k not in _INTERNAL_ACTIONS)
 # ---------------------------------------------------------------------------------------------
 # The schema: every key of every section, with its type, default and range
 
@@ -91,7 +101,8 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "flight_path_angle_deg": _num(_I, "flight_path_angle_deg", ">=-90", "<=90"),
         "elevation_deg": _num(_I, "elevation_deg", ">-180", "<=180"),
         "alpha_deg": _num(_I, "alpha_deg", ">-90", "<90"),
-        "dynamics": _choice(_I, "dynamics", "turning", "free", "program", "rigid"),
+        # a flight from a state starts in any model but the rail's
+        "dynamics": _choice(_I, "dynamics", *(d for d in _DYNAMICS_MODELS if d != "ramp")),
         "pitch_rate_dps": _num(_I, "pitch_rate_dps"),
         "yaw_rate_dps": _num(_I, "yaw_rate_dps", needs=("dynamics", "rigid")),
         "roll_rate_dps": _num(_I, "roll_rate_dps", needs=("dynamics", "rigid")),
@@ -102,7 +113,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "heading_deg": _num(_I, "heading_deg", ">=-360", "<=720"),
     },
     "integrator": {
-        "method": _choice(_N, "method", "rk4", "adaptive"),
+        "method": _choice(_N, "method", *_METHODS),
         "step_s": _num(_N, "step_s", ">0", "<=10"),
         "output_step_s": _num(_N, "output_step_s", ">0", "<=100"),
         "max_time_s": _num(_N, "max_time_s", ">0", "<=1e6"),
@@ -111,9 +122,8 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "max_steps": _Key("integer", _dflt(_N, "max_steps"), (">0",)),
     },
     "dynamics": {
-        "turning_frame": _choice(spec.Dynamics, "turning_frame", "weathercock", "air", "inertial",
-                                 "trim"),
-        "turning_scheme": _choice(spec.Dynamics, "turning_scheme", "paper", "continuous"),
+        "turning_frame": _choice(spec.Dynamics, "turning_frame", *_TURNING_FRAMES),
+        "turning_scheme": _choice(spec.Dynamics, "turning_scheme", *_SCHEMES),
         "after_rail": _choice(spec.Dynamics, "after_rail", "turning", "rigid"),
     },
     "stage": {
@@ -327,31 +337,26 @@ _COND_NUMBER = {"time": (">=0",), "altitude_below": (), "altitude_above": (),
                 "height_below": (), "height_above": (),        # above environment.ground_altitude_m
                 "mach_below": (">=0",), "mach_above": (">=0",),
                 "dynamic_pressure_below": (">=0",), "dynamic_pressure_above": (">=0",)}
-_COND_QUANTITY = ("above", "below")    # issue 14: above:/below:<quantity>:<value>
+_COND_QUANTITY = ("above", "below")    # above:/below:<quantity>:<value> (a named aux value)
 # the conditions that are states (a level above or below a value): the elements of a compound
 # condition; the others are instants (time:, burnout:, apogee ...) and go into `after`
 _COND_LEVEL = tuple(k for k in _COND_NUMBER if k != "time") + _COND_QUANTITY
 _COND_FORMS = (["time:<s>", "rail_exit", "burnout:<stage>", "ignition:<stage>", "apogee", "impact"]
                + [f"{k}:<value>" for k in _COND_NUMBER if k != "time"]
                + [f"{k}:<quantity>:<value>" for k in _COND_QUANTITY])
-_ACTION_FORMS = ["ignite:<stage>", "jettison:<stage>", "dynamics:<ramp|turning|free|program|rigid>",
-                 "pitch_rate_dps:<value>", "elevation_deg:<value>",
-                 "turning_frame:<weathercock|air|inertial|trim>", "stop", "alpha_deg:<value>",
-                 "alpha_schedule", "alpha_routine", "flight_path_deg:<value>",
-                 "deploy:<device>", "aero_config:<stage>.<config>",   # issue 12 item 4
-                 "bank_deg:<value>", "bank_schedule", "release:<device>",
-                 "spin_rps:<value>"]
-_ACTION_NAMES = ["ignite", "jettison", "dynamics", "pitch_rate_dps", "elevation_deg",
-                 "turning_frame", "stop", "alpha_deg", "alpha_schedule", "deploy", "aero_config",
-                 "alpha_routine", "flight_path_deg", "bank_deg", "bank_schedule", "release",
-                 "spin_rps"]
 _ALPHA_RANGE = (">-90", "<90")
 BASE_AERO_CONFIG = "default"     # aero_config:<stage>.default: back to the stage's own [stage.aero]
-_TURNING_FRAMES = ("weathercock", "air", "inertial", "trim")
-_DYNAMICS_MODELS = ("ramp", "turning", "free", "program", "rigid")
+_ACTION_NUMBER = ("pitch_rate_dps", "elevation_deg", "alpha_deg", "flight_path_deg", "bank_deg",
+                  "spin_rps")
+_ACTION_RANGES = {"elevation_deg": (">-180", "<=180"), "alpha_deg": _ALPHA_RANGE,   # of the value
+                  "flight_path_deg": _ALPHA_RANGE, "bank_deg": (">=-180", "<=180")}
+_ACTION_ARGS = {"ignite": "<stage>", "jettison": "<stage>",     # the forms: name:<argument>
+                "dynamics": "<" + "|".join(_DYNAMICS_MODELS) + ">",
+                "turning_frame": "<" + "|".join(_TURNING_FRAMES) + ">",
+                "deploy": "<device>", "release": "<device>", "aero_config": "<stage>.<config>",
+                **{k: "<value>" for k in _ACTION_NUMBER}}
+_ACTION_FORMS = [f"{k}:{_ACTION_ARGS[k]}" if k in _ACTION_ARGS else k for k in _ACTION_NAMES]
 
 
 _TEXT_NUMBER = _Key("number")
-_ACTION_NUMBER = ("pitch_rate_dps", "elevation_deg", "alpha_deg", "flight_path_deg", "bank_deg",
-                  "spin_rps")
 

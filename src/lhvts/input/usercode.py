@@ -16,7 +16,7 @@ from lhvts.input.schema import _SCHEMA
 
 
 # ---------------------------------------------------------------------------------------------
-# Routines (issue 14: user code; docs/routines.md)
+# Routines (user code; docs/routines.md)
 
 ALLOW_CODE_FLAG = "--allow-code"     # the command-line flag; the API's is allow_code=True
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -108,8 +108,8 @@ def _routine(d, i: int, ctx) -> spec.Routine:
 
 def _reserved_names() -> set[str]:
     """Names an extra state cannot take: the history's columns and the aux quantities."""
-    from lhvts.core.layout import COLUMNS
-    return set(COLUMNS) | set(quantity_names())
+    from lhvts.core.registry import COLUMN_BLOCK, column_name   # as core.layout.COLUMNS, no numba
+    return {column_name(s) for s in COLUMN_BLOCK.slots} | set(quantity_names())
 
 
 def check_states(states, initial, prefix, ctx) -> None:

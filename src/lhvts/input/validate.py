@@ -11,11 +11,11 @@ from lhvts import spec
 from lhvts.core.tablepack import check_breakpoints, check_values
 from lhvts.errors import InputError
 from lhvts.input.checks import (
-    _check_ground, _check_initial_velocity, _check_integrator, _check_range_safety, _check_window)
+    _check_ground, _check_initial_velocity, _check_integrator, _check_launch, _check_range_safety,
+    _check_window)
 from lhvts.input.context import (
     _Ctx, _applies, _fmt, _is_number, _join, _needs_message, _scalar, _spec_value, _unknown, _what)
-from lhvts.input.grammar import (
-    _action_ranges, _check_event_form, _config_ref, _device_ref, _quantity, _stage_ref)
+from lhvts.input.events import check_events
 from lhvts.input.schema import (
     BASE_AERO_CONFIG, _ACTION_NAMES, _ACTION_NUMBER, _COND_NUMBER, _COND_PLAIN, _COND_QUANTITY, _COND_STAGE, _DYNAMICS_MODELS, _Key, _SCALAR, _SCHEMA, _TABLES, _TURNING_FRAMES, _dflt)
 from lhvts.input.stages import _check_item_name, _check_nose, _check_recovery, _spec_stage_name
@@ -157,117 +157,6 @@ def _spec_recovery(st: spec.Stage, prefix: str, ctx) -> None:
             raise ctx.err("missing required key 'cd' (a drag-coefficient table)", f"{key}.cd")
 
 
-def _spec_events(m: spec.Mission, by_name: dict[str, spec.Stage], ctx) -> None:
-    last = m.stages[-1].name
-    for i, ev in enumerate(m.events or ()):
-        prefix = f"event[{i}]"
-        if not isinstance(ev, spec.Event):
-            raise ctx.err(f"expected a lhvts.spec.Event, got {type(ev).__name__}", prefix)
-        _scalar(_spec_value(ev.delay_s), _SCHEMA["event"]["delay_s"], f"{prefix}.delay_s", ctx)
-        _check_event_form(ev, prefix, ctx)
-        if ev.compound:
-            for k, c in enumerate(ev.when):
-                _spec_condition(c, by_name, m.launch is not None, f"{prefix}.when[{k}]", ctx)
-        else:
-            _spec_condition(ev.when, by_name, m.launch is not None, f"{prefix}.when", ctx)
-        if ev.after is not None:
-            _spec_condition(ev.after, by_name, m.launch is not None, f"{prefix}.after", ctx)
-        key = f"{prefix}.do"
-        for a in ev.actions:      # no actions: a marker event (logged), allowed in Python
-            if not isinstance(a, spec.Action):
-                raise ctx.err(f"expected a lhvts.spec.Action, got {type(a).__name__}", key)
-            if a.kind in ("ignite", "jettison"):
-                _stage_ref(a.stage or "", f"{a.kind}:{a.stage}", by_name, key, ctx,
-                           motor=(a.kind == "ignite"))
-                if a.kind == "jettison" and a.stage == last:
-                    raise ctx.err(f"cannot jettison '{a.stage}': it is the last stage (the payload)", key)
-            elif a.kind == "dynamics":
-                if a.dynamics not in _DYNAMICS_MODELS:
-                    raise ctx.err(f"the dynamic model must be one of {', '.join(_DYNAMICS_MODELS)} "
-                                  f"(got {a.dynamics!r})", key)
-                if a.dynamics == "program" and m.pitch_program is None:
-                    raise ctx.err("'dynamics:program' needs a pitch program", key)
-            elif a.kind == "turning_frame":
-                if a.dynamics not in _TURNING_FRAMES:
-                    raise ctx.err(f"the turning frame must be one of {', '.join(_TURNING_FRAMES)} "
-                                  f"(got {a.dynamics!r})", key)
-            elif a.kind in _ACTION_NUMBER:
-                _scalar(_spec_value(a.value), _Key("number", ranges=_action_ranges(a.kind)),
-                        f"{key} ({a.kind})", ctx)
-            elif a.kind == "alpha_schedule":
-                if m.guidance.alpha_schedule is None:
-                    raise ctx.err("'alpha_schedule' needs a guidance alpha_schedule table", key)
-            elif a.kind == "bank_schedule":
-                if m.guidance.bank_schedule is None:
-                    raise ctx.err("'bank_schedule' needs a guidance bank_schedule table", key)
-            elif a.kind == "alpha_routine":                                 # issue 14
-                if not any(r.kind == "during" and r.hook == "alpha" for r in m.routines):
-                    raise ctx.err("'alpha_routine' needs a [[routine]] with kind = \"during\" "
-                                  "and hook = \"alpha\"", key)
-            elif a.kind in ("deploy", "release"):
-                _device_ref(f"{a.stage}.{a.target}", f"{a.kind}:{a.stage}.{a.target}", by_name,
-                            key, ctx, a.kind)
-            elif a.kind == "aero_config":
-                _config_ref(f"{a.stage}.{a.target}", f"aero_config:{a.stage}.{a.target}",
-                            by_name, key, ctx)
-            elif a.kind != "stop":
-                raise ctx.err(_unknown(a.kind, _ACTION_NAMES, "action"), key)
-    _check_guidance(m.events, m.guidance, ctx)
-
-
-def _spec_condition(c, by_name: dict[str, spec.Stage], has_rail: bool, key: str, ctx) -> None:
-    """One condition of a Mission built in Python (``when``, an element of a compound ``when``,
-    or ``after``)."""
-    if isinstance(c, list):
-        raise ctx.err("a list of conditions is a tuple of lhvts.spec.Condition in Python "
-                      "(Event(when=(Condition(...), Condition(...)), ...))", key)
-    if not isinstance(c, spec.Condition):
-        raise ctx.err(f"expected a lhvts.spec.Condition, got {type(c).__name__}", key)
-    if c.kind in _COND_STAGE:
-        _stage_ref(c.stage or "", f"{c.kind}:{c.stage}", by_name, key, ctx, motor=True)
-    elif c.kind in _COND_NUMBER:
-        _scalar(_spec_value(c.value), _Key("number", ranges=_COND_NUMBER[c.kind]),
-                f"{key} ({c.kind})", ctx)
-    elif c.kind in _COND_QUANTITY:
-        _quantity(str(c.quantity), key, ctx)
-        _scalar(_spec_value(c.value), _Key("number"), f"{key} ({c.kind})", ctx)
-    elif c.kind == "rail_exit" and not has_rail:
-        raise ctx.err("'rail_exit' never happens: the mission starts from an initial state, "
-                      "not on a rail", key)
-    elif c.kind not in _COND_PLAIN:
-        raise ctx.err(_unknown(c.kind, list(_COND_PLAIN) + list(_COND_STAGE) + list(_COND_NUMBER)
-                               + list(_COND_QUANTITY), "condition"), key)
-
-
-def _check_guidance(events, guidance: spec.Guidance, ctx) -> None:
-    """The attitude commands against [guidance]: a pitch_rate_dps: action faster than
-    max_pitch_rate_dps is refused (the engine would clamp it); an attitude command followed by
-    a dynamics: action in the same event would be replaced at once; the schedule's alpha is in
-    (-90, 90)."""
-    sched = guidance.alpha_schedule
-    if sched is not None and np.any(np.abs(np.asarray(sched.values, float)) >= 90.0):
-        raise ctx.err("alpha must be in (-90, 90) deg", "guidance.alpha_schedule.alpha_deg")
-    lim = guidance.max_pitch_rate_dps
-    for i, ev in enumerate(events):
-        command = None
-        for a in ev.actions:
-            if a.kind == "pitch_rate_dps" and lim is not None and abs(a.value) > lim:
-                raise ctx.err(f"'pitch_rate_dps:{_fmt(a.value)}' is faster than guidance."
-                              f"max_pitch_rate_dps = {_fmt(lim)}", f"event[{i}].do")
-            if a.kind == "flight_path_deg" and guidance.max_alpha_deg is None:
-                raise ctx.err("'flight_path_deg:' needs guidance.max_alpha_deg: the hold's angle "
-                              "of attack is solved within +-max_alpha_deg", f"event[{i}].do")
-            if a.kind in ("alpha_deg", "alpha_schedule", "alpha_routine",
-                          "flight_path_deg"):
-                command = a.kind
-            elif a.kind == "dynamics" and command is not None:
-                raise ctx.err(f"the '{command}' command is replaced at once by the "
-                              f"'dynamics:{a.dynamics}' after it (actions run in order): write "
-                              "the dynamics: action first", f"event[{i}].do")
-
-
-
-
 def check_mission(m: spec.Mission) -> spec.Mission:
     """Apply the mission file's rules (``_SCHEMA``: types, ranges, choices, selectors, and the
     checks between keys) to a Mission built or edited in Python; returns it unchanged, or raises
@@ -277,7 +166,8 @@ def check_mission(m: spec.Mission) -> spec.Mission:
         raise InputError(f"expected a lhvts.spec.Mission, got {type(m).__name__}")
     ctx = _Ctx(m.source, Path(m.source).parent if m.source else Path.cwd())
     try:
-        _check_spec(m, ctx)
+        by_name = _check_shape(m, ctx)
+        check_rules(m, by_name, ctx, _given_launch(m.launch), _given_initial(m.initial_state))
     except InputError:
         raise
     except Exception as exc:  # a safety net, as for files
@@ -285,49 +175,93 @@ def check_mission(m: spec.Mission) -> spec.Mission:
     return m
 
 
-def _check_spec(m: spec.Mission, ctx) -> None:
-    if not isinstance(m.name, str) or not m.name.strip():
-        raise ctx.err(f"must be a non-empty string (got {m.name!r})", "mission.name")
+def _given_launch(launch) -> set[str]:
+    """The [launch] keys a Python-built Launch sets (a file's are the keys written)."""
+    if launch is None:
+        return set()
+    return ({"azimuth_deg"} if launch.azimuth_deg is not None else set()) | \
+        ({"direction"} if launch.direction != _dflt(spec.Launch, "direction") else set())
+
+
+def _given_initial(st) -> set[str]:
+    """The [initial_state] velocity and axis keys a Python-built InitialState sets."""
+    if st is None:
+        return set()
+    given = {k for k in ("speed_mps", "mach", "flight_path_angle_deg", "elevation_deg",
+                         "alpha_deg", "direction", "heading_deg") if getattr(st, k) is not None}
+    given |= {k for k in ("velocity_east_mps", "velocity_north_mps", "velocity_up_mps")
+              if getattr(st, k) != 0.0}
+    return given
+
+
+def _check_shape(m: spec.Mission, ctx) -> dict[str, spec.Stage]:
+    """The schema's type, range, choice and selector rules on the dataclasses of a Mission built
+    in Python (a file's sections got them from ``input.build``); the stages by name."""
     _spec_section(m.environment, spec.Environment, _SCHEMA["environment"], "environment", ctx)
-    if m.launch is not None and m.initial_state is not None:
-        raise ctx.err("give either launch (start on a rail) or initial_state, not both", "initial_state")
-    if m.launch is None and m.initial_state is None:
-        raise ctx.err("give launch (start on a rail) or initial_state", "launch")
     if m.launch is not None:
         _spec_section(m.launch, spec.Launch, _SCHEMA["launch"], "launch", ctx)
-    else:
-        _spec_section(m.initial_state, spec.InitialState, _SCHEMA["initial_state"], "initial_state", ctx)
-        st = m.initial_state
-        given = {k for k in ("speed_mps", "mach", "flight_path_angle_deg", "elevation_deg", "alpha_deg")
-                 if getattr(st, k) is not None}
-        given |= {k for k in ("velocity_east_mps", "velocity_north_mps", "velocity_up_mps")
-                  if getattr(st, k) != 0.0}
-        if st.direction is not None:
-            given.add("direction")
-        _check_initial_velocity(st, given, m.environment, ctx)
-        if m.initial_state.dynamics == "program" and m.pitch_program is None:
-            raise ctx.err("dynamics 'program' needs a pitch_program table", "initial_state.dynamics")
-    _check_ground(m.environment, m.launch, m.initial_state, ctx)
+    if m.initial_state is not None:
+        _spec_section(m.initial_state, spec.InitialState, _SCHEMA["initial_state"],
+                      "initial_state", ctx)
     _spec_section(m.integrator, spec.Integrator, _SCHEMA["integrator"], "integrator", ctx)
-    _check_integrator(m.integrator, ctx)
     _spec_section(m.dynamics, spec.Dynamics, _SCHEMA["dynamics"], "dynamics", ctx)
     _spec_section(m.guidance, spec.Guidance, _SCHEMA["guidance"], "guidance", ctx)
     if m.pitch_program is not None:
         _spec_table(m.pitch_program, "pitch_program", "pitch_program", ctx)
-    by_name = _spec_stages(m, ctx)
-    if isinstance(m.routines, tuple):
-        ctx.state_names = tuple(n for r in m.routines if isinstance(r, spec.Routine)
-                                for n in r.states)
-    _spec_events(m, by_name, ctx)
     if m.window is not None:
         _spec_section(m.window, spec.Window, _SCHEMA["window"], "window", ctx)
-        _check_window(m.window, ctx)
+    by_name = _spec_stages(m, ctx)
     _spec_routines(m, ctx)
+    if m.range_safety is not None and not isinstance(m.range_safety, spec.RangeSafety):
+        raise ctx.err(f"expected a lhvts.spec.RangeSafety, got {type(m.range_safety).__name__}",
+                      "range_safety")
+    return by_name
+
+
+def check_rules(m: spec.Mission, stages: dict[str, spec.Stage], ctx, launch_given: set,
+                initial_given: set) -> None:
+    """The semantic rules, once, on a Mission from a file (``input.build``) or built in Python
+    (:func:`check_mission`): the start, the ground, the integrator, the tables' angle ranges,
+    the events and guidance, the window, the range-safety polygon. ``launch_given`` and
+    ``initial_given``: the keys of [launch] and [initial_state] the user set."""
+    if not isinstance(m.name, str) or not m.name.strip():
+        raise ctx.err(f"must be a non-empty string (got {m.name!r})", "mission.name")
+    if m.launch is not None and m.initial_state is not None:
+        raise ctx.err("give either [launch] (start on a rail) or [initial_state], not both",
+                      "initial_state")
+    if m.launch is None and m.initial_state is None:
+        raise ctx.err("give launch (start on a rail) or initial_state", "launch")
+    if m.launch is not None:
+        _check_launch(m.launch, launch_given, ctx)
+    else:
+        _check_initial_velocity(m.initial_state, initial_given, m.environment, ctx)
+        if m.initial_state.dynamics == "program" and m.pitch_program is None:
+            raise ctx.err("dynamics 'program' needs a [pitch_program] table",
+                          "initial_state.dynamics")
+    _check_ground(m.environment, m.launch, m.initial_state, ctx)
+    _check_integrator(m.integrator, ctx)
+    _check_angles(m, ctx)
+    ctx.state_names = tuple(n for r in m.routines for n in r.states)
+    check_events(m, stages, ctx)
+    if m.window is not None:
+        _check_window(m.window, ctx)
     if m.range_safety is not None:
-        if not isinstance(m.range_safety, spec.RangeSafety):
-            raise ctx.err(f"expected a lhvts.spec.RangeSafety, got {type(m.range_safety).__name__}",
-                          "range_safety")
         _check_range_safety(m.range_safety, ctx)
+
+
+def _check_angles(m: spec.Mission, ctx) -> None:
+    """The angles of the pitch program's azimuths and of the bank schedule in range."""
+    az = m.pitch_program_azimuth
+    if az is not None:
+        v = np.asarray(az.values, float)
+        if not (np.all(v >= -360.0) and np.all(v <= 720.0)):
+            raise ctx.err("azimuths must be in [-360, 720] deg", "pitch_program.azimuth_deg")
+    bank = m.guidance.bank_schedule
+    if bank is not None:
+        b = np.asarray(bank.values, float)
+        if not (np.all(b >= -180.0) and np.all(b <= 180.0)):
+            raise ctx.err("bank angles must be in [-180, 180] deg",
+                          "guidance.bank_schedule.bank_deg")
 
 
 def _spec_routines(m: spec.Mission, ctx) -> None:
