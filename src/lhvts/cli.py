@@ -36,7 +36,16 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="lhvts", description="Low-order hypersonic vehicle trajectory simulator")
     parser.add_argument("--version", action="store_true", help="print the version and exit")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
+    _add_flight_commands(sub)
+    _add_payload_and_sweep(sub)
+    _add_calibrate(sub)
+    _add_optimize_and_wind(sub)
+    _add_montecarlo(sub)
+    return parser
 
+
+def _add_flight_commands(sub) -> None:
+    """Run, compile, missions, atmosphere: one flight and the tools around it."""
     p = sub.add_parser("run", help="simulate a mission; print the summary, write history and plots")
     _add_mission(p)
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
@@ -58,6 +67,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("altitudes", nargs="+", metavar="ALTITUDE_M")
     p.add_argument("--json", action="store_true")
 
+
+def _add_payload_and_sweep(sub) -> None:
+    """Size-payload and sweep: batches of flights over one parameter."""
     p = sub.add_parser("size-payload", help="heaviest payload that still reaches Mach at altitude on re-entry")
     _add_mission(p)
     p.add_argument("--mach", type=float, default=6.8)
@@ -75,6 +87,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR")
     p.add_argument("--no-plots", action="store_true")
 
+
+def _add_calibrate(sub) -> None:
+    """Calibrate: fit parameters to targets (one flight or a campaign)."""
     p = sub.add_parser("calibrate", help="fit parameters so the summary matches targets")
     p.add_argument("mission", nargs="?", default=None,
                    help="mission file or built-in name (default: vsb30-v07; with --campaign, the "
@@ -99,6 +114,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "a target misses it")
     p.add_argument("--json", action="store_true")
 
+
+def _add_optimize_and_wind(sub) -> None:
+    """Optimize and wind-weighting: searches over launcher settings."""
     p = sub.add_parser("optimize", help="parameter values that maximise or minimise a summary "
                                         "quantity under constraints")
     _add_mission(p)
@@ -131,6 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR")
     p.add_argument("--no-plots", action="store_true")
 
+
+def _add_montecarlo(sub) -> None:
+    """Montecarlo: dispersed flights."""
     p = sub.add_parser("montecarlo", help="dispersed flights from the mission's [dispersion]")
     _add_mission(p)
     p.add_argument("-n", type=int, default=1000, dest="n")
@@ -149,7 +170,6 @@ def build_parser() -> argparse.ArgumentParser:
                         "0.01 s; --set integrator.method=... is respected)")
     p.add_argument("--resume", action="store_true",
                    help="continue an interrupted study from the chunks saved in --out")
-    return parser
 
 
 def _glue_values(argv: list[str]) -> list[str]:

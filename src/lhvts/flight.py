@@ -54,6 +54,14 @@ def resolve(mission, overrides=(), allow_code: bool = False) -> Mission:
     return load_mission(mission, overrides, allow_code=allow_code)
 
 
+def resolve_compiled(mission) -> Compiled:
+    """The compiled mission of a study: a Compiled as it is, else a Mission, a mission file
+    path or a built-in name, validated (:func:`resolve`) and compiled."""
+    if isinstance(mission, Compiled):
+        return mission
+    return compile_mission(resolve(mission))
+
+
 def bad_routine(c: Compiled, S) -> str | None:
     """The during-routine that returned a non-finite value in this flight (the engine marks
     the first one, ``userfn.check_outputs``), as a sentence; None if none did."""

@@ -183,23 +183,7 @@ def main(args) -> int:
             cmp_dir = out_dir / f"compare-{folder_name(other[0].name)}"
             written += _write_run(other[1], other[0], cmp_dir, fmt, notes=notes)
         if plots:
-            from lhvts import plots as P
-            written += P.figures([traj], out_dir, window=mission.window, missions=[mission],
-                                 notes=notes)
-            written += _ground_track(traj, mission, out_dir, notes)
-            if other is not None:
-                written += _ground_track(other[1], other[0], cmp_dir, notes)
-            if other is not None:
-                label_a = mission.name
-                if overrides:
-                    label_a += " (" + ", ".join(overrides) + ")"
-                label_b = other[0].name
-                if label_b == label_a:
-                    label_a, label_b = label_a + " (A)", label_b + " (B)"
-                written += P.figures([traj, other[1]], cmp_dir,
-                                     window=mission.window or other[0].window,
-                                     labels=[label_a, label_b], missions=[mission, other[0]],
-                                     notes=notes)
+            written += _figures(traj, mission, other, out_dir, cmp_dir, overrides, notes)
 
     summary = traj.summary()
     summary["events"] = _events(traj, mission)     # with the file's when / do
@@ -216,6 +200,32 @@ def main(args) -> int:
         real_stdout.flush()
         return 0
 
+    _print_report(summary, other, notes, written, out_dir)
+    return 0
+
+
+def _figures(traj, mission, other, out_dir: Path, cmp_dir, overrides, notes) -> list[Path]:
+    """The run's figures and ground track, and with --compare the overlay of both missions."""
+    from lhvts import plots as P
+    written = P.figures([traj], out_dir, window=mission.window, missions=[mission], notes=notes)
+    written += _ground_track(traj, mission, out_dir, notes)
+    if other is None:
+        return written
+    written += _ground_track(other[1], other[0], cmp_dir, notes)
+    label_a = mission.name
+    if overrides:
+        label_a += " (" + ", ".join(overrides) + ")"
+    label_b = other[0].name
+    if label_b == label_a:
+        label_a, label_b = label_a + " (A)", label_b + " (B)"
+    written += P.figures([traj, other[1]], cmp_dir, window=mission.window or other[0].window,
+                         labels=[label_a, label_b], missions=[mission, other[0]], notes=notes)
+    return written
+
+
+def _print_report(summary, other, notes, written, out_dir: Path) -> None:
+    """The readable summary (and the compared mission's), the notes and the files written."""
+    from lhvts.io import output
     print(output.summary_table(summary))
     if other is not None:
         print()
@@ -230,4 +240,3 @@ def main(args) -> int:
         except ValueError:
             shown = p
         print(f"  {shown}")
-    return 0

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lhvts.errors import InputError
+from lhvts.flight import resolve_compiled
 from lhvts.input import check_path_used, path_bounds
 from lhvts.studies.batch import FLAT, compile_mission, ensure_batch_compiled, nominal_value, run_batch
 
@@ -156,14 +157,6 @@ def _bounds(c, group: tuple[str, ...], user: dict) -> tuple[float, float, bool, 
     return lo, hi, lo_open, hi_open
 
 
-def _resolve(mission):
-    from lhvts.core.compile import Compiled
-    if isinstance(mission, Compiled):
-        return mission
-    from lhvts.flight import resolve
-    return compile_mission(resolve(mission))
-
-
 def fd_points(x: np.ndarray, s: np.ndarray, lb: np.ndarray, ub: np.ndarray,
               rel_step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The 2 n + 1 parameter rows of one evaluation: x itself, then x +- h along each axis
@@ -285,7 +278,7 @@ def calibrate(mission, params, targets, threads: int | None = None, rel_step: fl
     finite-difference neighbours of each group)."""
     from scipy.optimize import least_squares
 
-    c = _resolve(mission)
+    c = resolve_compiled(mission)
     tg = parse_targets(targets)
     groups = parse_params(params, c)
     tolerance = float(tolerance)

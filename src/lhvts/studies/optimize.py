@@ -247,12 +247,12 @@ def optimize(mission, params, objective: str, constraints=(), *, method: str = "
     ``feasible``), ``method`` (what ran), ``message``, ``evaluations``, ``batches``,
     ``engine_s``. See the module docstring."""
     from lhvts.studies.batch import ensure_batch_compiled, nominal_value
-    from lhvts.studies.calibrate import _resolve
+    from lhvts.flight import resolve_compiled
     if method not in ("auto", "gradient", "evolution"):
         raise InputError(f"unknown method {method!r} (auto, gradient, evolution)", key="--method")
     key, sign = parse_objective(objective)
     cons = parse_constraints(constraints)
-    c = _resolve(mission)
+    c = resolve_compiled(mission)
     groups, lo, hi = _parse_params(c, params)
     ensure_batch_compiled()
     prob = _Problem(c, groups, lo, hi, key, sign, cons, threads)

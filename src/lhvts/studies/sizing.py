@@ -38,6 +38,7 @@ import time
 import numpy as np
 
 from lhvts.errors import InputError
+from lhvts.flight import resolve_compiled
 from lhvts.studies.batch import compile_mission, ensure_batch_compiled, nominal_value, run_batch
 
 MACH_AT = "window.mach_at_altitude_max"
@@ -50,14 +51,6 @@ def _threads(threads: int | None) -> int:
     if threads is not None:
         return max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS))
     return int(numba.get_num_threads())
-
-
-def _resolve(mission):
-    from lhvts.core.compile import Compiled
-    if isinstance(mission, Compiled):
-        return mission
-    from lhvts.flight import resolve
-    return compile_mission(resolve(mission))
 
 
 class _Evaluator:
@@ -289,7 +282,7 @@ def size_payload(mission, mach: float, altitude_m: float, threads: int | None = 
         raise InputError(f"must be a finite altitude in metres, got {altitude_m}", key="--altitude-m")
     if not (math.isfinite(tol_kg) and tol_kg > 0.0):
         raise InputError(f"must be > 0, got {tol_kg}", key="tol_kg")
-    c = _resolve(mission)
+    c = resolve_compiled(mission)
     path = f"stage.{c.stage_names[-1]}.inert_mass_kg"
     nominal = nominal_value(c, path)
     nth = _threads(threads)

@@ -13,6 +13,7 @@ import time
 import numpy as np
 
 from lhvts.errors import InputError
+from lhvts.flight import resolve_compiled
 from lhvts.studies.batch import (compile_mission, ensure_batch_compiled, flat_keys,
                                  nominal_value, run_batch)
 
@@ -69,14 +70,6 @@ def parse_values(text: str) -> np.ndarray:
     return rounded if np.unique(rounded).size == n else vals
 
 
-def _resolve(mission):
-    from lhvts.core.compile import Compiled
-    if isinstance(mission, Compiled):
-        return mission
-    from lhvts.flight import resolve
-    return compile_mission(resolve(mission))
-
-
 def _check_path(c, path: str) -> None:
     """A path the mission ignores (its selector does not select it: ``environment.g0_mps2``
     without gravity = "constant") is bad input: the sweep would fly identical rows. Values the
@@ -94,7 +87,7 @@ def sweep(mission, path: str, values, threads: int | None = None) -> dict:
     result has ``value``, ``ok``, ``failure`` (the reason, or None) and every flat summary
     quantity (``studies.batch.FLAT``, None where it does not occur; the window's quantities only
     when the mission has a [window])."""
-    c = _resolve(mission)
+    c = resolve_compiled(mission)
     path = str(path).strip()
     _check_path(c, path)        # a path its selector ignores (names the selector)
     nominal_value(c, path)      # InputError (did-you-mean) for an unknown or non-numeric path
