@@ -210,3 +210,38 @@ def test_input_layer_files_and_functions_are_short():
     assert [f for p in files for f in _long_functions(p, 80)] == []
     shim = ast.parse((SRC / "io" / "mission.py").read_text(encoding="utf-8"))
     assert not [n for n in shim.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))]
+
+
+_NO_NUMBA = """
+import copy, dataclasses, json, sys
+import lhvts
+from lhvts.input import builtin_missions, check_mission, load_mission, mission_from_dict
+lhvts.load_mission("vsb30-v07")
+for name in builtin_missions():
+    m = load_mission(name)
+raw = copy.deepcopy(load_mission("vsb30-v07").raw)
+raw["event"].append({"when": "above:mach:2", "do": ["stop"]})       # a named aux quantity
+try:
+    mission_from_dict({**raw, "event": raw["event"] + [{"when": "above:machh:2", "do": ["stop"]}]})
+except lhvts.errors.InputError as e:
+    bad = str(e)
+m = mission_from_dict(raw)
+check_mission(dataclasses.replace(m, raw=None))
+print(json.dumps({"numba": "numba" in sys.modules, "bad": bad}))
+"""
+
+
+def test_loading_and_checking_missions_imports_no_numba():
+    """Oracle: sys.modules of a fresh interpreter after ``import lhvts``,
+    ``lhvts.load_mission("vsb30-v07")``, every built-in mission, a condition on a named
+    quantity (refused and accepted) and the Python path's check: the input layer reads the
+    registry's names, never the compiled engine, so numba is not imported."""
+    import json
+    import subprocess
+    import sys
+    p = subprocess.run([sys.executable, "-c", _NO_NUMBA], capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    assert out["numba"] is False
+    assert "unknown quantity 'machh'; did you mean 'mach'?" in out["bad"]

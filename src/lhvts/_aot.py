@@ -8,34 +8,13 @@ the old extension) is never used with newer sources."""
 
 from __future__ import annotations
 
-import hashlib
 import os
+
+from lhvts.core.sources import engine_files, engine_token  # noqa: F401  (setup.py, checkpoint)
 
 SIGNATURE = ("Tuple((int64, float64[::1], float64[:, ::1], float64[::1], int64[::1]))"
              "(float64[::1], int64[::1], float64[::1], boolean)")
 TOKEN_DIGITS = 15                # hex digits of the sources' sha256 compiled into the kernel
-
-
-def engine_files(folder: str | None = None) -> list[str]:
-    """The engine sources the kernel is compiled from: every ``.py`` file under ``core/``,
-    relative to the package folder, sorted."""
-    folder = folder or os.path.dirname(os.path.abspath(__file__))
-    core = os.path.join(folder, "core")
-    out = []
-    for root, dirs, files in os.walk(core):
-        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
-        out += [os.path.relpath(os.path.join(root, f), folder) for f in files if f.endswith(".py")]
-    return sorted(out)
-
-
-def engine_token(folder: str | None = None) -> str:
-    """sha256 of the engine sources (the files the kernel is compiled from)."""
-    folder = folder or os.path.dirname(os.path.abspath(__file__))
-    h = hashlib.sha256()
-    for name in engine_files(folder):
-        with open(os.path.join(folder, name), "rb") as f:
-            h.update(name.replace(os.sep, "/").encode() + b"\0" + f.read())
-    return h.hexdigest()
 
 
 def token_number(token: str) -> int:

@@ -26,7 +26,7 @@ import os as _os
 def guard_cache(pkg: str) -> bool:
     """Delete numba's cached engine code under ``pkg/core`` if the engine sources changed since
     it was recorded; returns True when it did."""
-    from lhvts._aot import engine_token
+    from lhvts.core.sources import engine_token
     core = _os.path.join(pkg, "core")
     cache = _os.path.join(core, "__pycache__")
     stamp = _os.path.join(cache, "lhvts-engine-token.txt")

@@ -114,7 +114,8 @@ def software_token() -> str:
 
 def _engine_sources() -> tuple[str, ...]:
     from lhvts._aot import engine_files    # every source under core/, then what makes the samples
-    return tuple(engine_files()) + ("studies/batch.py", "studies/dispersion.py", "io/mission.py")
+    inputs = sorted(f"input/{p.name}" for p in (Path(__file__).parent.parent / "input").glob("*.py"))
+    return tuple(engine_files()) + ("studies/batch.py", "studies/dispersion.py", *inputs)
 
 
 def _atomic_write_text(path: Path, text: str):

@@ -108,7 +108,7 @@ def _warm(token: str, payload) -> str:
 def _chunk_task(token: str, payload, seed: int, start: int, n: int):
     import os
 
-    from lhvts.studies.montecarlo import HOLD_TASKS, fly_chunk, hold_for_test
+    from lhvts.studies.mcflights import HOLD_TASKS, fly_chunk, hold_for_test
     hold_for_test(HOLD_TASKS, f"task-{os.getpid()}-{start}")     # tests only (montecarlo.HOLD_ENV)
     c = _compiled(token, payload)
     with _KERNEL_LOCK:
@@ -116,7 +116,7 @@ def _chunk_task(token: str, payload, seed: int, start: int, n: int):
 
 
 def _nominal_task(token: str, payload):
-    from lhvts.studies.montecarlo import fly_nominal
+    from lhvts.studies.mcflights import fly_nominal
     c = _compiled(token, payload)
     with _KERNEL_LOCK:
         return fly_nominal(c, _threads())
@@ -132,7 +132,7 @@ class DaskRun:
         from lhvts.extras import require
         require("dask", key="--scheduler")
         from distributed import Client
-        from lhvts.studies.montecarlo import mission_token
+        from lhvts.studies.mcflights import mission_token
         self.address = address
         try:
             self.client = Client(address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
