@@ -239,7 +239,7 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     check_status(c, status, S)
     summ = summary_dict(m.name, S, c.stage_names, m.window is not None, engine_s, m.integrator.method,
                         devices=c.devices)
-    summ["launch_site"] = launch_site(m)     # issue 13: where the flight starts
+    summ["launch_site"] = launch_site(m)     # where the flight starts
     why = bad_routine(c, S)
     summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, P) + wind_response_warnings(m)
                         + stability_warnings(m)
@@ -270,7 +270,7 @@ DEPLOY_Q_MIN_PA = 10.0     # below this the air cannot inflate a canopy (a drogu
 
 def deployment_warnings(summary: dict) -> list[str]:
     """A recovery device deployed above DEPLOY_Q_MAX_PA: a real canopy would not survive the
-    opening, the engine's drag assumes it holds (issue 12 item 4); deployed below
+    opening, the engine's drag assumes it holds; deployed below
     DEPLOY_Q_MIN_PA: it would not inflate (an event firing where it was not meant to, e.g. a
     mach_below: drogue near the apogee: give it an ``after`` condition)."""
     out = []
@@ -336,7 +336,7 @@ def with_notes(traj: Trajectory, notes: list[dict]) -> Trajectory:
 
 def event_notes(c: Compiled) -> dict[int, str]:
     """Event index -> a note for the event log: the deploy actions that do nothing because
-    their device is disabled (issue 12 item 4)."""
+    their device is disabled."""
     enabled = {(st, r.name): r.enabled for st, r in c.devices}
     notes = {}
     for e, (_, ev) in enumerate(c.events):

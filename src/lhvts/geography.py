@@ -1,5 +1,5 @@
 """Range-safety polygons on latitude/longitude: what a polygon is, which are refused, and which
-points lie inside. Pure numpy; the input layer (``io.mission``), the studies
+points lie inside. Pure numpy; the input layer (``lhvts.input``), the studies
 (``studies.impact``), the exports (``io.geo``) and the figures (``geoplots``) all take their
 polygon rules from here, so a polygon means one thing everywhere.
 

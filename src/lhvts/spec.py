@@ -77,7 +77,7 @@ class Aero:
     cd_scale: float = 1.0
     cl_scale: float = 1.0
     cl_alpha_per_rad: float = 0.0
-    # issue 14 item 4: heating (only the topmost stage's are used: the stack's nose)
+    # heating (only the topmost stage's are used: the stack's nose)
     nose_radius_m: float | None = None      # stagnation-point radius; None: no heating
     emissivity: float | None = None         # None: no radiative-equilibrium wall temperature
     sutton_graves_k: float | None = None    # None: 1.7415e-4 kg^0.5/m (Earth air)
@@ -96,7 +96,7 @@ class Aero:
     fin_cant_deg: float = 0.0
 
 
-# issue 12 item 4: recovery
+# recovery
 @dataclass(frozen=True)
 class Reefing:
     """A reefed stage of a recovery device: drag area ``cds_m2`` held for ``duration_s`` (counted
@@ -137,8 +137,8 @@ class Stage:
     inert_mass_kg: float
     motor: Motor | None = None
     aero: Aero | None = None
-    recovery: tuple[Recovery, ...] = ()           # issue 12 item 4
-    aero_configs: tuple[AeroConfig, ...] = ()     # issue 12 item 4
+    recovery: tuple[Recovery, ...] = ()
+    aero_configs: tuple[AeroConfig, ...] = ()
     mass_properties: "MassProperties | None" = None   # the rigid model
 
 
@@ -241,13 +241,13 @@ class Dynamics:
 @dataclass(frozen=True)
 class Guidance:
     """The vehicle's limits on attitude commands and the alpha schedule (docs/model.md,
-    "Guidance"; issue 14 item 3). None: no limit."""
+    "Guidance"). None: no limit."""
 
     max_pitch_rate_dps: float | None = None   # the axis turns no faster (inertial rate)
     max_alpha_deg: float | None = None        # a commanded |alpha| is at most this
     alpha_schedule: Table | None = None       # axes ("time_s",) since the action, or ("mach",);
                                               # values alpha in deg
-    bank_schedule: Table | None = None        # issue 13: bank_deg vs time_s since the action
+    bank_schedule: Table | None = None        # bank_deg vs time_s since the action
 
 
 @dataclass(frozen=True)
@@ -400,7 +400,7 @@ class Mission:
     dispersion: tuple[tuple[str, Distribution], ...] = ()
     routines: tuple[Routine, ...] = ()          # user code (docs/routines.md)
     range_safety: RangeSafety | None = None     # the range's safety area (no effect on flights)
-    pitch_program_azimuth: Table | None = None  # issue 13: the program's axis azimuth vs time, deg
+    pitch_program_azimuth: Table | None = None  # the program's axis azimuth vs time, deg
     wind_dispersion: WindDispersion | None = None   # [dispersion.wind]: the profile error
     sounding_atmosphere: SoundingAtmosphere | None = None   # the sounding's T, p (environment.sounding)
     allow_code: bool = field(default=False, compare=False)   # the user allows the routines to run

@@ -77,7 +77,7 @@ def write_outputs(result, stats: dict, folder: Path, fmt: str, plots: bool) -> l
     _atomic_write(st, lambda p: p.write_text(json.dumps(stats, indent=2, allow_nan=False) + "\n",
                                              encoding="utf-8"))
     written.append(st)
-    from lhvts.io import geo                                     # issue 13: GIS exports
+    from lhvts.io import geo                                     # GIS exports
     features = result.impact_geo_features(stats.get("impact_dispersion"))
     written.append(geo.write_geojson(folder / IMPACTS_GEOJSON, features))
     written.append(geo.write_kml(folder / IMPACTS_KML, features, name=f"{result.mission} impacts"))
@@ -135,7 +135,7 @@ def report(stats: dict) -> str:
         s = stats[key]
         lines.append(f"{label:<24}" + "".join(f"{_fmt(s[k], scale):>11}" for k in
                                                ("mean", "std", "p05", "p50", "p95", "nominal")))
-    # issue 14 item 4: heating, when the topmost stage has a nose radius (no nominal column)
+    # heating, when the topmost stage has a nose radius (no nominal column)
     for label, key, scale in (("max heat flux [kW/m2]", "max_heat_flux.value_Wpm2", 1e3),
                               ("heat load [MJ/m2]", "heat_load_Jpm2", 1e6),
                               ("peak wall temp. [K]", "max_wall_temperature.value_K", 1.0)):
@@ -158,7 +158,7 @@ def report(stats: dict) -> str:
             s = w["duration_s"]
             lines.append(f"  {'duration [s]':<22}" + "".join(f"{_fmt(s[k]):>11}" for k in
                                                             ("mean", "std", "p05", "p50", "p95")))
-    q = stats.get("quantities") or {}                                       # issue 12 item 4
+    q = stats.get("quantities") or {}
     if (q.get("recovery.descent_time_s") or {}).get("count"):
         lines.append("")
         lines.append("recovery (flights whose devices deployed before impact):")
@@ -203,7 +203,7 @@ def _share_lines(stats: dict, outs: list, width: int) -> list[str]:
 
 
 def impact_lines(d: dict | None) -> list[str]:
-    """The readable lines of the ``impact_dispersion`` block (issue 13)."""
+    """The readable lines of the ``impact_dispersion`` block."""
     if not d:
         return []
     nom = d.get("nominal")

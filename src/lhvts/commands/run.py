@@ -46,7 +46,7 @@ def _events(traj, mission) -> list[dict]:
                 for key in ("when", "after", "delay_s", "do"):
                     if key in ev:
                         d[key] = ev[key]
-        if "note" in e:                    # e.g. a deploy of a disabled device (issue 12 item 4)
+        if "note" in e:                    # e.g. a deploy of a disabled device
             d["note"] = e["note"]
         d.update({k: v for k, v in e.items() if k not in d})    # its state
         out.append(d)
@@ -66,7 +66,7 @@ TRACK_KML = "track.kml"
 
 
 def _write_geo(traj, mission, folder: Path, notes: list) -> list[Path]:
-    """track.geojson and track.kml (issue 13): ground track, events, impact, range-safety area."""
+    """track.geojson and track.kml: ground track, events, impact, range-safety area."""
     from lhvts.io import geo
     features = geo.trajectory_features(traj, _events(traj, mission), mission.range_safety, notes)
     return [geo.write_geojson(folder / TRACK_GEOJSON, features),

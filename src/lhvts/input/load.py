@@ -111,7 +111,7 @@ def _file_refs(raw: Mapping) -> list[tuple[str, str]]:
             d = st.get(sub)
             if isinstance(d, dict):
                 refs.extend((f"stage[{i}].{sub}.{k}", d[k]) for k in keys if isinstance(d.get(k), str))
-        configs = st.get("aero_config")                                     # issue 12 item 4
+        configs = st.get("aero_config")
         for j, d in enumerate(configs if isinstance(configs, list) else []):
             if isinstance(d, dict):
                 refs.extend((f"stage[{i}].aero_config[{j}].{k}", d[k])

@@ -145,7 +145,7 @@ def _slots(raw: Mapping) -> Iterator[_Slot]:
                     yield _Slot(f"stage.{name}.{sub}.{key}", key, ks,
                                 _sub(st, sub, f"stage '{name}' has no [stage.{sub}] section"),
                                 present and _applies(ks, subd, _SCHEMA[sub]))
-            devices = st.get("recovery")                                    # issue 12 item 4
+            devices = st.get("recovery")
             for dev in devices if isinstance(devices, list) else []:
                 if not isinstance(dev, dict) or not isinstance(dev.get("name"), str):
                     continue
@@ -164,7 +164,7 @@ def _slots(raw: Mapping) -> Iterator[_Slot]:
                                 lambda create, ev=ev: ev, True)
                 yield from _event_number_slots(i, ev)
     routines = raw.get("routine")
-    if isinstance(routines, list):      # issue 14: routine.<i>.parameters.<name>
+    if isinstance(routines, list):      # routine.<i>.parameters.<name>
         for i, r in enumerate(routines):
             params = r.get("parameters") if isinstance(r, dict) else None
             if isinstance(params, dict):
@@ -174,7 +174,7 @@ def _slots(raw: Mapping) -> Iterator[_Slot]:
                     yield _Slot(f"routine.{i}.parameters.{name}", name, _Key(kind),
                                 lambda create, p=params: p, True)
             states = r.get("states") if isinstance(r, dict) else None
-            if isinstance(states, list):    # issue 14: routine.<i>.initial.<state> (default 0)
+            if isinstance(states, list):    # routine.<i>.initial.<state> (default 0)
                 for name in states:
                     if isinstance(name, str):
                         yield _Slot(f"routine.{i}.initial.{name}", name, _Key("number", 0.0),
@@ -305,7 +305,7 @@ def path_rule(mission: spec.Mission, path: str) -> _Key | None:
         return _SCHEMA["stage"].get(parts[2])
     if head == "stage" and len(parts) == 4 and parts[2] in ("motor", "aero", "mass_properties"):
         return _SCHEMA[parts[2]].get(parts[3])
-    if head == "stage" and len(parts) == 5 and parts[2] == "recovery":       # issue 12 item 4
+    if head == "stage" and len(parts) == 5 and parts[2] == "recovery":
         return _SCHEMA["recovery"].get(parts[4])
     if head == "stage" and len(parts) >= 5 and parts[2] == "geometry":
         from lhvts.input.geometry import geometry_rule

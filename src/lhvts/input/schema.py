@@ -131,7 +131,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "inert_mass_kg": _Key("number", _REQ, (">0",)),
         "motor": _Key("section"),
         "aero": _Key("section"),
-        # issue 12 item 4: recovery
+        # recovery devices and alternative aerodynamic configurations
         "recovery": _Key("tables"),
         "aero_config": _Key("tables"),
         "mass_properties": _Key("section"),          # the rigid model
@@ -174,7 +174,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "cd_scale": _num(_A, "cd_scale", ">=0"),
         "cl_scale": _num(_A, "cl_scale", ">=0"),
         "cl_alpha_per_rad": _num(_A, "cl_alpha_per_rad"),
-        # issue 14 item 4: heating (the topmost stage only)
+        # heating (the topmost stage only)
         "nose_radius_m": _num(_A, "nose_radius_m", ">0"),
         "emissivity": _num(_A, "emissivity", ">0", "<=1", needs=("nose_radius_m", _PRESENT)),
         "sutton_graves_k": _num(_A, "sutton_graves_k", ">0", needs=("nose_radius_m", _PRESENT)),
@@ -188,7 +188,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "roll_forcing_per_rad": _Key("coefficient"),
         "fin_cant_deg": _num(_A, "fin_cant_deg", ">-90", "<90"),
     },
-    # issue 12 item 4: recovery
+    # a recovery device ([[stage.recovery]]) and its reefing stages
     "recovery": {
         "name": _Key("string", _REQ),
         "cds_m2": _Key("number", _REQ, (">0",)),
@@ -212,14 +212,14 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "delay_s": _Key("number", 0.0, (">=0",)),
         "do": _Key("list", _REQ),
     },
-    # issue 14 item 3: guidance (the vehicle's limits on attitude commands, the alpha schedule)
+    # guidance (the vehicle's limits on attitude commands, the alpha schedule)
     "guidance": {
         "max_pitch_rate_dps": _num(spec.Guidance, "max_pitch_rate_dps", ">0"),
         "max_alpha_deg": _num(spec.Guidance, "max_alpha_deg", ">0", "<90"),
         "alpha_schedule": _Key("table"),
         "bank_schedule": _Key("table"),
     },
-    "routine": {            # issue 14: routines (docs/routines.md)
+    "routine": {            # routines (docs/routines.md)
         "kind": _Key("string", _REQ, choices=("before", "during", "after")),
         "file": _Key("string", _REQ),
         "function": _Key("string", _REQ),
@@ -238,7 +238,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "altitude_max_m": _Key("number", _REQ),
         "altitude_min_m": _Key("number", _dflt(spec.Window, "altitude_min_m")),
     },
-    # issue 13: the range-safety area (no effect on the flight; Monte Carlo and exports)
+    # the range-safety area (no effect on the flight; Monte Carlo and exports)
     "range_safety": {
         "name": _Key("string"),
         "latitude_deg": _Key("numbers", _REQ, (">=-90", "<=90")),

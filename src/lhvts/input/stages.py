@@ -119,7 +119,7 @@ def _coefficient(value, name: str, key: str, rule: str, ctx):
 
 
 def _check_nose(stages, ctx) -> None:
-    """issue 14 item 4: only the topmost stage (the last) carries the nose radius: stages leave
+    """Only the topmost stage (the last) carries the nose radius: stages leave
     the stack from the bottom, so the stack's nose is the last stage for the whole flight."""
     for st in stages[:-1]:
         if st.aero is not None and st.aero.nose_radius_m is not None:
@@ -129,7 +129,7 @@ def _check_nose(stages, ctx) -> None:
                           f"stage.{st.name}.aero.nose_radius_m")
 
 
-# issue 12 item 4: recovery devices and alternative aerodynamic configurations
+# recovery devices and alternative aerodynamic configurations
 
 def _check_item_name(name, key: str, noun: str, seen, ctx) -> None:
     """A device or configuration name: a string usable in parameter paths and actions, unique
@@ -263,7 +263,7 @@ def _stages(raw_stages, atmosphere: str, ctx) -> tuple[spec.Stage, ...]:
         if aero is None and atmosphere != "none":
             raise ctx.err("missing [stage.aero]: the aerodynamics of the stack from this stage up "
                           f"are required (the atmosphere is '{atmosphere}')", f"{prefix}.aero")
-        recovery = _recoveries(v["recovery"], prefix, ctx)                   # issue 12 item 4
+        recovery = _recoveries(v["recovery"], prefix, ctx)
         configs = _aero_configs(v["aero_config"], prefix, aero is not None, ctx)
         mass_props = None
         if v["mass_properties"] is not None:             # the rigid model

@@ -113,7 +113,7 @@ def _reserved_names() -> set[str]:
 
 
 def check_states(states, initial, prefix, ctx) -> None:
-    """issue 14 items 2, 5: a states routine's names (identifiers, distinct, no built-in column
+    """A states routine's names (identifiers, distinct, no built-in column
     or quantity) and initial values (finite numbers, one per state)."""
     if not isinstance(states, (list, tuple)) or not states or not all(
             isinstance(x, str) and _IDENT.fullmatch(x) for x in states):

@@ -121,7 +121,7 @@ def _spec_stages(m: spec.Mission, ctx) -> dict[str, spec.Stage]:
         elif m.environment.atmosphere != "none":
             raise ctx.err("missing aero: the aerodynamics of the stack from this stage up are "
                           f"required (the atmosphere is '{m.environment.atmosphere}')", f"{prefix}.aero")
-        _spec_recovery(st, prefix, ctx)                                     # issue 12 item 4
+        _spec_recovery(st, prefix, ctx)
         by_name[st.name] = st
     _check_nose(list(stages), ctx)
     return by_name
@@ -129,7 +129,7 @@ def _spec_stages(m: spec.Mission, ctx) -> dict[str, spec.Stage]:
 
 def _spec_recovery(st: spec.Stage, prefix: str, ctx) -> None:
     """The schema's rules on a Python-built stage's recovery devices and aerodynamic
-    configurations (issue 12 item 4)."""
+    configurations."""
     for field, cls in (("recovery", spec.Recovery), ("aero_configs", spec.AeroConfig)):
         items = getattr(st, field)
         if not isinstance(items, (tuple, list)):

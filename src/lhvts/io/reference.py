@@ -92,7 +92,7 @@ def _cell(text: str) -> str:
 
 
 def _header(section: str) -> str:
-    if section == "reefing":                                                # issue 12 item 4
+    if section == "reefing":
         return "[[stage.recovery]] reefing = [{...}]"
     if section in _SCHEMA["geometry"]:                                     # inside the geometry
         return ("[stage.geometry.nose]" if section == "nose"

@@ -22,7 +22,7 @@ SECTIONS: dict[str, str] = {
              "inert section.",
     "aero": "Aerodynamics of the stack from this stage up (this stage and everything above it). "
             "Required unless the atmosphere is `\"none\"`.",
-    # issue 12 item 4: recovery
+    # recovery devices
     "recovery": "Optional, any number per stage: recovery devices (parachutes, drag devices) "
                 "opened by a `deploy:` action. Once deployed, a device's drag q CdS(t) along "
                 "-v_A adds to the stack's drag while its stage is attached, whatever the stage's "
@@ -292,7 +292,7 @@ KEYS: dict[tuple[str, str], str] = {
                               "about the axis b (clockwise seen from behind). In a rigid flight "
                               "it needs `roll_forcing_per_rad` and `roll_damping_per_rad`; the "
                               "roll rate tends to -2 V C_l_delta cant / (C_lp d).",
-    # issue 14 item 4: heating
+    # stagnation-point heating
     ("aero", "nose_radius_m"): "Stagnation-point nose radius R_n of the stack's nose; only on the "
                                "topmost (last) stage. Turns on the heating outputs: cold-wall "
                                "Sutton-Graves heat flux k sqrt(rho/R_n) V^3, heat load, summary "
@@ -512,7 +512,7 @@ SUMMARY: dict[str, str] = {
               "`altitude_max_m`. Inside the window: min and max of the heat flux (null without "
               "`nose_radius_m`), of q alpha and of the unit Reynolds number, taken at the "
               "integrator's step ends, the located window edges and the located heat-flux maxima.",
-    # issue 14 item 4: heating
+    # stagnation-point heating
     "max_heat_flux": "Largest stagnation-point heat flux of the whole flight (cold wall, "
                      "Sutton-Graves), located on the integrator's step where q >= 1 Pa; null "
                      "when the topmost stage has no `nose_radius_m`.",

@@ -133,7 +133,7 @@ def parse_bounds(items) -> dict[str, tuple[float, float]]:
 
 def _bounds(c, group: tuple[str, ...], user: dict) -> tuple[float, float, bool, bool]:
     """(lower, upper, lower excluded, upper excluded) of a parameter: the mission file's ranges
-    (``io.mission.path_bounds``) of every path of the group, within the user's ``--bounds``."""
+    (``input.path_bounds``) of every path of the group, within the user's ``--bounds``."""
     lo, hi, lo_open, hi_open = -math.inf, math.inf, False, False
     for p in group:
         a, b, ao, bo = path_bounds(c.mission, p)

@@ -124,7 +124,7 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
                      f"flights ({int(occurs.sum())} of {n_ok})", fontsize=11)
         out.append(_save(fig, folder / "window.png"))
         plt.close(fig)
-        # issue 12 item 7: the window's duration (its longest contiguous part on descent)
+        # the window's duration (its longest contiguous part on descent)
         dur = (result.column("window.descent.time_end_s")
                - result.column("window.descent.time_start_s"))[ok]
         nom = result.nominal("window.descent.time_end_s") - result.nominal("window.descent.time_start_s")
@@ -137,7 +137,7 @@ def write_figures(result, stats: dict, folder: Path) -> list[Path]:
     if scatter is not None:
         out.append(scatter)
 
-    # issue 13: the impacts about the nominal with the ellipses and the range-safety polygon
+    # the impacts about the nominal with the ellipses and the range-safety polygon
     block = stats.get("impact_dispersion")
     if block and block.get("nominal"):
         from lhvts import geoplots

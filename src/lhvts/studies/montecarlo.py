@@ -232,8 +232,8 @@ class MonteCarloResult:
     execution: dict = field(default_factory=dict, compare=False)  # workers, scheduler, timing
     invalid: dict = field(default_factory=dict)  # flight -> why its sample breaks the mission's rules
     user_keys: tuple = ()        # after-routines' quantities (user.<name>), after the engine's in S
-    range_safety: object = None  # the mission's spec.RangeSafety (issue 13), or None
-    launch_site: dict | None = None   # ``launch_site(mission)`` (issue 13)
+    range_safety: object = None  # the mission's spec.RangeSafety, or None
+    launch_site: dict | None = None   # ``launch_site(mission)``
     wind_normals: np.ndarray | None = None   # (n, 2k) the wind error's normals (studies.winddisp)
     wind_dispersion: object = None   # the mission's spec.WindDispersion, when the wind is dispersed
 
@@ -417,7 +417,7 @@ class MonteCarloResult:
                           "north independent, added to the flown wind"}
             if self.wind_normals is not None else None)
         out["sensitivity"] = self.sensitivity()
-        out["impact_dispersion"] = self.impact_dispersion()        # issue 13
+        out["impact_dispersion"] = self.impact_dispersion()
         out["quantities"] = {key: stats(self.column(key)[ok]) for key in self._keys()}
         if self.user_keys:       # after-routines' quantities (docs/routines.md), with the nominal
             out["user"] = {key[len("user."):]: stats(self.column(key)[ok])
