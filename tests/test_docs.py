@@ -94,7 +94,9 @@ def test_reference_module_prints_the_page():
 def test_reference_describes_every_schema_entry_and_nothing_else():
     """Oracle: the validator's schema objects (lhvts.input); a key, section, condition or
     action without a description (or a description of one that no longer exists) fails."""
-    from lhvts.input.schema import _ACTION_FORMS, _COND_FORMS, _COND_NUMBER, _COND_PLAIN, _COND_QUANTITY, _COND_STAGE, _SCHEMA, _TOP_KEYS
+    from lhvts.input.schema import (
+        _ACTION_FORMS, _COND_FORMS, _COND_NUMBER, _COND_PLAIN, _COND_QUANTITY, _COND_STAGE,
+        _SCHEMA, _TOP_KEYS)
     from lhvts.io import reference as R
 
     keys = {(s, k) for s, ks in _SCHEMA.items() for k in ks}

@@ -36,11 +36,11 @@ section that applies, its default (``stage.S31.motor.thrust_scale`` is 1.0 when 
 """
 
 from lhvts.input.build import mission_from_dict, raw_is_current
-from lhvts.input.load import (BUILTIN_DIR, DEFAULT_MISSION, builtin_missions, builtin_path,
-                              input_hash, load_mission)
-from lhvts.input.paths import (apply_overrides, check_path_used, get_path, numeric_paths,
-                               parse_override, parse_value, path_bounds, path_rule,
-                               sample_violations, set_path)
+from lhvts.input.load import (
+    BUILTIN_DIR, DEFAULT_MISSION, builtin_missions, builtin_path, input_hash, load_mission)
+from lhvts.input.paths import (
+    apply_overrides, check_path_used, get_path, numeric_paths, parse_override, parse_value,
+    path_bounds, path_rule, sample_violations, set_path)
 from lhvts.input.usercode import ALLOW_CODE_FLAG, check_code_allowed
 from lhvts.input.validate import check_mission
 

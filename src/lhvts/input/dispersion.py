@@ -8,8 +8,7 @@ from typing import Mapping
 from lhvts import spec
 from lhvts.errors import InputError
 from lhvts.input.context import _check_unknown, _fmt, _number, _what
-from lhvts.input.paths import (
-    _close_path, _find, _path_hint, _slots, check_path_used, numeric_paths)
+from lhvts.input.paths import _close_path, _find, _path_hint, _slots, check_path_used, numeric_paths
 from lhvts.input.tables import _num_list
 
 

@@ -16,8 +16,7 @@ from typing import Any, Callable, Iterable, Iterator, Mapping
 from lhvts import spec
 from lhvts.errors import InputError
 from lhvts.input.checks import ground_violation
-from lhvts.input.context import (
-    _OPS, _applies, _fmt, _is_number, _needs_message, _spec_value, _what)
+from lhvts.input.context import _OPS, _applies, _fmt, _is_number, _needs_message, _spec_value, _what
 from lhvts.input.grammar import _split
 from lhvts.input.schema import (
     _ACTION_NUMBER, _ACTION_RANGES, _COND_NUMBER, _COND_QUANTITY, _Key, _PLAIN_SECTIONS, _REQ,
@@ -153,7 +152,7 @@ def _slots(raw: Mapping) -> Iterator[_Slot]:
                     if key != "name":               # the scalars, and reefing (for --set)
                         yield _Slot(f"stage.{name}.recovery.{dev['name']}.{key}", key, ks,
                                     lambda create, dev=dev: dev, True)
-            from lhvts.input.geometry import geometry_slots        # [stage.geometry]'s keys
+            from lhvts.input.geometry import geometry_slots # [stage.geometry]'s keys
             yield from geometry_slots(name, st)
     events = raw.get("event")
     if isinstance(events, list):

@@ -274,7 +274,7 @@ def _stages(raw_stages, atmosphere: str, ctx) -> tuple[spec.Stage, ...]:
                               recovery=recovery, aero_configs=configs,
                               mass_properties=mass_props))
     _check_nose(out, ctx)
-    from lhvts.input.geometry import apply_geometry          # [stage.geometry] -> the aero tables
+    from lhvts.input.geometry import apply_geometry # [stage.geometry] -> the aero tables
     return apply_geometry(raw_stages, tuple(out), ctx)
 
 def _spec_stage_name(name, i, seen, ctx) -> None:

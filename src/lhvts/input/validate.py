@@ -11,13 +11,12 @@ from lhvts import spec
 from lhvts.core.tablepack import check_breakpoints, check_values
 from lhvts.errors import InputError
 from lhvts.input.checks import (
-    _check_ground, _check_initial_velocity, _check_integrator, _check_launch, _check_range_safety,
-    _check_window)
+    _check_ground, _check_initial_velocity, _check_integrator, _check_launch,
+    _check_range_safety, _check_window)
 from lhvts.input.context import (
-    _Ctx, _applies, _fmt, _is_number, _join, _needs_message, _scalar, _spec_value, _unknown, _what)
+    _Ctx, _applies, _fmt, _is_number, _join, _needs_message, _scalar, _spec_value, _what)
 from lhvts.input.events import check_events
-from lhvts.input.schema import (
-    BASE_AERO_CONFIG, _ACTION_NAMES, _ACTION_NUMBER, _COND_NUMBER, _COND_PLAIN, _COND_QUANTITY, _COND_STAGE, _DYNAMICS_MODELS, _Key, _SCALAR, _SCHEMA, _TABLES, _TURNING_FRAMES, _dflt)
+from lhvts.input.schema import BASE_AERO_CONFIG, _Key, _SCALAR, _SCHEMA, _TABLES, _dflt
 from lhvts.input.stages import _check_item_name, _check_nose, _check_recovery, _spec_stage_name
 from lhvts.input.usercode import _DURING_HOOKS, _IDENT, _ROUTINE_KINDS, check_states
 

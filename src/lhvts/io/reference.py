@@ -30,7 +30,10 @@ import sys
 import numpy as np
 
 from lhvts.input.paths import _slots
-from lhvts.input.schema import _ACTION_FORMS, _COND_FORMS, _COND_NUMBER, _COND_PLAIN, _COND_QUANTITY, _COND_STAGE, _DYNAMICS_MODELS, _PLAIN_SECTIONS, _PRESENT, _REQ, _SCHEMA, _TABLES, _TOP_KEYS, _TURNING_FRAMES
+from lhvts.input.schema import (
+    _ACTION_FORMS, _COND_FORMS, _COND_NUMBER, _COND_PLAIN, _COND_QUANTITY, _COND_STAGE,
+    _DYNAMICS_MODELS, _PLAIN_SECTIONS, _PRESENT, _REQ, _SCHEMA, _TABLES, _TOP_KEYS,
+    _TURNING_FRAMES)
 from lhvts.io.reference_text import (  # noqa: F401  (the page's texts, re-exported)
     SECTIONS, KEYS, CONDITIONS, CONDITION_UNITS, ACTIONS, SUMMARY, UNITS, RULES,
 )
