@@ -1,2 +1,3 @@
-"""Input and output: mission files (TOML -> validated ``lhvts.spec.Mission``) and result files
-(history, summary, events), written atomically. Nothing here integrates a flight."""
+"""Output: result files (history, summary, events; written atomically), GeoJSON/KML exports and
+the generated mission-file reference page. Nothing here integrates a flight. Mission files are
+read by :mod:`lhvts.input` (``lhvts.io.mission`` re-exports its public names)."""
