@@ -25,7 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from lhvts.errors import InputError
-from lhvts.io.mission import check_path_used, path_bounds
+from lhvts.flight import resolve_compiled
+from lhvts.input import check_path_used, path_bounds
 from lhvts.studies.batch import FLAT, compile_mission, ensure_batch_compiled, nominal_value, run_batch
 
 REL_STEP = 1e-4
@@ -132,7 +133,7 @@ def parse_bounds(items) -> dict[str, tuple[float, float]]:
 
 def _bounds(c, group: tuple[str, ...], user: dict) -> tuple[float, float, bool, bool]:
     """(lower, upper, lower excluded, upper excluded) of a parameter: the mission file's ranges
-    (``io.mission.path_bounds``) of every path of the group, within the user's ``--bounds``."""
+    (``input.path_bounds``) of every path of the group, within the user's ``--bounds``."""
     lo, hi, lo_open, hi_open = -math.inf, math.inf, False, False
     for p in group:
         a, b, ao, bo = path_bounds(c.mission, p)
@@ -154,14 +155,6 @@ def _bounds(c, group: tuple[str, ...], user: dict) -> tuple[float, float, bool, 
         if uhi < hi or (uhi == hi and not hi_open):
             hi, hi_open = uhi, False
     return lo, hi, lo_open, hi_open
-
-
-def _resolve(mission):
-    from lhvts.core.compile import Compiled
-    if isinstance(mission, Compiled):
-        return mission
-    from lhvts.flight import resolve
-    return compile_mission(resolve(mission))
 
 
 def fd_points(x: np.ndarray, s: np.ndarray, lb: np.ndarray, ub: np.ndarray,
@@ -285,7 +278,7 @@ def calibrate(mission, params, targets, threads: int | None = None, rel_step: fl
     finite-difference neighbours of each group)."""
     from scipy.optimize import least_squares
 
-    c = _resolve(mission)
+    c = resolve_compiled(mission)
     tg = parse_targets(targets)
     groups = parse_params(params, c)
     tolerance = float(tolerance)
@@ -355,7 +348,7 @@ def _check_valid(c, parameters: dict[str, float]) -> None:
     """The fitted values must make a valid mission (the kernel does not re-validate inputs)."""
     from pathlib import Path
 
-    from lhvts.io.mission import apply_overrides, mission_from_dict
+    from lhvts.input import apply_overrides, mission_from_dict
     m = c.mission
     raw = apply_overrides(m.raw, parameters, file=m.source)
     mission_from_dict(raw, source=m.source, base_dir=Path(m.source).parent if m.source else None,

@@ -195,7 +195,7 @@ def _evolution(prob: _Problem, n: int, seed: int, generations: int):
 
 
 def _parse_params(c, params) -> tuple[list, np.ndarray, np.ndarray]:
-    from lhvts.io.mission import check_path_used, path_bounds
+    from lhvts.input import check_path_used, path_bounds
     from lhvts.studies.batch import nominal_value
     items = [params] if isinstance(params, str) else list(params)
     bounds = parse_bounds(params if isinstance(params, dict) else items)
@@ -247,12 +247,12 @@ def optimize(mission, params, objective: str, constraints=(), *, method: str = "
     ``feasible``), ``method`` (what ran), ``message``, ``evaluations``, ``batches``,
     ``engine_s``. See the module docstring."""
     from lhvts.studies.batch import ensure_batch_compiled, nominal_value
-    from lhvts.studies.calibrate import _resolve
+    from lhvts.flight import resolve_compiled
     if method not in ("auto", "gradient", "evolution"):
         raise InputError(f"unknown method {method!r} (auto, gradient, evolution)", key="--method")
     key, sign = parse_objective(objective)
     cons = parse_constraints(constraints)
-    c = _resolve(mission)
+    c = resolve_compiled(mission)
     groups, lo, hi = _parse_params(c, params)
     ensure_batch_compiled()
     prob = _Problem(c, groups, lo, hi, key, sign, cons, threads)
