@@ -199,12 +199,11 @@ def _long_functions(path: Path, limit: int) -> list[str]:
 
 
 def test_input_layer_files_and_functions_are_short():
-    """Oracle: line counts of src/lhvts/input, src/lhvts/cli.py and src/lhvts/commands (the
-    project's limits: files <= 800 lines, functions <= 80), and lhvts/io/mission.py is only a
-    re-export (no function of its own)."""
-    files = sorted((SRC / "input").glob("*.py")) + [SRC / "cli.py"] + \
-        sorted((SRC / "commands").glob("*.py"))
-    long_files = [f"{p.name} ({n})" for p in files
+    """Oracle: line counts of every module of src/lhvts (the project's limits: files <= 800
+    lines, functions <= 80), and lhvts/io/mission.py is only a re-export (no function of its
+    own)."""
+    files = sorted(p for p in SRC.rglob("*.py") if "__pycache__" not in p.parts)
+    long_files = [f"{p.relative_to(SRC)} ({n})" for p in files
                   if (n := len(p.read_text(encoding="utf-8").splitlines())) > 800]
     assert long_files == []
     assert [f for p in files for f in _long_functions(p, 80)] == []
