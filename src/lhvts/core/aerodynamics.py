@@ -19,8 +19,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.layout import (
     IC_CDP_KIND, IC_CDP_TAB, IC_CD_KIND, IC_CD_TAB, IC_CL_KIND, IC_CL_TAB, IR_ENABLED, IR_REEF_TAB,
     IR_STAGE, IS_CDP_KIND, IS_CDP_TAB, IS_CD_KIND, IS_CD_TAB, IS_CL_KIND, IS_CL_TAB, IS_HAS_AERO,
@@ -43,7 +42,7 @@ RAD = math.pi / 180.0
 V_MIN_MPS = 1e-9         # below this air speed there is no direction of v_A (no alpha, no lift)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def coefficient(T, off, kind, mach, alpha_deg, odd):
     """A CD or CL table lookup. Alpha tables that start at alpha >= 0 are mirrored to negative
     alpha: even (CD) or odd (CL, ``odd`` true)."""
@@ -67,7 +66,7 @@ def coefficient(T, off, kind, mach, alpha_deg, odd):
     return 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def flow_angles(v_A_x, v_A_y, v_A_z, v_A, b_x, b_y, b_z, n_x, n_y, n_z, bank):
     """(alpha, lift direction e_L (3)) of the axis b with pitch axis n in the air-relative
     velocity v_A (|v_A| > 0).
@@ -100,7 +99,7 @@ def flow_angles(v_A_x, v_A_y, v_A_z, v_A, b_x, b_y, b_z, n_x, n_y, n_z, bank):
     return alpha, l_x, l_y, l_z
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def aero_tables(k, I, M):
     """(CD offset, kind, CL offset, kind, power-on CD offset, kind) of stage k's configuration in
     force: its own [stage.aero], or the alternative configuration of an aero_config: action."""
@@ -114,7 +113,7 @@ def aero_tables(k, I, M):
             I[ic + IC_CDP_TAB], I[ic + IC_CDP_KIND])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def aero_forces(q_Pa, mach, alpha, burning, P, I, T, M):
     """(drag_N, lift_N) of the configuration flying at angle of attack alpha (``flow_angles``);
     zero without air or aerodynamics."""
@@ -143,7 +142,7 @@ def aero_forces(q_Pa, mach, alpha, burning, P, I, T, M):
 
 # ---- recovery devices: their drag, deployment and breakpoints
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def _opening(T, off, j, cds_full):
     """(level, duration) of opening j of a device: its reefed stages (packed at ``off``:
     [n, CdS_1, duration_1, ...]), then the full drag area, held for ever."""
@@ -153,7 +152,7 @@ def _opening(T, off, j, cds_full):
     return cds_full, math.inf
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def drag_area(tau, tau_mid, cds_full, inflation, T, off):
     """CdS of a device tau seconds after its deployment (m^2): opening j starts at the sum of
     the earlier durations and grows linearly from the previous level to its own over
@@ -177,7 +176,7 @@ def drag_area(tau, tau_mid, cds_full, inflation, T, off):
     return level
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def recovery_drag(t, q_Pa, P, I, T, M):
     """Drag of the deployed recovery devices of the attached stages (N): q CdS(t)."""
     drag = 0.0
@@ -195,7 +194,7 @@ def recovery_drag(t, q_Pa, P, I, T, M):
     return drag
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def recovery_breakpoint(t, tb, P, I, T, M, tol):
     """The earliest start or end of an opening of a deployed device after t (+ tol), or tb."""
     for d in range(I[I_N_DEVICES]):
@@ -218,7 +217,7 @@ def recovery_breakpoint(t, tb, P, I, T, M, tol):
     return tb
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def specific_force(thrust, drag, lift, mass, b_x, b_y, b_z, v_A_x, v_A_y, v_A_z, v_A, l_x, l_y,
                    l_z):
     """Specific non-gravitational force (m/s^2, inertial axes): thrust along the axis b, drag
@@ -234,7 +233,7 @@ def specific_force(thrust, drag, lift, mass, b_x, b_y, b_z, v_A_x, v_A_y, v_A_z,
     return f_x / mass, f_y / mass, f_z / mass
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def bank_angle(t, I, T, M):
     """The bank angle in force at t (rad): the bank_deg: action's, or the bank schedule's since
     its action (its points are breakpoints the integrator lands on)."""
@@ -244,7 +243,7 @@ def bank_angle(t, I, T, M):
     return M[M_BANK]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def needs_flow_angles(P, I, M):
     """The forces depend on alpha or have a lift direction (an alpha table, a CL table or a lift
     slope of the configuration flying), or a during-routine may read alpha: else alpha is not
@@ -257,7 +256,7 @@ def needs_flow_angles(P, I, M):
             or cdp_kind >= TAB_ALPHA or I[I_NEEDS_ALPHA] != 0)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def forces(t, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M):
     """Stages 2-4 of the right-hand side without the dynamic model: (mass, thrust, drag, lift,
     alpha, specific force (3)) of the axis (b, n) in the environment ``air``

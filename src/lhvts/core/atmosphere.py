@@ -37,9 +37,9 @@ from __future__ import annotations
 import difflib
 import math
 
-import numba
 import numpy as np
 
+from lhvts.core import jit
 from lhvts.errors import InputError
 
 # --- model codes (the compiled engine selects the model by integer) ------------------------------
@@ -135,7 +135,7 @@ def _ln_p_ratio_tm_linear_in_z_py(z_base_m, t_base_k, lapse_k_per_m, z_m):
     return -k / (lapse_k_per_m * a * a) * bracket
 
 
-_ln_p_ratio_tm_linear_in_z = numba.njit(cache=True, error_model="numpy", _nrt=False)(_ln_p_ratio_tm_linear_in_z_py)
+_ln_p_ratio_tm_linear_in_z = jit.kernel(_ln_p_ratio_tm_linear_in_z_py)
 
 # --- 1962, 90-700 km: TM linear in geometric z (1962 standard; docs/model.md) -------------------
 _Z62_UP_BASE_M = np.array([90.0, 100.0, 110.0, 120.0, 150.0, 160.0, 170.0, 190.0, 230.0, 300.0,
@@ -200,7 +200,7 @@ def _us1976_kinetic_temperature_py(z_m):
     return _T76_TINF_K - (_T76_TINF_K - _T76_120_K) * math.exp(-_T76_LAMBDA_PER_M * xi)
 
 
-_us1976_kinetic_temperature = numba.njit(cache=True, error_model="numpy", _nrt=False)(_us1976_kinetic_temperature_py)
+_us1976_kinetic_temperature = jit.kernel(_us1976_kinetic_temperature_py)
 T_TOP_US1976_K = _us1976_kinetic_temperature_py(Z_TOP_US1976_M)
 
 # --- 1976 published Table I values above 86 km ---------------------------------------------------
@@ -357,7 +357,7 @@ def _us1976_upper_tables():
 
 
 # --- compiled core --------------------------------------------------------------------------------
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _hermite_eval(x, lut, c0, c1, c2, c3, z):
     k = int((z - x[0]) * 1e-3)            # lookup tables are on a 1 km grid from x[0]
     if k < 0:
@@ -372,7 +372,7 @@ def _hermite_eval(x, lut, c0, c1, c2, c3, z):
     return c0[i] + t * (c1[i] + t * (c2[i] + t * c3[i]))
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _geopotential_layers(h_m, h_base, lapse, t_base, p_base):
     i = h_base.shape[0] - 1
     while i > 0 and h_m < h_base[i]:
@@ -385,7 +385,7 @@ def _geopotential_layers(h_m, h_base, lapse, t_base, p_base):
     return tm, p_base[i] * (tb / tm) ** (GMR_K_PER_M / lapse[i])
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _us1976(z_m):
     if z_m < Z_MIN_M:
         z_m = Z_MIN_M
@@ -411,7 +411,7 @@ def _us1976(z_m):
     return t, p, rho, math.sqrt(GAMMA * R_AIR_J_PER_KG_K * t)
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _us1962(z_m):
     if z_m < Z_MIN_M:
         z_m = Z_MIN_M
@@ -433,7 +433,7 @@ def _us1962(z_m):
     return tm, p, p / (R_AIR_J_PER_KG_K * tm), math.sqrt(GAMMA * R_AIR_J_PER_KG_K * tm)
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _exponential(z_m, rho0_kgpm3, scale_height_m):
     if z_m < Z_MIN_M:
         z_m = Z_MIN_M
@@ -442,7 +442,7 @@ def _exponential(z_m, rho0_kgpm3, scale_height_m):
     return t0, rho * R_AIR_J_PER_KG_K * t0, rho, math.sqrt(GAMMA * R_AIR_J_PER_KG_K * t0)
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def atmosphere_state(model, z_m, rho0_kgpm3, scale_height_m):
     """(temperature_K, pressure_Pa, density_kgpm3, speed_of_sound_mps) at geometric altitude z_m.
 
@@ -462,7 +462,7 @@ def atmosphere_state(model, z_m, rho0_kgpm3, scale_height_m):
     return 0.0, 0.0, 0.0, 0.0
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def speed_of_sound_defined(model, z_m):
     """True where the standard itself defines the speed of sound (up to 90 km for 1962, 86 km
     for 1976, from -5 km); always for EXPONENTIAL, never for NONE."""
@@ -473,7 +473,7 @@ def speed_of_sound_defined(model, z_m):
     return model == EXPONENTIAL
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _states(model, z_m, rho0_kgpm3, scale_height_m, out):
     for i in range(z_m.shape[0]):
         t, p, rho, a = atmosphere_state(model, z_m[i], rho0_kgpm3, scale_height_m)
@@ -497,7 +497,7 @@ def model_code(name: str, *, key: str = "atmosphere") -> int:
                      + ", ".join(MODEL_CODES), key=key)
 
 
-@numba.njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def top_altitude_m(model):
     """Top of the model's table (inf where there is none)."""
     if model == US1962:

@@ -15,27 +15,25 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.environment import local_frame
 from lhvts.core.layout import B_X, B_Y, B_Z, N_X, N_Y, N_Z, P_START_AZ_DEG, X_PITCH_RATE
 
 U2_MIN = 1e-6            # below this |u|^2 (m^2/s^2) a velocity's direction does not turn
 
-_O = dict(cache=True, inline="always", error_model="numpy", _nrt=False)
 
 
-@njit(**_O)
+@jit.inline
 def dot(ax, ay, az, bx, by, bz):
     return ax * bx + ay * by + az * bz
 
 
-@njit(**_O)
+@jit.inline
 def cross(ax, ay, az, bx, by, bz):
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
-@njit(**_O)
+@jit.inline
 def unit(x, y, z):
     """(x, y, z) / |(x, y, z)| (the zero vector stays zero)."""
     r = math.sqrt(x * x + y * y + z * z)
@@ -44,7 +42,7 @@ def unit(x, y, z):
     return 0.0, 0.0, 0.0
 
 
-@njit(**_O)
+@jit.inline
 def axis(s):
     """The unit axis b and pitch axis n of state s (renormalised; n made normal to b)."""
     b_x, b_y, b_z = unit(s[B_X], s[B_Y], s[B_Z])
@@ -53,7 +51,7 @@ def axis(s):
     return b_x, b_y, b_z, n_x, n_y, n_z
 
 
-@njit(**_O)
+@jit.inline
 def set_axis(y, b_x, b_y, b_z, n_x, n_y, n_z):
     """Write the attitude (b, n) into state y."""
     y[B_X] = b_x
@@ -64,14 +62,14 @@ def set_axis(y, b_x, b_y, b_z, n_x, n_y, n_z):
     y[N_Z] = n_z
 
 
-@njit(**_O)
+@jit.inline
 def turn(s, w_x, w_y, w_z, dy):
     """d(b)/dt and d(n)/dt of a body turning at the angular velocity w (inertial components)."""
     dy[B_X], dy[B_Y], dy[B_Z] = cross(w_x, w_y, w_z, s[B_X], s[B_Y], s[B_Z])
     dy[N_X], dy[N_Y], dy[N_Z] = cross(w_x, w_y, w_z, s[N_X], s[N_Y], s[N_Z])
 
 
-@njit(**_O)
+@jit.inline
 def angle_about(ax, ay, az, bx, by, bz, nx, ny, nz):
     """The angle from a to b about the unit vector n (right-handed), of their projections on the
     plane normal to n: atan2((a x b) . n, a . b)."""
@@ -79,7 +77,7 @@ def angle_about(ax, ay, az, bx, by, bz, nx, ny, nz):
     return math.atan2(dot(cx, cy, cz, nx, ny, nz), dot(ax, ay, az, bx, by, bz))
 
 
-@njit(**_O)
+@jit.inline
 def rotate(vx, vy, vz, kx, ky, kz, ang):
     """v turned by ``ang`` about the unit vector k, right-handed (Rodrigues)."""
     c = math.cos(ang)
@@ -89,7 +87,7 @@ def rotate(vx, vy, vz, kx, ky, kz, ang):
     return vx * c + wx * s + kx * d, vy * c + wy * s + ky * d, vz * c + wz * s + kz * d
 
 
-@njit(**_O)
+@jit.inline
 def elevation_axis(el, sa, ca, e_x, e_y, e_z, nn_x, nn_y, nn_z, u_x, u_y, u_z):
     """(b, n) of an axis at elevation ``el`` (rad) above the horizon and at the azimuth whose
     sine and cosine are (sa, ca) (from north clockwise) in the local frame east e, north nn, up
@@ -104,14 +102,14 @@ def elevation_axis(el, sa, ca, e_x, e_y, e_z, nn_x, nn_y, nn_z, u_x, u_y, u_z):
     return (ce * h_x + se * u_x, ce * h_y + se * u_y, ce * h_z + se * u_z, n_x, n_y, n_z)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def pitch_about(s, q, dy, aux):
     """The attitude's rates of a body pitching at q (rad/s, nose up) about its pitch axis n."""
     turn(s, q * s[N_X], q * s[N_Y], q * s[N_Z], dy)
     aux[X_PITCH_RATE] = q
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def path_rate(t_x, t_y, t_z, du_x, du_y, du_z):
     """The angular velocity of the direction of a velocity t with rate du: (t x du) / |t|^2
     (0 below U2_MIN). The axis of the trim frame and of an attitude command turns with it."""
@@ -122,7 +120,7 @@ def path_rate(t_x, t_y, t_z, du_x, du_y, du_z):
     return 0.0, 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def set_elevation(y, el_deg, P):
     """Set the axis of state y to the elevation el_deg above the local (geodetic) horizon, in
     the vertical plane of the launch azimuth (the 2-D engine's launch direction)."""
@@ -136,7 +134,7 @@ def set_elevation(y, el_deg, P):
     set_axis(y, b[0], b[1], b[2], b[3], b[4], b[5])
 
 
-@njit(**_O)
+@jit.inline
 def sincos_deg(deg):
     """(sin, cos) of an angle in degrees, exact at the multiples of 90 (an east or west azimuth
     has no north component at all)."""

@@ -31,8 +31,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.aerodynamics import V_MIN_MPS, bank_angle, forces
 from lhvts.core.attitude import (
     axis, cross, dot, elevation_axis, pitch_about, sincos_deg, unit,
@@ -63,7 +62,7 @@ from lhvts.core.userfn import check_outputs, extra_state_rates
 RAD = math.pi / 180.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def rail_distance(t, s, P, M):
     """Distance from the rail's base, which turns with the Earth (the site at longitude omega t
     in the inertial frame)."""
@@ -75,7 +74,7 @@ def rail_distance(t, s, P, M):
     return math.sqrt(d_x * d_x + d_y * d_y + d_z * d_z)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def body_components(f_x, f_y, f_z, b_x, b_y, b_z, n_x, n_y, n_z):
     """(axial, normal, side) components in body axes of an inertial-axes vector: along b,
     n x b (the top) and n."""
@@ -84,7 +83,7 @@ def body_components(f_x, f_y, f_z, b_x, b_y, b_z, n_x, n_y, n_z):
             dot(f_x, f_y, f_z, n_x, n_y, n_z))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def program_axis(t, s, air, P, I, T):
     """The pitch program's attitude (b, n) at (t, s): the axis at the table's elevation above
     the local (geodetic) horizon, in the vertical plane of the table's azimuth or, without an
@@ -100,7 +99,7 @@ def program_axis(t, s, air, P, I, T):
     return elevation_axis(el, sa, ca, e_x, e_y, e_z, nn_x, nn_y, nn_z, up_x, up_y, up_z)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def frame_rate_about(s, n_x, n_y, n_z, r_m):
     """The local vertical's turn about n (rad/s): ((r x v) / r^2) . n, the rate at which an axis
     at constant elevation pitches in inertial space."""
@@ -108,7 +107,7 @@ def frame_rate_about(s, n_x, n_y, n_z, r_m):
     return dot(w_x, w_y, w_z, n_x, n_y, n_z) / (r_m * r_m)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def seen_axis(t, s, air, P, I, T, M):
     """The attitude (b, n) the forces see at (t, s): the command while following it (where v_A
     is defined), the pitch program's in the program model, else the integrated one."""
@@ -119,7 +118,7 @@ def seen_axis(t, s, air, P, I, T, M):
     return axis(s)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def body_specific_force(t, s, air, P, I, T, M):
     """(axial, normal, side) specific non-gravitational force (m/s^2) at (t, s) whose
     environment (``environment.air_state``) is ``air``: stages 2 to 4 of ``evaluate`` without the
@@ -129,7 +128,7 @@ def body_specific_force(t, s, air, P, I, T, M):
     return body_components(f[5], f[6], f[7], b_x, b_y, b_z, n_x, n_y, n_z)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def phase_rates(t, s, air, a_x, a_y, a_z, b_x, b_y, b_z, n_x, n_y, n_z, split, P, I, T, M, dy,
                 aux):
     """d(v_I)/dt and the attitude's rates by the dynamic model in force."""
@@ -159,7 +158,7 @@ def phase_rates(t, s, air, a_x, a_y, a_z, b_x, b_y, b_z, n_x, n_y, n_z, split, P
             free(s, a_x, a_y, a_z, M, dy, aux)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def evaluate(t, s, P, I, T, M, split, dy, aux):
     """Right-hand side d(y)/dt at (t, s) for the current mode M; fills aux (layout X_*).
 

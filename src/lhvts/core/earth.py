@@ -11,8 +11,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from lhvts.core import jit
 from lhvts.core.layout import (
     I_START, M_LAST_ANGLE, M_TS_X, M_TS_Z, M_TT_X, M_TT_Y, M_TT_Z, M_TURNS, P_EARTH_OMEGA,
     P_GROUND_ALT_M, P_START_ALT_M, R_X, R_Y, START_RAIL, V_X, V_Y, V_Z,
@@ -31,7 +31,7 @@ GRAVITY_J2 = 0
 GRAVITY_CONSTANT = 2
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@jit.inline
 def gravity_radial(r_m, model, gm, a_m, j2, g0):
     """Magnitude of the gravitational acceleration at distance r_m in the equatorial plane
     (where the J2 gravitation is radial): g = GM/r^2 (1 + 1.5 J2 (a/r)^2) (from
@@ -45,7 +45,7 @@ def gravity_radial(r_m, model, gm, a_m, j2, g0):
     return g
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def gravity_vector(x, y, z, up_x, up_y, up_z, model, gm, a_m, j2, g0):
     """The gravitational acceleration (inertial components, m/s^2) at (x, y, z): the gradient of
     U = GM/r [1 - J2 (a/r)^2 P2(z/r)] (J2), of GM/r (point mass), or g0 along the local down
@@ -72,19 +72,19 @@ def gravity(r_m, model: str = "j2", gm: float = WGS84_GM_M3PS2, a_m: float = WGS
     return out
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def wrap_angle(a):
     """An angle in [-pi, pi)."""
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def earth_relative_velocity(s, omega):
     """u_E = v_I - omega x r of state s (the rotation axis is z): (u_x, u_y, u_z)."""
     return s[V_X] + omega * s[R_Y], s[V_Y] - omega * s[R_X], s[V_Z]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def ground_altitude_m(P, I):
     """Where flights end: P_GROUND_ALT_M, or by default the launch site's altitude on a rail and
     sea level from an initial state."""
@@ -94,7 +94,7 @@ def ground_altitude_m(P, I):
     return P[P_START_ALT_M] if I[I_START] == START_RAIL else 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def track_angle(r_x, r_y, r_z, t, P, M):
     """The along-track angle (rad) of the position seen from the centre, in the plane of the
     launch azimuth's great circle (Earth-fixed: the position turned back by omega t), from the
@@ -111,7 +111,7 @@ def track_angle(r_x, r_y, r_z, t, P, M):
     return math.atan2(along, toward)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def turns_now(ang, M):
     """Whole turns (M_TURNS) after a step that ends at along-track angle ang."""
     turns = M[M_TURNS]
@@ -127,7 +127,7 @@ __all__ = ["WGS84_A_M", "WGS84_INV_F", "WGS84_GM_M3PS2", "WGS84_OMEGA_RADPS", "W
            "earth_relative_velocity"]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def fall_speed(r_m, alt_m, model, gm, a_m, f, g0, ground_m):
     """The speed a body at rest gains falling from (radius r_m, altitude alt_m) to the ground
     (m/s): sqrt(2 g0 (h - h_ground)) in constant gravity, else sqrt(2 GM (1/r_min - 1/r)) with

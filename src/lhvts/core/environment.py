@@ -15,8 +15,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.atmosphere import atmosphere_state
 from lhvts.core.earth import earth_relative_velocity
 from lhvts.core.geodesy import geodetic_frame_n
@@ -33,7 +32,7 @@ AIR_R, AIR_UP_X, AIR_UP_Y, AIR_UP_Z, AIR_ALT, AIR_TEMP, AIR_PRES, AIR_RHO, AIR_S
 AIR_UE_X, AIR_UE_Y, AIR_UE_Z, AIR_VA_X, AIR_VA_Y, AIR_VA_Z, AIR_VA, AIR_MACH, AIR_Q = range(9, 18)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def local_frame(s, P):
     """(|r|, geodetic altitude, sin lat, cos lat, sin lon, cos lon) of state s, the longitude
     the inertial one (from x); one Bowring iteration (``geodesy.geodetic_frame_n``: the altitude
@@ -46,7 +45,7 @@ def local_frame(s, P):
     return r_m, h, sp, cp, so, co
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def wind_vector(alt_m, sp, cp, so, co, I, T):
     """The wind (inertial components) at altitude alt_m where the local frame has the sines
     and cosines (sp, cp) of the latitude and (so, co) of the longitude."""
@@ -55,12 +54,12 @@ def wind_vector(alt_m, sp, cp, so, co, I, T):
     return (-so * w_e - sp * co * w_n, co * w_e - sp * so * w_n, cp * w_n)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def has_wind(I):
     return I[I_WIND_TAB] >= 0 or I[I_WIND_N_TAB] >= 0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def local_atmosphere(alt_m, P, I, T):
     """(temperature_K, pressure_Pa, density_kgpm3, sound_mps) at alt_m: the standard model,
     corrected by a sounding's or NRLMSISE-00's tables where the mission has them
@@ -79,7 +78,7 @@ def local_atmosphere(alt_m, P, I, T):
     return t3, p * scale, rho * (scale * (t / t3)), a * math.sqrt(t3 / t)   # exact at 1, 0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def air_state(s, P, I, T):
     """The environment at state s: the tuple (|r|, geodetic up (3), altitude_m, temperature_K,
     pressure_Pa, density_kgpm3, sound_mps, u_E (3), v_A (3), |v_A|, Mach, q_Pa) (``AIR_*``)."""
@@ -104,7 +103,7 @@ def air_state(s, P, I, T):
             v_A_x, v_A_y, v_A_z, v_A, mach, q_Pa)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def store_air(s, air, aux):
     """The air data of one evaluation into aux (the part a summary sample needs)."""
     aux[X_ALT_M] = air[AIR_ALT]
@@ -121,7 +120,7 @@ def store_air(s, air, aux):
     aux[X_VA_Z] = air[AIR_VA_Z]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def wind_rate(s, P, I, T):
     """d(wind)/dt along the trajectory (inertial components): the east and north winds change
     with the altitude (w'(h) dh/dt, dh/dt = u_E . up) and the east and north directions turn
@@ -162,7 +161,7 @@ def wind_rate(s, P, I, T):
             rn * n_z + w_n * dnz)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def wind_at(s, P, I, T):
     """The wind vector (inertial components) at state s's position."""
     if not has_wind(I):

@@ -30,8 +30,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.aerodynamics import forces
 from lhvts.core.attitude import axis, cross, unit
 from lhvts.core.earth import gravity_vector
@@ -49,7 +48,7 @@ SOLVE_TOL_RAD = 1e-13     # the bracket of alpha* is closed to this width (rad)
 SOLVE_MAX_IT = 100
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def axis_at(alpha, air, n_x, n_y, n_z):
     """The attitude (b, n) with the axis alpha (rad, nose up positive) above v_A in the vertical
     plane of v_A (``air``: the environment, ``environment.air_state``): b = cos alpha e + sin
@@ -82,7 +81,7 @@ def axis_at(alpha, air, n_x, n_y, n_z):
     return b_x, b_y, b_z, m_x, m_y, m_z
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _nh(s, P):
     om = P[P_EARTH_OMEGA]
     r = math.sqrt(s[R_X] * s[R_X] + s[R_Y] * s[R_Y] + s[R_Z] * s[R_Z])
@@ -99,14 +98,14 @@ def _nh(s, P):
     return r, up_x, up_y, up_z, u_x, u_y, u_z, n, h_x, h_y, h_z
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def gamma(s, P):
     """The Earth-relative flight-path angle at state s (rad), from the geocentric horizontal."""
     r, up_x, up_y, up_z, u_x, u_y, u_z, n, h_x, h_y, h_z = _nh(s, P)
     return math.atan2(n, math.sqrt(h_x * h_x + h_y * h_y + h_z * h_z))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def gamma_rate(s, a_x, a_y, a_z, P):
     """d(gamma)/dt (rad/s) at state s with inertial acceleration a."""
     om = P[P_EARTH_OMEGA]
@@ -128,7 +127,7 @@ def gamma_rate(s, a_x, a_y, a_z, P):
     return (hh * dn - n * dh) / u2
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def rate_at(alpha, t, s, air, g_x, g_y, g_z, n_x, n_y, n_z, P, I, T, M):
     """d(gamma)/dt with the axis at alpha (rad, flight direction positive) above v_A."""
     b_x, b_y, b_z, m_x, m_y, m_z = axis_at(alpha, air, n_x, n_y, n_z)
@@ -136,7 +135,7 @@ def rate_at(alpha, t, s, air, g_x, g_y, g_z, n_x, n_y, n_z, P, I, T, M):
     return gamma_rate(s, f[5] + g_x, f[6] + g_y, f[7] + g_z, P)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def solve(t, s, P, I, T, M):
     """(alpha*, saturated): the alpha (rad, flight direction positive) in +-max_alpha_deg with
     d(gamma)/dt = 0 at (t, s), and 1.0 where no alpha in the range gives it (alpha* is then the

@@ -31,8 +31,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from lhvts.core import jit
 from lhvts.core.earth import (
     GRAVITY_J2, WGS84_A_M, WGS84_GM_M3PS2, WGS84_INV_F, WGS84_J2, WGS84_OMEGA_RADPS,
     gravity_vector, wrap_angle,
@@ -45,13 +45,12 @@ GEODESIC_OK = 0              # Vincenty's iteration converged
 GEODESIC_NEWTON = 1          # near-antipodal: solved by Newton's method on the direct problem
 GEODESIC_FAILED = 2          # no solution found (NaN results)
 
-_OPTS = dict(cache=True, error_model="numpy", _nrt=False)
 
 
 # ---------------------------------------------------------------------------------------------
 # geodetic <-> ECEF, local frame
 
-@njit(**_OPTS)
+@jit.kernel
 def geodetic_to_ecef(lat, lon, h, a, f):
     """ECEF (x, y, z) in m of geodetic latitude ``lat``, longitude ``lon`` (rad) and altitude
     ``h`` (m) above the ellipsoid (a, f)."""
@@ -63,7 +62,7 @@ def geodetic_to_ecef(lat, lon, h, a, f):
     return rho * math.cos(lon), rho * math.sin(lon), (n * (1.0 - e2) + h) * sl
 
 
-@njit(**_OPTS)
+@jit.kernel
 def ecef_to_geodetic(x, y, z, a, f):
     """Geodetic (latitude rad, longitude rad, altitude m) of the ECEF point (x, y, z) m on the
     ellipsoid (a, f) (``geodetic_frame``, then the two angles). Longitude is in (-pi, pi]; on
@@ -72,13 +71,13 @@ def ecef_to_geodetic(x, y, z, a, f):
     return math.atan2(sin_lat, cos_lat), math.atan2(sin_lon, cos_lon), h
 
 
-@njit(**_OPTS)
+@jit.kernel
 def geodetic_frame(x, y, z, a, f):
     """``geodetic_frame_n`` with two iterations (the reported latitudes and longitudes)."""
     return geodetic_frame_n(x, y, z, a, f, 2)
 
 
-@njit(**_OPTS)
+@jit.kernel
 def geodetic_frame_n(x, y, z, a, f, iterations):
     """The altitude and the sines and cosines of the geodetic latitude and the longitude of the
     ECEF point (x, y, z): (h, sin lat, cos lat, sin lon, cos lon), without an arc tangent (what a
@@ -120,7 +119,7 @@ def geodetic_frame_n(x, y, z, a, f, iterations):
     return h, sp, cp, 0.0, 1.0
 
 
-@njit(**_OPTS)
+@jit.kernel
 def enu_basis(lat, lon):
     """Local east, north and up unit vectors (ECEF components) at geodetic latitude ``lat`` and
     longitude ``lon`` (rad): three 3-tuples. Up is the ellipsoid's normal; at a pole, north is
@@ -133,7 +132,7 @@ def enu_basis(lat, lon):
     return east, north, up
 
 
-@njit(**_OPTS)
+@jit.kernel
 def ecef_to_enu(dx, dy, dz, lat, lon):
     """Components (east, north, up) of the ECEF vector (dx, dy, dz) at (lat, lon)."""
     sl, cl = math.sin(lat), math.cos(lat)
@@ -144,7 +143,7 @@ def ecef_to_enu(dx, dy, dz, lat, lon):
     return e, n, u
 
 
-@njit(**_OPTS)
+@jit.kernel
 def enu_to_ecef(e, n, u, lat, lon):
     """ECEF components of the local vector (east, north, up) at (lat, lon)."""
     sl, cl = math.sin(lat), math.cos(lat)
@@ -157,7 +156,7 @@ def enu_to_ecef(e, n, u, lat, lon):
 # ---------------------------------------------------------------------------------------------
 # gravity
 
-@njit(**_OPTS)
+@jit.kernel
 def gravitation_j2(x, y, z, gm, a, j2):
     """J2 gravitational acceleration (m/s^2, components along x, y, z of an Earth-centred frame
     with z the rotation axis: ECEF or the inertial frame alike) at (x, y, z) m: the gradient of
@@ -166,14 +165,14 @@ def gravitation_j2(x, y, z, gm, a, j2):
     return gravity_vector(x, y, z, 0.0, 0.0, 0.0, GRAVITY_J2, gm, a, j2, 0.0)
 
 
-@njit(**_OPTS)
+@jit.kernel
 def centrifugal(x, y, omega):
     """Centrifugal acceleration omega^2 (x, y, 0) (m/s^2) in the frame turning at ``omega`` about z."""
     w2 = omega * omega
     return w2 * x, w2 * y, 0.0
 
 
-@njit(**_OPTS)
+@jit.kernel
 def gravity_ecef(x, y, z, gm, a, j2, omega):
     """Gravity in the Earth-fixed frame: J2 gravitation plus the centrifugal term (m/s^2)."""
     gx, gy, gz = gravitation_j2(x, y, z, gm, a, j2)
@@ -184,7 +183,7 @@ def gravity_ecef(x, y, z, gm, a, j2, omega):
 # ---------------------------------------------------------------------------------------------
 # geodesics (Vincenty 1975)
 
-@njit(**_OPTS)
+@jit.kernel
 def _series_ab(cos2_alpha, a, b):
     u2 = cos2_alpha * (a * a - b * b) / (b * b)
     big_a = 1.0 + u2 / 16384.0 * (4096.0 + u2 * (-768.0 + u2 * (320.0 - 175.0 * u2)))
@@ -192,7 +191,7 @@ def _series_ab(cos2_alpha, a, b):
     return big_a, big_b
 
 
-@njit(**_OPTS)
+@jit.kernel
 def _delta_sigma(big_b, sin_s, cos_s, cos_2sm):
     c2 = cos_2sm * cos_2sm
     return big_b * sin_s * (cos_2sm + big_b / 4.0 * (
@@ -200,7 +199,7 @@ def _delta_sigma(big_b, sin_s, cos_s, cos_2sm):
         * (-3.0 + 4.0 * c2)))
 
 
-@njit(**_OPTS)
+@jit.kernel
 def geodesic_direct(lat1, lon1, azi1, s, a, f):
     """The point at distance ``s`` (m, any sign or length: a negative s goes backwards, a long
     one keeps circling) along the geodesic leaving (lat1, lon1) at azimuth ``azi1`` (rad,
@@ -241,7 +240,7 @@ def geodesic_direct(lat1, lon1, azi1, s, a, f):
     return lat2, lon2, azi2
 
 
-@njit(**_OPTS)
+@jit.kernel
 def _vincenty_inverse(lat1, lon1, lat2, lon2, a, f):
     """(s, azi1, azi2, converged) by Vincenty's iteration on the auxiliary-sphere longitude."""
     b = a * (1.0 - f)
@@ -296,13 +295,13 @@ def _vincenty_inverse(lat1, lon1, lat2, lon2, a, f):
     return s, azi1, azi2, True
 
 
-@njit(**_OPTS)
+@jit.kernel
 def _miss(lat, lon, lat2, lon2, a):
     """Local (north, east) offset in m of (lat, lon) from (lat2, lon2), to first order."""
     return (lat - lat2) * a, wrap_angle(lon - lon2) * a * math.cos(lat2)
 
 
-@njit(**_OPTS)
+@jit.kernel
 def _newton_from(lat1, lon1, lat2, lon2, a, f, azi, s):
     """Newton's method on (azimuth, length) of the direct problem to reach (lat2, lon2) from
     (lat1, lon1), from the start (azi, s): (s, azi1, azi2, converged)."""
@@ -328,7 +327,7 @@ def _newton_from(lat1, lon1, lat2, lon2, a, f, azi, s):
     return math.nan, math.nan, math.nan, False
 
 
-@njit(**_OPTS)
+@jit.kernel
 def _newton_inverse(lat1, lon1, lat2, lon2, a, f):
     """The inverse problem for nearly antipodal points (where Vincenty's iteration fails): the
     shortest of the geodesics found by Newton's method from 36 starting azimuths (10 deg apart)
@@ -343,7 +342,7 @@ def _newton_inverse(lat1, lon1, lat2, lon2, a, f):
     return best, b1, b2, best == best
 
 
-@njit(**_OPTS)
+@jit.kernel
 def geodesic_inverse(lat1, lon1, lat2, lon2, a, f):
     """The geodesic from (lat1, lon1) to (lat2, lon2) (rad): (s m, azi1, azi2 rad, status).
 
@@ -361,7 +360,7 @@ def geodesic_inverse(lat1, lon1, lat2, lon2, a, f):
     return math.nan, math.nan, math.nan, GEODESIC_FAILED
 
 
-@njit(**_OPTS)
+@jit.kernel
 def downrange_crossrange(lat0, lon0, azi0, lat, lon, a, f, s_prev):
     """Along-track and cross-track position of the point (lat, lon) relative to the geodesic
     leaving the site (lat0, lon0) at azimuth ``azi0`` (all rad): (downrange m, crossrange m,
@@ -411,7 +410,7 @@ def downrange_crossrange(lat0, lon0, azi0, lat, lon, a, f, s_prev):
 # ---------------------------------------------------------------------------------------------
 # arrays (for the studies and the tests; the engine calls the scalar functions)
 
-@njit(cache=True, error_model="numpy")
+@jit.allocating
 def geodesic_inverse_array(lat1, lon1, lat2, lon2, a, f):
     """geodesic_inverse from the point (lat1, lon1) to each of the points (lat2[i], lon2[i]):
     arrays s, azi1, azi2, status."""
@@ -425,7 +424,7 @@ def geodesic_inverse_array(lat1, lon1, lat2, lon2, a, f):
     return s, a1, a2, st
 
 
-@njit(cache=True, error_model="numpy")
+@jit.allocating
 def geodesic_direct_array(lat1, lon1, azi1, s, a, f):
     """geodesic_direct from (lat1, lon1) for each azimuth azi1[i] and length s[i]: lat2, lon2, azi2."""
     n = azi1.shape[0]

@@ -30,8 +30,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.attitude import angle_about, axis, dot, path_rate, pitch_about, set_axis
 from lhvts.core.environment import (
     AIR_ALT, AIR_MACH, AIR_SOUND, AIR_VA, AIR_VA_X, AIR_VA_Y, AIR_VA_Z, air_state,
@@ -58,19 +57,19 @@ G_IDLE = 1.0              # switch function without a command (never crosses 0)
 FPA_DIFF_S = 1e-4         # flight_path_deg: forward difference of alpha* along the flow (s)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def active(M):
     """A command is in force and the phase has a free axis (not on the rail)."""
     return M[M_GUIDE] != GUIDE_NONE and int(M[M_DYN]) != DYN_RAMP
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def following(M):
     """A command is in force and the axis follows it exactly."""
     return active(M) and M[M_GUIDE_LIMITED] == 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def alpha_command(t, mach, P, I, T, M):
     """(alpha_cmd, its partial rate in time, its slope in Mach), flight-direction positive, in
     rad, rad/s, rad: the command of M_GUIDE clipped to +-max_alpha_deg (where clipped, the
@@ -100,7 +99,7 @@ def alpha_command(t, mach, P, I, T, M):
     return a, a_t, a_m
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def command_alpha(t, s, mach, P, I, T, M):
     """alpha_cmd (rad, flight direction positive) of any command at (t, s): ``alpha_command``,
     or the flight-path hold's."""
@@ -109,7 +108,7 @@ def command_alpha(t, s, mach, P, I, T, M):
     return alpha_command(t, mach, P, I, T, M)[0]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def command_axis(t, s, air, P, I, T, M):
     """The commanded attitude (b, n) at (t, s): the axis alpha_cmd above v_A in the plane
     normal to the pitch axis n (``fpa.axis_at``)."""
@@ -119,7 +118,7 @@ def command_axis(t, s, air, P, I, T, M):
 
 
 # --- the flight_path_deg: hold (alpha* from fpa.solve) ---------------------------------------
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def hold_alpha(t, s, P, I, T, M):
     """flight_path_deg: (alpha_cmd in rad, flight direction positive; saturated 0/1): while
     capturing (M_GUIDE_CAPTURE +-1) the limit +-max_alpha_deg, then the alpha* of d(gamma)/dt = 0
@@ -130,7 +129,7 @@ def hold_alpha(t, s, P, I, T, M):
     return fpa_solve(t, s, P, I, T, M)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def hold_rates(t, s, dy, P, I, T, M):
     """flight_path_deg: (alpha_cmd, d(alpha_cmd)/dt along the flow, capture switch function,
     saturated: the hold's alpha* at a limit, or a capture at the limit whose gamma does not
@@ -157,7 +156,7 @@ def hold_rates(t, s, dy, P, I, T, M):
 # --- end flight_path_deg: ------------------------------------------------------------------
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def mach_rate(air, du_x, du_y, du_z, vr, P, I, T):
     """dMach/dt along the flow: d|v_A|/dt / a - Mach (da/dh) (dh/dt) / a, da/dh by a forward
     difference along the climb rate vr."""
@@ -171,7 +170,7 @@ def mach_rate(air, du_x, du_y, du_z, vr, P, I, T):
             - (v_A / sound) * da_dt / sound)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def limiter(delta, cmd_rate, P, M):
     """The pitch-rate limit on an attitude command: (rate about n, switch function g).
 
@@ -190,7 +189,7 @@ def limiter(delta, cmd_rate, P, M):
     return side * lim, side * delta
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def rates(t, s, air, vr, du_x, du_y, du_z, P, I, T, M, dy, aux):
     """The attitude's rates under the command in force (``limiter``: the body pitching about n),
     the command's own rate and the switch function into aux. ``du`` is d(v_A)/dt (from the true
@@ -224,7 +223,7 @@ def rates(t, s, air, vr, du_x, du_y, du_z, P, I, T, M, dy, aux):
     aux[X_GUIDE_SAT] = sat
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def project(t, y, P, I, T, M):
     """While following: the integrated attitude set onto the command at (t, y)."""
     if not following(M):
@@ -236,7 +235,7 @@ def project(t, y, P, I, T, M):
     set_axis(y, b_x, b_y, b_z, n_x, n_y, n_z)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def start(guide, value, t, y, P, I, T, M):
     """An attitude command starts at t (an action): without a pitch-rate limit the axis goes to
     it at once (as elevation_deg: does); with one, it follows at once if it is on the command,
@@ -255,7 +254,7 @@ def start(guide, value, t, y, P, I, T, M):
     retarget(t, y, P, I, T, M)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def retarget(t, y, P, I, T, M):
     """The axis toward a command that starts (or jumps: the capture's end) at t: at once
     without a pitch-rate limit or when on it, else turning at the limit toward it."""
@@ -271,7 +270,7 @@ def retarget(t, y, P, I, T, M):
     else:
         M[M_GUIDE_LIMITED] = 0.0
         set_axis(y, c_x, c_y, c_z, m_x, m_y, m_z)
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def switch(t, y, aux, P, I, T, M):
     """The located switch at t: following -> turning at the limit (toward the command's rate),
     or turning -> following (the axis set exactly onto the command); flight_path_deg: the
@@ -287,7 +286,7 @@ def switch(t, y, aux, P, I, T, M):
         project(t, y, P, I, T, M)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def stop(M):
     """Another attitude action or a dynamics: action replaces the command."""
     M[M_GUIDE] = GUIDE_NONE

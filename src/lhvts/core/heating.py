@@ -18,8 +18,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.atmosphere import GAMMA, R_AIR_J_PER_KG_K
 from lhvts.core.layout import I_N_STAGES, PS_EMISSIVITY, PS_NOSE_RADIUS_M, PS_SG_K, stage_p
 
@@ -33,25 +32,25 @@ CP_AIR_J_PER_KG_K = GAMMA * R_AIR_J_PER_KG_K / (GAMMA - 1.0)   # 1004.7 J/(kg K)
 NAN = math.nan
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def sutton_graves(k, rho, nose_radius_m, v):
     """Cold-wall stagnation-point heat flux (W/m^2): k sqrt(rho / R_n) V^3."""
     return k * math.sqrt(rho / nose_radius_m) * v * v * v
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def nose_p(I):
     """Base in P of the stack's nose: the topmost (last) stage, attached until the end."""
     return stage_p(I[I_N_STAGES] - 1)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def has_nose(P, I):
     """The topmost stage has a nose radius (heating is computed)."""
     return P[nose_p(I) + PS_NOSE_RADIUS_M] > 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def stagnation_heat_flux(rho, v_A, P, I):
     """The heat flux at the nose of the stack (W/m^2), 0 where it has no nose radius."""
     pn = nose_p(I)
@@ -61,7 +60,7 @@ def stagnation_heat_flux(rho, v_A, P, I):
     return 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def wall_temperature_K(heat_flux, emissivity):
     """Radiative-equilibrium wall temperature: sigma eps T^4 = q (NaN without an emissivity)."""
     if not (emissivity > 0.0) or not (heat_flux >= 0.0):
@@ -69,7 +68,7 @@ def wall_temperature_K(heat_flux, emissivity):
     return (heat_flux / (STEFAN_BOLTZMANN * emissivity)) ** 0.25
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def nose_wall_temperature_K(heat_flux, P, I):
     """The wall temperature at the stack's nose (NaN without a nose radius or an emissivity)."""
     if not has_nose(P, I):
@@ -77,13 +76,13 @@ def nose_wall_temperature_K(heat_flux, P, I):
     return wall_temperature_K(heat_flux, P[nose_p(I) + PS_EMISSIVITY])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def sutherland_viscosity(temp_K):
     """Dynamic viscosity of air (kg/(m s)), Sutherland's law of the US 1976 standard."""
     return SUTHERLAND_BETA * temp_K ** 1.5 / (temp_K + SUTHERLAND_S_K)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def unit_reynolds(rho, v, temp_K):
     """rho V / mu (1/m); NaN where the atmosphere has no temperature (vacuum)."""
     if not (temp_K > 0.0):
@@ -91,7 +90,7 @@ def unit_reynolds(rho, v, temp_K):
     return rho * v / sutherland_viscosity(temp_K)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def total_enthalpy(temp_K, v):
     """Free-stream total enthalpy cp T + V^2 / 2 (J/kg)."""
     return CP_AIR_J_PER_KG_K * temp_K + 0.5 * v * v

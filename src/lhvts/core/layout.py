@@ -10,8 +10,7 @@ constants. Inline accessors (``stage_p``, ``event_p``...) give a block's base in
 
 from __future__ import annotations
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core import registry as _R
 
 globals().update(_R.constants())
@@ -43,49 +42,49 @@ CONFIG_TABLES = ((IC_CD_TAB, IC_CD_KIND), (IC_CL_TAB, IC_CL_KIND),  # noqa: F821
 # ---- base indices of the per-item blocks (inline: free in the compiled code; Python code calls
 # their ``py_func``, so that building a mission never starts numba's dispatcher)
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def stage_p(k):
     """Base of stage k's block in P."""
     return P_NG + k * PS_N  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def stage_i(k):
     """Base of stage k's block in I."""
     return I_NG + k * IS_N  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def stage_m(k):
     """Base of stage k's block in M."""
     return M_NG + k * MS_N  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def burnout_y(k):
     """Base of stage k's burnout block in the summary vector."""
     return NY_G + k * B_N  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def event_p(I, e):
     """Base of event e's block in P (after the stages)."""
     return P_NG + I[I_N_STAGES] * PS_N + e * PE_N  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def event_i(I, e):
     """Base of event e's block in I."""
     return I_NG + I[I_N_STAGES] * IS_N + e * IE_N  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def action_p(I, a):
     """Base of action a's block in P (after the events)."""
     return P_NG + I[I_N_STAGES] * PS_N + I[I_N_EVENTS] * PE_N + a * PA_N  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def action_i(I, a):
     """Base of action a's block in I (after the events)."""
     return I_NG + I[I_N_STAGES] * IS_N + I[I_N_EVENTS] * IE_N + a * IA_N  # noqa: F821
@@ -93,21 +92,21 @@ def action_i(I, a):
 
 # recovery devices and alternative aerodynamic configurations (after the actions)
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def device_p(I, d):
     """Base of recovery device d's block in P (after the actions)."""
     return (P_NG + I[I_N_STAGES] * PS_N + I[I_N_EVENTS] * PE_N + I[I_N_ACTIONS] * PA_N  # noqa: F821
             + d * PR_N)  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def device_i(I, d):
     """Base of recovery device d's block in I (after the actions)."""
     return (I_NG + I[I_N_STAGES] * IS_N + I[I_N_EVENTS] * IE_N + I[I_N_ACTIONS] * IA_N  # noqa: F821
             + d * IR_N)  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def config_i(I, c):
     """Base of alternative aerodynamic configuration c's block in I (after the devices; Python
     code calls its ``py_func``, which calls no dispatcher)."""
@@ -115,13 +114,13 @@ def config_i(I, c):
             + I[I_N_DEVICES] * IR_N + c * IC_N)  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def device_m(I, d):
     """Base of recovery device d's block in M (after the stages)."""
     return M_NG + I[I_N_STAGES] * MS_N + d * MR_N  # noqa: F821
 
 
-@njit(cache=True, inline="always", _nrt=False)
+@jit.inline
 def device_y(I, d):
     """Base of recovery device d's block in the summary vector (after the burnouts)."""
     return NY_G + I[I_N_STAGES] * B_N + d * RY_N  # noqa: F821

@@ -32,8 +32,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core import guidance
 from lhvts.core.attitude import (
     axis, cross, dot, path_rate, pitch_about, rotate, set_axis, turn, unit,
@@ -49,7 +48,7 @@ V_AXIAL_MIN_MPS = 1e-3   # turning: below this axial speed the axis does not tur
 ALIGN_SIN_MIN = 1e-12    # weathercock: below this sine of the total alpha the axis is on v_A
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def translate(a_x, a_y, a_z, dy):
     """d(v_I)/dt = a: point-mass translation."""
     dy[V_X] = a_x
@@ -57,7 +56,7 @@ def translate(a_x, a_y, a_z, dy):
     dy[V_Z] = a_z
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def ramp(s, a_x, a_y, a_z, u_x, u_y, u_z, up_x, up_y, up_z, b_x, b_y, b_z, P, M, dy, aux):
     """On the rail: u_E = sdot b stays on the rail (which turns with the Earth at omega z), so
     du/dt = sddot b + sdot omega x b and dv/dt = du/dt + omega x v_I."""
@@ -77,14 +76,14 @@ def ramp(s, a_x, a_y, a_z, u_x, u_y, u_z, up_x, up_y, up_z, b_x, b_y, b_z, P, M,
     aux[X_PITCH_RATE] = omega * s[N_Z]     # the rail turns with the Earth: its part about n
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def air_rate(s, a_x, a_y, a_z, dW_x, dW_y, dW_z, P):
     """d(v_A)/dt of a point mass with inertial acceleration a: a - omega x v_I - d(wind)/dt."""
     omega = P[P_EARTH_OMEGA]
     return a_x - (-omega * s[V_Y] + dW_x), a_y - (omega * s[V_X] + dW_y), a_z - dW_z
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def guided(t, s, a_x, a_y, a_z, air, vr, dW_x, dW_y, dW_z, P, I, T, M, dy, aux):
     """Any phase with an axis under an attitude command (``guidance``): point-mass translation
     (as free flight), the axis by the command under the limits."""
@@ -93,7 +92,7 @@ def guided(t, s, a_x, a_y, a_z, air, vr, dW_x, dW_y, dW_z, P, I, T, M, dy, aux):
     guidance.rates(t, s, air, vr, du_x, du_y, du_z, P, I, T, M, dy, aux)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def turning(s, a_x, a_y, a_z, v_A_x, v_A_y, v_A_z, dW_x, dW_y, dW_z, b_x, b_y, b_z, split, P,
             M, dy, aux):
     """The turning manoeuvre in the frame M[M_FRAME]: the air-relative velocity v_A (FRAME_AIR,
@@ -138,14 +137,14 @@ def turning(s, a_x, a_y, a_z, v_A_x, v_A_y, v_A_z, dW_x, dW_y, dW_z, b_x, b_y, b
         translate(a_x, a_y, a_z, dy)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def free(s, a_x, a_y, a_z, M, dy, aux):
     """Free flight at the pitch rate M[M_PITCH_RATE]."""
     translate(a_x, a_y, a_z, dy)
     pitch_about(s, M[M_PITCH_RATE], dy, aux)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def true_rates(s, dy, P, I, T, M, out):
     """The full derivative from a derivative of the paper's split turning scheme, which drops
     the normal acceleration from d(v)/dt (Eq. 10 turns the velocity instead): that
@@ -168,7 +167,7 @@ def true_rates(s, dy, P, I, T, M, out):
     out[V_Z] += dy[B_Z] * v_axial
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def weathercock_align(y, P, I, T, M):
     """A turning phase in the weathercock frame (not under an attitude command, not held)
     starts with the axis along the air-relative velocity v_A: (b, n) turned about b x v_A by

@@ -16,8 +16,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.earth import track_angle, turns_now
 from lhvts.core.geodesy import downrange_crossrange, geodesic_inverse, geodetic_frame
 from lhvts.core.layout import (
@@ -28,7 +27,7 @@ from lhvts.core.layout import (
 RAD = math.pi / 180.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def lat_lon(y, t, P):
     """Geodetic latitude and longitude (rad; longitude east positive in (-pi, pi]) of state y's
     position at time t."""
@@ -45,13 +44,13 @@ def lat_lon(y, t, P):
     return math.atan2(sp, cp), lon
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def equatorial(P):
     """The launch azimuth's geodesic is the equator (site latitude 0, azimuth 90 or 270)."""
     return P[P_START_LAT_DEG] == 0.0 and (P[P_START_AZ_DEG] == 90.0 or P[P_START_AZ_DEG] == 270.0)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def range_of(y, t, P, I, M):
     """(downrange m, crossrange m) of state y at time t."""
     a = P[P_EARTH_A_M]

@@ -14,8 +14,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.layout import (
     IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, I_N_STAGES, MASS_ISP, MASS_TABLE,
     MS_BURNING, MS_BURN_END_T, MS_IGNITION_T, M_BOTTOM, M_T_MID, PS_CASE_KG, PS_CONST_THRUST_N,
@@ -27,13 +26,13 @@ from lhvts.core.tables import integral1c, interp1, next_breakpoint1, slope1
 TIME_TOL = 1e-9          # two instants closer than this are the same instant (s)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def constant_mass_flow(P, pb):
     """Mass flow of a constant-thrust motor (kg/s): m_dot = F scale / (Isp g0)."""
     return P[pb + PS_CONST_THRUST_N] * P[pb + PS_THRUST_SCALE] / (P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def propellant_left(k, t, P, I, T, M):
     """Propellant mass of stage k at time t (kg)."""
     pb = stage_p(k)
@@ -60,7 +59,7 @@ def propellant_left(k, t, P, I, T, M):
     return max(prop - burned, 0.0)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def thrust_of(k, t, p_atm, P, I, T, M):
     """Thrust of stage k's motor at time t (N): F = F_table scale + (p_ref - p) A_exit; a table's
     thrust is zero on the intervals (by their mid time, as the burning flag) before its first
@@ -83,7 +82,7 @@ def thrust_of(k, t, p_atm, P, I, T, M):
     return max(f, 0.0)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def mass_flow(k, t, P, I, T, M):
     """Propellant mass flow of stage k's motor at time t (kg/s, >= 0): the rate at which
     ``propellant_left`` falls (0 unless burning with propellant left; the tables' one-sided
@@ -110,7 +109,7 @@ def mass_flow(k, t, P, I, T, M):
     return P[pb + PS_PROP_KG] * f / P[pb + PS_TABLE_IMPULSE_NS]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def stack_mass_thrust(t, p_atm, P, I, T, M):
     """(mass_kg, thrust_N, any motor burning) of the attached stack."""
     mass = 0.0
@@ -125,7 +124,7 @@ def stack_mass_thrust(t, p_atm, P, I, T, M):
     return mass, thrust, burning
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _impulse_time(T, off, impulse):
     """Time (on the table's axis) at which the packed cumulative-impulse table ``off`` has
     delivered ``impulse`` (N s), inf if not before its last point: the segment by a search on
@@ -156,7 +155,7 @@ def _impulse_time(T, off, impulse):
     return xa + min(max(d, 0.0), h)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _empty_time(T, off):
     """First time at which the packed 1-D propellant-left table ``off`` reaches 0 (inf if never;
     linear between points, held before the first)."""
@@ -173,7 +172,7 @@ def _empty_time(T, off):
     return math.inf
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def burn_time(k, P, I, T):
     """Burn duration of stage k's motor (s): the thrust table's last point, or the instant the
     propellant is gone if that comes first (m_dot = F scale / (Isp g0), or an explicit table of
@@ -194,7 +193,7 @@ def burn_time(k, P, I, T):
     return t_end
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def next_breakpoint(t, tb, P, I, T, M):
     """The earliest propulsion breakpoint after t, or tb: thrust and propellant table points and
     burn ends of the ignited motors of the attached stack."""
@@ -213,7 +212,7 @@ def next_breakpoint(t, tb, P, I, T, M):
     return tb
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def set_burning_flags(tm, I, M):
     """The burning flag of every motor for the interval whose mid time is tm."""
     for k in range(I[I_N_STAGES]):
@@ -221,7 +220,7 @@ def set_burning_flags(tm, I, M):
         M[mb + MS_BURNING] = 1.0 if (M[mb + MS_IGNITION_T] <= tm and tm < M[mb + MS_BURN_END_T]) else 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def ideal_delta_v(P, I, T):
     """An upper bound of the speed the motors can add (m/s): per stage, c ln(m0 / (m0 - m_p)),
     c = impulse / m_p (the curve's scaled impulse plus p_ref A_exit over the burn: its vacuum

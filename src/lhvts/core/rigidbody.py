@@ -29,8 +29,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.attitude import axis, cross, dot, turn
 from lhvts.core.environment import (
     AIR_MACH, AIR_PRES, AIR_Q, AIR_VA, AIR_VA_X, AIR_VA_Y, AIR_VA_Z,
@@ -52,7 +51,7 @@ RAD = math.pi / 180.0
 V_MIN_MPS = 1e-9          # below this air speed there is no flow direction (no normal force)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def reference_length(P, bottom):
     """The reference length d of the stack from stage ``bottom`` up: the given one, or (NaN in
     P: not given) the diameter of its reference area, formed here from P so that a study that
@@ -63,7 +62,7 @@ def reference_length(P, bottom):
     return math.sqrt(4.0 * P[stage_p(bottom) + PS_SREF_M2] / math.pi)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def stack_inertia(t, P, I, T, M):
     """(x_cg, I_t, I_a) of the attached stack at t: each stage's inert part (inert mass plus a
     RASP case) at its cg_m with its own inertia, its propellant left at propellant_cg_m with the
@@ -93,7 +92,7 @@ def stack_inertia(t, P, I, T, M):
     return x_cg, i_nose - m_sum * x_cg * x_cg, i_a
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def normal_force(air, b_x, b_y, b_z, P, I, T, M):
     """(F_N (3) in N, alpha_t, CN_alpha q S) of the stack at the axis b: CN_alpha alpha_t q S
     along -(e - (e . b) b) / |...| with e the flow direction v_A / |v_A| (the body normal on the
@@ -120,7 +119,7 @@ def normal_force(air, b_x, b_y, b_z, P, I, T, M):
     return k * p_x, k * p_y, k * p_z, alpha_t, cnqs
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def body_moment(s, air, b_x, b_y, b_z, fn_x, fn_y, fn_z, x_cg, P, I, T, M):
     """(moment about the centre of mass (3), N m; the static margin in calibres): the normal
     force's at x_cp, the pitch/yaw damping, and about b the roll forcing and damping
@@ -155,7 +154,7 @@ def body_moment(s, air, b_x, b_y, b_z, fn_x, fn_y, fn_z, x_cg, P, I, T, M):
     return m_x, m_y, m_z, arm / d
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def euler_rates(s, b_x, b_y, b_z, m_x, m_y, m_z, i_t, i_a, dy):
     """d(w)/dt of an axisymmetric body (Euler's equations, inertial components)."""
     w_x, w_y, w_z = s[W_X], s[W_Y], s[W_Z]
@@ -171,7 +170,7 @@ def euler_rates(s, b_x, b_y, b_z, m_x, m_y, m_z, i_t, i_a, dy):
     dy[W_Z] = ma / i_a * b_z + (m_z - ma * b_z - gyro * g_z) / i_t
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def rigid(t, s, air, a_x, a_y, a_z, mass, P, I, T, M, dy, aux):
     """The rigid model's d(v_I)/dt, d(w)/dt and the attitude's rates; ``a`` is gravity plus
     the specific force, the normal force included (``aerodynamics.forces``)."""
@@ -196,7 +195,7 @@ def rigid(t, s, air, a_x, a_y, a_z, mass, P, I, T, M, dy, aux):
     aux[X_MARGIN_CAL] = margin
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def rigid_start(y, dyn_before, P, M):
     """The body's angular velocity when the rigid model starts: the rail's (the Earth's
     rotation) at rail exit, the pitch rate about n after free flight or from an initial state,
@@ -216,7 +215,7 @@ def rigid_start(y, dyn_before, P, M):
         M[M_SPIN_RPS] = math.nan
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def set_roll_rate(y, p):
     """The body's roll rate w . b set to p (rad/s), its transverse rate kept."""
     b_x, b_y, b_z, _, _, _ = axis(y)
@@ -226,7 +225,7 @@ def set_roll_rate(y, p):
     y[W_Z] += dp * b_z
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def spin(y, rps, M):
     """The spin_rps: action: the roll rate set to rps rev/s (spin motors); before the rigid
     model starts it is kept, and set when it starts (``rigid_start``)."""
@@ -236,7 +235,7 @@ def spin(y, rps, M):
         M[M_SPIN_RPS] = rps
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def rigid_initial(y, P):
     """The body's angular velocity of an initial state in the rigid model: its pitch rate about
     n, yaw rate about b x n and roll rate about b (inertial)."""

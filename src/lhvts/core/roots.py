@@ -3,10 +3,11 @@ and the flight-path hold's alpha solve (``fpa``) share it."""
 
 from __future__ import annotations
 
-from numba import njit
+from lhvts.core import jit
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+
+@jit.inline
 def illinois(a_, b_, ga, gb, side, c_, gc):
     """One Illinois update of the bracket [a_, b_] (g(a_) = ga < 0 <= gb = g(b_)) with the trial
     c_, g(c_) = gc: the new (a_, b_, ga, gb, side)."""

@@ -14,11 +14,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from lhvts.core import jit
 
 
-
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def _bracket(T, x0, n, x):
     """Index i with T[x0+i] <= x < T[x0+i+1], clamped to [0, n-2]."""
     lo = 0
@@ -32,7 +32,7 @@ def _bracket(T, x0, n, x):
     return lo
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def interp1(T, o, x):
     """Linear interpolation of the packed 1-D table at offset ``o``; clamped at both ends."""
     n = int(T[o])
@@ -48,7 +48,7 @@ def interp1(T, o, x):
     return T[ys + i] + w * (T[ys + i + 1] - T[ys + i])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def slope1(T, o, x):
     """Slope of the packed 1-D table on the interval containing x (0 outside the table)."""
     n = int(T[o])
@@ -60,7 +60,7 @@ def slope1(T, o, x):
     return (T[ys + i + 1] - T[ys + i]) / (T[xs + i + 1] - T[xs + i])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def next_breakpoint1(T, o, x):
     """Smallest breakpoint of the 1-D table strictly greater than x (inf if none)."""
     n = int(T[o])
@@ -73,7 +73,7 @@ def next_breakpoint1(T, o, x):
     return T[xs + i + 1]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def integral1c(T, o, x):
     """Integral of the 1-D table from its first breakpoint to x (trapezoids; 0 before the
     first breakpoint, the last value held constant after the last one), in logarithmic time,
@@ -95,7 +95,7 @@ def integral1c(T, o, x):
     return T[cs + i] + 0.5 * (ya + yx) * (x - xa)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def interp2(T, o, x, y):
     """Bilinear interpolation of the packed 2-D table at offset ``o``; clamped on both axes."""
     nx = int(T[o])

@@ -16,8 +16,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.attitude import cross
 from lhvts.core.layout import (
     IS_HAS_MOTOR, I_N_STAGES, MS_BURNING, M_BOTTOM, PS_MISALIGN_DEG, PS_MISALIGN_ROLL_DEG,
@@ -28,7 +27,7 @@ from lhvts.core.propulsion import mass_flow, thrust_of
 RAD = math.pi / 180.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def tilt_direction(pb, b_x, b_y, b_z, n_x, n_y, n_z, P):
     """(sin(delta), cos(delta), e (3)) of the stage whose P block starts at pb: the tilt and
     the body direction e = cos(phi) (n x b) + sin(phi) n it tilts toward."""
@@ -40,7 +39,7 @@ def tilt_direction(pb, b_x, b_y, b_z, n_x, n_y, n_z, P):
     return sd, cd, cp * u_x + sp * n_x, cp * u_y + sp * n_y, cp * u_z + sp * n_z
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def thrust_tilt(t, p_atm, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M):
     """(number of misaligned burning motors, force (3) in N): what the misalignments add to the
     thrust along b, sum of F ((cos(delta) - 1) b + sin(delta) e)."""
@@ -59,7 +58,7 @@ def thrust_tilt(t, p_atm, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M):
     return count, f_x, f_y, f_z
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def thrust_moments(t, p_atm, s, b_x, b_y, b_z, n_x, n_y, n_z, x_cg, P, I, T, M):
     """The burning motors' moment about the centre of mass x_cg (3, N m): a misaligned
     thrust's -l F sin(delta) b x e and the jet damping -m_dot l^2 w_t, l = x_nozzle - x_cg (a

@@ -16,9 +16,10 @@ from __future__ import annotations
 import math
 
 from llvmlite import ir
-from numba import njit, types
+from numba import types
 from numba.extending import intrinsic
 
+from lhvts.core import jit
 from lhvts.core.attitude import cross, set_elevation, unit
 from lhvts.core.environment import air_state, store_air
 from lhvts.core.layout import (
@@ -53,14 +54,14 @@ def call_routine_into(typingctx, addr, t, y, aux, P, p_off, dy, out_off):
     return sig, codegen
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def call_routine(addr, t, y, aux, P, p_off, out_off):
     """Call the C function at ``addr`` with (t, y, aux, P + p_off, aux + out_off): its outputs
     land in aux slots."""
     call_routine_into(addr, t, y, aux, P, p_off, aux, out_off)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def check_outputs(hook, t, a, b, M):
     """A during-routine's outputs a, b: the first non-finite one marks its hook (RT_*) and the
     time in M, so that the flight names the routine instead of the failure it causes (a vehicle
@@ -70,7 +71,7 @@ def check_outputs(hook, t, a, b, M):
         M[M_RT_BAD_T] = t
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def extra_force(t, s, P, I, aux, mass, b_x, b_y, b_z, n_x, n_y, n_z, v_A_x, v_A_y, v_A_z, v_A,
                 v_min):
     """The during-routine's extra force as a specific force (m/s^2, inertial axes): the
@@ -91,7 +92,7 @@ def extra_force(t, s, P, I, aux, mass, b_x, b_y, b_z, n_x, n_y, n_z, v_A_x, v_A_
             (f_a * e_z + f_n * w_z) / mass)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def pitch_rate(t, s, P, I, aux):
     """The during-routine's pitch-rate command (deg/s, nose up positive) in rad/s about the
     pitch axis n."""
@@ -101,7 +102,7 @@ def pitch_rate(t, s, P, I, aux):
 
 # ---- the attitude command as an angle: the axis elevation (hook "elevation", program model)
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def elevation_command(t, s, P, I, M, aux):
     """Call the elevation routine at (t, s): it writes the axis elevation above the local
     horizon (deg) and its time rate (deg/s) into aux[X_USER_ELEV], aux[X_USER_ELEV_RATE]; it
@@ -112,7 +113,7 @@ def elevation_command(t, s, P, I, M, aux):
     check_outputs(RT_ELEVATION, t, aux[X_USER_ELEV], aux[X_USER_ELEV_RATE], M)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def elevation_rate(t, s, P, I, M, aux):
     """The program model flying the routine's elevation: the elevation rate (rad/s) clipped to
     +-max_pitch_rate_dps when that limit is given (the axis then lags the command:
@@ -125,7 +126,7 @@ def elevation_rate(t, s, P, I, M, aux):
     return rate * RAD
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def elevation_start(t, y, aux, P, I, M):
     """The program model started with an elevation routine bound (M_RT_ELEV_START, set by the
     action or the initial state): the axis set onto the routine's elevation at t (aux: the
@@ -137,7 +138,7 @@ def elevation_start(t, y, aux, P, I, M):
 
 # ---- the attitude command as an angle: alpha (hook "alpha", held by core/guidance.py)
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def alpha_refresh(t, s, P, I, M, aux):
     """Call the alpha routine at (t, s): it writes the commanded angle of attack (deg, flight
     direction positive) and its time rate (deg/s) into aux[X_USER_ALPHA], aux[X_USER_ALPHA_RATE];
@@ -149,7 +150,7 @@ def alpha_refresh(t, s, P, I, M, aux):
     M[M_GUIDE_RATE] = aux[X_USER_ALPHA_RATE]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def alpha_at(t, y, P, I, T, M, aux):
     """The alpha routine's command at (t, y) outside a right-hand-side call (before the axis is
     set onto the command: after a step, at an output sample, at a switch): the air state of
@@ -160,7 +161,7 @@ def alpha_at(t, y, P, I, T, M, aux):
 # ---------------------------------------------------------------------------------------------
 # extra states (hook "states"), their derivatives into dy[NSTATE:]
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def extra_state_rates(t, s, P, I, M, aux, dy):
     """The states routine's derivatives of the extra states, into dy[NSTATE:] (it sees the
     whole state and every aux value of this right-hand-side call). Unbound (address 0: the

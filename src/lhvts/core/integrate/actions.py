@@ -8,8 +8,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core import guidance
 from lhvts.core.integrate.events import arm_after
 from lhvts.core.layout import (
@@ -35,7 +34,7 @@ from lhvts.core.propulsion import burn_time
 RAD = math.pi / 180.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def program_start(t, y, P, I, T, M):
     """The program model starts at t: the axis at the pitch program's attitude, or (an
     elevation routine bound) at the routine's, set by the flight loop once f(t, y) is known
@@ -47,7 +46,7 @@ def program_start(t, y, P, I, T, M):
         set_axis(y, b[0], b[1], b[2], b[3], b[4], b[5])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def ignite(st, t, P, I, T, M, ev_state, ev_t):
     """Ignite stage st's motor (if attached, with a motor, not yet ignited); its ignition and
     burnout events become pending."""
@@ -59,7 +58,7 @@ def ignite(st, t, P, I, T, M, ev_state, ev_t):
         arm_after(st, t, M[mb + MS_BURN_END_T], P, I, ev_state, ev_t)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
     """The actions of event e, in file order, at time t. Returns a status (ST_EMPTY when the
     last stage is jettisoned)."""
@@ -138,7 +137,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
     return status
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def after_rail(model, t, y, P, I, T, M):
     """The implied switch at rail exit to ``dynamics.after_rail`` (turning or rigid). An
     attitude command given at this same instant (an explicit rail_exit event's alpha_deg:,
@@ -157,7 +156,7 @@ def after_rail(model, t, y, P, I, T, M):
         guidance.start(guide, value, t, y, P, I, T, M)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def deploy(d, t, I, M):
     """Deploy recovery device d at t: only an enabled device, not deployed yet nor released, of
     an attached stage (a disabled device, or one jettisoned with its stage, does nothing)."""

@@ -33,8 +33,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.dynamics import body_specific_force
 from lhvts.core.earth import G0_MPS2, gravity_vector
 from lhvts.core.layout import (
@@ -56,7 +55,7 @@ LOAD_LOCATE_MIN_G = 1e-3  # load-factor maxima below this are not located (step 
 LOAD_RATE_Q_MIN_PA = 100.0  # the load factors' rates are formed where q is at least this
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def speed_rate(y, dy, P):
     """d|u_E|/dt of the Earth-relative velocity u_E = v_I - omega x r from the full derivative:
     du_E/dt = dv_I/dt - omega x v_I."""
@@ -71,7 +70,7 @@ def speed_rate(y, dy, P):
             + u_z * dy[V_Z]) / u
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def design_rates(y, dy, scratch, air, aux, eps, P, I, T, M, g, want):
     """The monitors MON_SPEED_RATE and MON_LOAD_*_RATE at y (full derivative dy); scratch is the
     state eps along the flow and air its environment. ``want`` = MON_SPEED_RATE: that one only."""
@@ -86,13 +85,13 @@ def design_rates(y, dy, scratch, air, aux, eps, P, I, T, M, g, want):
                                + aux[X_F_SIDE] * (f_s - aux[X_F_SIDE])) / eps
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def _rate(g, f):
     """d(f)/dt from the monitor g = f df/dt."""
     return g / f if f != 0.0 else 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def may_exceed(kind, hs, aux, aux_end, mon, S):
     """Whether a maximum inside the step (t, t + hs] can exceed the running maximum, by the bound
     max(|x0|, |x1|) + hs max(|x0'|, |x1'|) on the quantity x (twice the rise of a parabola with
@@ -122,13 +121,13 @@ def may_exceed(kind, hs, aux, aux_end, mon, S):
     return not (bound <= best)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def normal_magnitude(aux):
     """|specific force normal to the axis| (m/s^2): pitch and side components together."""
     return math.sqrt(aux[X_F_NORMAL] * aux[X_F_NORMAL] + aux[X_F_SIDE] * aux[X_F_SIDE])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def keep_normal(S, i_value, i_pitch, i_side, value, pitch, side, t, alt_m):
     """The normal load factor's running maximum (``keep_max_abs``) with its two components."""
     if not (abs(value) <= abs(S[i_value])):
@@ -139,7 +138,7 @@ def keep_normal(S, i_value, i_pitch, i_side, value, pitch, side, t, alt_m):
         S[i_side] = side
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def keep_max_abs(S, i_value, i_time, i_alt, value, t, alt_m):
     """S[i_value] = value (signed; with its time and altitude) if |value| exceeds |S[i_value]|
     (NaN: none yet)."""
@@ -149,7 +148,7 @@ def keep_max_abs(S, i_value, i_time, i_alt, value, t, alt_m):
         S[i_alt] = alt_m
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def design_candidate(t, aux, S):
     """A point of the trajectory: the running max speed, and the largest load factors since the
     highest apogee (the normal one in the engine's orientation; ``design_finish`` signs it like
@@ -166,7 +165,7 @@ def design_candidate(t, aux, S):
                 aux[X_F_SIDE] / G0_MPS2, t, alt)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def design_restart(S):
     """A new highest apogee: the load-factor maxima so far are the ascent's, the descent's start
     again (``extrema.restart_descent``)."""
@@ -180,7 +179,7 @@ def design_restart(S):
         S[i] = NAN
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def design_finish(P, M, S):
     """The end of the flight (after ``extrema.finish_extrema``): without an apogee there is no
     descent (the normal load factors are signed like alpha: + toward the body's top)."""
@@ -190,7 +189,7 @@ def design_finish(P, M, S):
             S[i] = NAN
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def record_lift_off(t, aux, P, I, M, S):
     """The state at lift-off: time, mass, thrust, the gravitational acceleration at the site and
     the thrust-to-weight ratio."""
@@ -206,7 +205,7 @@ def record_lift_off(t, aux, P, I, M, S):
     S[Y_LO_TW] = aux[X_THRUST_N] / (aux[X_MASS_KG] * g)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def design_start(P, I, T, S):
     """Each motor's curve impulse and propellant mass (NaN for a stage without a motor)."""
     for k in range(I[I_N_STAGES]):
@@ -223,7 +222,7 @@ def design_start(P, I, T, S):
         S[bb + B_PROP_KG] = P[pb + PS_PROP_KG]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def burn_impulse(t, hs, aux, aux_end, P, I, T, M, S):
     """The impulse each attached burning motor delivered over the step (t, t + hs], by the
     trapezoidal rule on its thrust at the step's ends."""

@@ -18,8 +18,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.earth import ground_altitude_m
 from lhvts.core.integrate.design import record_lift_off   # the summary's lift-off state
 from lhvts.core.layout import NSTATE, NX
@@ -41,7 +40,7 @@ RAIL_SPEED_MIN_MPS = 15.0  # a rail exit slower than this is a plausibility warn
 NAN = math.nan
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def event_g(kind, value, t, y, aux, P, I):
     """Event function of condition ``kind``; its sign change marks the condition. For a
     compound condition (COND_ALL) ``value`` is the event's index (``g_value``)."""
@@ -50,7 +49,7 @@ def event_g(kind, value, t, y, aux, P, I):
     return level_g(kind, value, t, y, aux, P, I)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def g_value(P, I, e):
     """The ``value`` argument of event e's function: its number, or its index (COND_ALL)."""
     if I[event_i(I, e) + IE_COND] == COND_ALL:
@@ -58,7 +57,7 @@ def g_value(P, I, e):
     return P[event_p(I, e) + PE_VALUE]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def all_g(e, t, y, aux, P, I):
     """A compound condition: the smallest of its levels' functions, each oriented to be >= 0
     where its level holds; >= 0 where all hold, crossing 0 upward where the last one becomes
@@ -72,7 +71,7 @@ def all_g(e, t, y, aux, P, I):
     return g
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def level_g(kind, value, t, y, aux, P, I):
     """Event function of a simple condition."""
     if kind == COND_RAIL_EXIT:       # past the rail's end, and at the hold speed or no longer
@@ -102,7 +101,7 @@ def level_g(kind, value, t, y, aux, P, I):
     return 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def release_acceleration(aux, P):
     """> 0 when the vehicle resting on its launcher starts to move: along the rail when the
     axial force exceeds the axial weight; without a rail (length 0), when it would climb."""
@@ -111,13 +110,13 @@ def release_acceleration(aux, P):
     return min(aux[X_RAIL_ACC], aux[X_FREE_CLIMB])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def is_state_event(kind):
     """Conditions located on the state (the rest are timed)."""
     return kind == COND_RAIL_EXIT or kind >= COND_APOGEE
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def downward(kind):
     """Conditions that fire when g crosses zero downwards."""
     return (kind == COND_APOGEE or kind == COND_IMPACT or kind == COND_ALTITUDE_BELOW
@@ -127,7 +126,7 @@ def downward(kind):
             or (kind >= COND_QUANTITY and (kind - COND_QUANTITY) % 2 == 0))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def arm_events(P, I, M, ev_state, ev_t):
     """At the start: timed events become pending; a rail exit never happens from an initial
     state (which starts off the launcher)."""
@@ -152,7 +151,7 @@ def arm_events(P, I, M, ev_state, ev_t):
             ev_state[target] = EV_WAITING
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def arm_target(e, t, P, I, M, ev_state, ev_t):
     """Event e (an after condition) fired at t: the event it arms is armed now. A state event
     then fires at its next crossing (its g, kept up to date while it waited, is the reference);
@@ -180,7 +179,7 @@ def arm_target(e, t, P, I, M, ev_state, ev_t):
                 ev_state[target] = EV_DONE
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def lift_off(t, aux, P, I, M, S, ev_state, ev_t):
     """The axial force first exceeds the axial weight at t: the vehicle leaves its rest on the
     launcher (lift-off events are done). Without a rail (length 0) and without an attitude hold
@@ -204,7 +203,7 @@ def lift_off(t, aux, P, I, M, S, ev_state, ev_t):
                     S[Y_WARN] = int(S[Y_WARN]) | WARN_RAIL
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def carried_g(kind, g_old, g_new):
     """The event function's value to carry into the next step: g_new, except when g was on the
     armed side by a definite margin (beyond EVENT_ARM) and this step ended within EVENT_ARM of
@@ -217,7 +216,7 @@ def carried_g(kind, g_old, g_new):
     return g_new
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def arm_after(st, t_ignition, t_burnout, P, I, ev_state, ev_t):
     """Stage st ignited: its armed ignition and burnout events become pending, each at its
     instant plus its delay."""

@@ -20,8 +20,7 @@ Every headline figure is located on the integrator's own step, never read from o
 
 from __future__ import annotations
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.environment import AIR_MACH, AIR_Q, AIR_RHO, AIR_VA, air_state
 from lhvts.core.heating import has_nose, stagnation_heat_flux, unit_reynolds
 from lhvts.core.integrate.design import design_candidate, design_rates, design_restart
@@ -47,13 +46,13 @@ MACH_Q_MIN_PA = 100.0    # Mach extremes count in the sensible atmosphere only (
 Q_MONITOR_MIN_PA = 1.0   # the rates of q and Mach are monitored where q is at least this
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def window_margin(alt_m, mach, P):
     """>= 0 inside the activation window (Mach above its minimum, altitude inside its band)."""
     return min(mach - P[P_WINDOW_MACH], P[P_WINDOW_ALT_MAX_M] - alt_m, alt_m - P[P_WINDOW_ALT_MIN_M])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def monitor_values(y, dy, aux, P, I, T, M, scratch, g, want):
     """Every monitor (layout MON_*) at state y with its full derivative dy and aux values, into
     g; scratch receives the state a FLOW_EPS_S along the flow. ``want``: -1 all, else the one
@@ -76,7 +75,7 @@ def monitor_values(y, dy, aux, P, I, T, M, scratch, g, want):
         stability_rates(y, aux, scratch, air, FLOW_EPS_S, P, I, T, M, g)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def monitors(y, dy, aux, P, I, T, M, K, g):
     """The monitors at a step's end from the integrator's derivative dy. With the paper's split
     turning scheme dy lacks the normal acceleration: it is put back first (into K[K_F2], free
@@ -96,14 +95,14 @@ def monitors(y, dy, aux, P, I, T, M, K, g):
     monitor_values(y, dy, aux, P, I, T, M, K[K_SCRATCH], g, -1)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def monitor_value(kind, y, dy, aux, P, I, T, M, K, g):
     """One monitor's value (for the locator; dy the full derivative)."""
     monitor_values(y, dy, aux, P, I, T, M, K[K_SCRATCH], g, kind)
     return g[kind]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def keep_max(S, i_value, i_time, i_alt, value, t, alt_m):
     """S[i_value] = value (with its time and altitude) if value exceeds it (NaN: none yet)."""
     if not (value <= S[i_value]):
@@ -112,7 +111,7 @@ def keep_max(S, i_value, i_time, i_alt, value, t, alt_m):
         S[i_alt] = alt_m
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def candidate(t, aux, S):
     """A point of the trajectory: the running maxima (the plain maxima of the registry's
     LOCATED table, layout.PLAIN_MAXIMA: max q since the highest apogee, max heat flux; max Mach
@@ -126,7 +125,7 @@ def candidate(t, aux, S):
     design_candidate(t, aux, S)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def mach_candidate(t, aux, S, cut):
     """A point of the running max Mach since the highest apogee; ``cut`` 1 at a located crossing
     of the q = MACH_Q_MIN_PA threshold (a maximum there is the cut-off, not a peak)."""
@@ -139,7 +138,7 @@ def mach_candidate(t, aux, S, cut):
 
 # ---- heating and flow quantities in the activation window
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def keep_range(W, i_min, i_max, value):
     """W[i_min], W[i_max]: the running min and max (NaN: none yet; a NaN value is skipped)."""
     if value == value:
@@ -149,7 +148,7 @@ def keep_range(W, i_min, i_max, value):
             W[i_max] = value
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def flow_values(y, aux, P, I):
     """(heat flux or NaN without a nose radius, q alpha in Pa deg, unit Reynolds number) at a
     point of the trajectory."""
@@ -158,7 +157,7 @@ def flow_values(y, aux, P, I):
             unit_reynolds(aux[X_RHO], aux[X_VA_MPS], aux[X_TEMP_K]))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def track_window(W, qh, qa, re):
     """A point inside the open part of the window: its heat flux, q alpha and Reynolds number
     join the part's running extremes."""
@@ -167,14 +166,14 @@ def track_window(W, qh, qa, re):
     keep_range(W, W_RE_MIN, W_RE_MAX, re)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def track_point(W, y, aux, P, I):
     """track_window at the trajectory point (y, aux)."""
     qh, qa, re = flow_values(y, aux, P, I)
     track_window(W, qh, qa, re)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def close_window(S, W, te, ae):
     """Close the open part of the window at (te, ae); keep it if it is the longest so far."""
     if W[W_IN_RUN] == 0.0:
@@ -193,7 +192,7 @@ def close_window(S, W, te, ae):
     W[W_IN_RUN] = 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def open_window(S, W, t, alt_m):
     W[W_IN_RUN] = 1.0
     W[W_T0] = t
@@ -202,7 +201,7 @@ def open_window(S, W, t, alt_m):
         W[i] = NAN                   # the caller tracks the opening point where it has it
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def restart_descent(t, aux, S, W, margin):
     """A new highest apogee at t: the maxima so far are the ascent's; the descent (its maxima,
     its window, the Mach at the window top) starts again here."""
@@ -222,7 +221,7 @@ def restart_descent(t, aux, S, W, margin):
         open_window(S, W, t, aux[X_ALT_M])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def finish_extrema(t, aux, M, S, W):
     """The end of the flight: the open window part closes; without any apogee the whole flight
     was an ascent."""

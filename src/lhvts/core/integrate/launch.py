@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.attitude import cross, elevation_axis, set_axis, sincos_deg, unit
 from lhvts.core.earth import fall_speed, ground_altitude_m
 from lhvts.core.environment import wind_vector
@@ -32,7 +31,7 @@ RAD = math.pi / 180.0
 NAN = math.nan
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def start(P, I, T, M, y):
     """The initial mode and state (the launch site at (a + h0, 0): up = +x, east = +y). Returns
     whether the flight starts descending (an initial state going down)."""
@@ -68,7 +67,7 @@ def start(P, I, T, M, y):
     return P[P_START_VU_MPS] < 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def reachable_speed(y, P, I, T):
     """An upper bound of the inertial speed the flight can reach from its initial state y: its
     speed, plus the stages' ideal delta-v, plus the speed of a fall from the start to the ground
@@ -81,7 +80,7 @@ def reachable_speed(y, P, I, T):
     return v + ideal_delta_v(P, I, T) + fall
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def site_start(P, I, T, M, y):
     """The initial position, velocity and attitude over the ellipsoid, and the site's constants
     in M (the rail's base, the launch azimuth's great circle). The inertial x axis passes through

@@ -11,8 +11,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.integrate.design import may_exceed
 from lhvts.core.integrate.events import ROOT_TOL
 from lhvts.core.integrate.extrema import candidate, close_window, open_window
@@ -34,7 +33,7 @@ from lhvts.core.layout import (
 NAN = float("nan")
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def peak(kind, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
     """A local maximum of the quantity whose rate is monitor ``kind`` inside the step, if its rate
     goes from > 0 (at t) to <= 0 (at the step's end): (its step length c, RHS calls) with the
@@ -48,7 +47,7 @@ def peak(kind, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
                         mon[MV_TRIAL])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def design_peak(kind, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
     """A local maximum of max speed or |load factor| inside the step, if the rate ``kind`` goes
     from > 0 to <= 0: a G_TRIALS search on the rate (the value is flat at the maximum: its error
@@ -63,7 +62,7 @@ def design_peak(kind, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
     return n
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def edge(kind, down, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
     """The zero of monitor ``kind`` inside the step, crossing upward (or downward: ``down``):
     (its step length c, RHS calls) with the state at c in yev and its aux values in aux_c."""
@@ -74,7 +73,7 @@ def edge(kind, down, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
                         K, yev, aux_c, mon[MV_TRIAL])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def hidden_crossing(t, y, hs, k1, c_peak, q_peak, mach_peak, quantity, P, I, T, M, S, K, yev,
                     aux_c, ev_state, gprev, hloc, mon):
     """An armed dynamic_pressure_above / mach_above event whose quantity rises above its value
@@ -98,7 +97,7 @@ def hidden_crossing(t, y, hs, k1, c_peak, q_peak, mach_peak, quantity, P, I, T, 
     return cx, nrhs
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev, aux_c):
     """The monitors over an accepted step (t, t + hs]: the maxima the registry marks ``watch``
     (q, Mach, heat flux) and the design maxima inside it, each located point and the step's end
@@ -135,7 +134,7 @@ def watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev
     return nrhs
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def window_edges(t, y, hs, k1, aux, mon, P, I, T, M, S, W, K, yev, aux_c, in_window, ch, ph_qh,
                  ph_qa, ph_re):
     """The activation window over the step: an edge (the margin's zero) located, the window
@@ -168,7 +167,7 @@ def window_edges(t, y, hs, k1, aux, mon, P, I, T, M, S, W, K, yev, aux_c, in_win
     return nrhs
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def cutoff_mach(t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
     """Max Mach counts where q >= 100 Pa: a crossing of that threshold inside the step is located
     (on the one-step map) and its Mach number is a candidate marked as the cut-off, so a maximum
@@ -184,7 +183,7 @@ def cutoff_mach(t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c):
     return n
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def stability_peaks(t, hs, y, ynew, k1, aux, aux_end, mon, P, I, T, M, S, K, yev, aux_c):
     """The stability block's extrema over an accepted step (``stability``): both ends are
     candidates; a minimum of the static margin or a maximum of the total angle of attack inside

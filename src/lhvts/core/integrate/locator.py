@@ -25,8 +25,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.dynamics import evaluate
 from lhvts.core.integrate.design import design_candidate
 from lhvts.core.integrate.events import EVENT_ARM, ROOT_TOL, downward, event_g, g_value
@@ -46,7 +45,7 @@ MAX_ROOT_ITER = 200      # trials of a search to its tolerance at most (a safegu
 NAN = math.nan
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def state_at(t, y, c, k1, P, I, T, M, K, yev, aux):
     """The state of the one-step map at t + c into yev, f there into K[K_STAGE] and its aux
     values into aux. Returns RHS calls."""
@@ -55,7 +54,7 @@ def state_at(t, y, c, k1, P, I, T, M, K, yev, aux):
     return trial_rhs(I)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def trial_g(what, kind, value, tc, yev, aux, P, I, T, M, S, K, gmon):
     """g at the trial point (tc, yev) with its aux values (``what``: G_*)."""
     if what == G_EVENT:
@@ -65,7 +64,7 @@ def trial_g(what, kind, value, tc, yev, aux, P, I, T, M, S, K, gmon):
     return monitor_value(kind, yev, K[K_STAGE], aux, P, I, T, M, K, gmon)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def locate(what, kind, value, down, g0, g1, tol, max_iter, t, y, hs, k1, P, I, T, M, S, K, yev,
            aux, gmon):
     """The step length in (0, hs] at which g (``what``, of ``kind`` and ``value``) reaches 0;
@@ -93,7 +92,7 @@ def locate(what, kind, value, down, g0, g1, tol, max_iter, t, y, hs, k1, P, I, T
     return b_, nrhs
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def locate_state(what, kind, value, down, g0, g1, tol, max_iter, t, y, hs, k1, P, I, T, M, S, K,
                  yev, aux, gmon):
     """``locate``, then the state at the located length (``state_at``). Returns (length, RHS
@@ -103,7 +102,7 @@ def locate_state(what, kind, value, down, g0, g1, tol, max_iter, t, y, hs, k1, P
     return c, n + state_at(t, y, c, k1, P, I, T, M, K, yev, aux)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def detect(t, y, hs, ynew, k1, P, I, T, M, S, K, yev, aux, aux_end, ev_state, gprev, gnew, hloc,
            gmon):
     """State events over the step (t, t + hs]: for each armed state event whose g changes sign

@@ -33,8 +33,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
+from lhvts.core import jit
 from lhvts.core.dynamics import evaluate
 from lhvts.core.guidance import switch as guidance_switch
 from lhvts.core.aerodynamics import recovery_breakpoint
@@ -90,7 +91,7 @@ V_REST_MPS = 1e-9        # on the rail, slower than this is at rest
 SPEED_ESCAPE_FACTOR = 3.0  # a speed above this many escape speeds is not a physical flight
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog):
     """Fire every pending timed event due at t (and those their actions make due), in file
     order. Returns (events logged, -1 if the log is full; status; whether any fired)."""
@@ -116,7 +117,7 @@ def fire_pending(t, y, P, I, T, M, ev_state, ev_t, log_t, log_e, nlog):
     return nlog, status, any_fired
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def next_breakpoint(t, P, I, T, M, ev_state, ev_t):
     """The end of the interval starting at t: the earliest pending timed event, propulsion
     breakpoint, pitch-program or alpha-schedule point, or max time."""
@@ -138,7 +139,7 @@ def next_breakpoint(t, P, I, T, M, ev_state, ev_t):
     return tb
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t):
     """Mode flags for the interval (t, tb) (mid time, burning motors), f(t, y) into k1, and
     lift-off when the thrust now exceeds the axial weight. Returns RHS calls."""
@@ -153,7 +154,7 @@ def begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t):
     return 1
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def end_status(t, status, aux, P, I, M, ev_state, nsteps):
     """(whether the flight ends at t, its status): an error, a stop action, max time, zero
     mass, a vehicle at rest on the rail with nothing left to happen, the step budget."""
@@ -177,7 +178,7 @@ def end_status(t, status, aux, P, I, M, ev_state, nsteps):
     return False, status
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def on_ground(t, y, k1, aux, P, I, M, S, ev_state, ev_t):
     """A flight off its launcher at or below the ground, going down or at rest without an upward
     acceleration, ends there: its impact events become pending at once (a start at altitude 0
@@ -204,7 +205,7 @@ def on_ground(t, y, k1, aux, P, I, M, S, ev_state, ev_t):
     return hit
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end):
     """One accepted step from t, not past tb (landing on it if it would be crossed); adaptive
     steps shrink until the error is accepted. Returns (length, error, landing, RHS calls,
@@ -227,7 +228,7 @@ def attempt(t, h, tb, y, k1, P, I, T, M, K, ynew, aux_end):
 
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def next_step_size(hs, err):
     """The adaptive step after an accepted step of length hs with error norm err."""
     if err == 0.0:
@@ -235,7 +236,7 @@ def next_step_size(hs, err):
     return hs * min(STEP_GROWTH_MAX, max(STEP_SHRINK_MIN, STEP_SAFETY * err ** -0.2))
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def dense_samples(told, hs, jout, y, ynew, k1, f_end, rows, nrows, row, P, I, T, M, K, aux):
     """Recording: the output-grid samples inside (told, told + hs) (one at the step's end is
     taken after its events), from the cubic Hermite interpolant of (y, f) at the step's ends.
@@ -264,7 +265,7 @@ def dense_samples(told, hs, jout, y, ynew, k1, f_end, rows, nrows, row, P, I, T,
     return nrows, jout, nrhs
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gprev, gnew, hloc,
                  mon, log_t, log_e, nlog):
     """After a step of length hs ending at t: the state events located in it fire (apogee,
@@ -308,7 +309,7 @@ def fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gpr
     return fired, nlog
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P, I, T, M, S,
               ev_state, gprev, gnew, hloc):
     """One step from t (``attempt``), f at its end, the mass, finiteness and speed checks, the
@@ -369,7 +370,7 @@ def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P,
     return hs, h, landing, truncated, nrhs, ST_OK
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def armed_kind(kind, I, ev_state):
     """Whether an armed event has condition ``kind``."""
     for e in range(I[I_N_EVENTS]):
@@ -378,7 +379,7 @@ def armed_kind(kind, I, ev_state):
     return False
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K):
     """The step re-taken with length hs: its end state, f and aux values. Returns RHS calls."""
     step(t, y, hs, k1, P, I, T, M, K, ynew, aux_end)
@@ -386,7 +387,7 @@ def end_at(t, hs, y, ynew, k1, f_end, aux_end, P, I, T, M, K):
     return trial_rhs(I)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def update_turns(y, t, P, M):
     """Whole turns of the sub-vehicle point (downrange keeps growing past half a circumference)."""
     ang = track_angle(y[R_X], y[R_Y], y[R_Z], t, P, M)
@@ -394,7 +395,7 @@ def update_turns(y, t, P, M):
     M[M_LAST_ANGLE] = ang
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def finite_state(y):
     for i in range(y.shape[0]):
         if not math.isfinite(y[i]):
@@ -402,14 +403,14 @@ def finite_state(y):
     return True
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def initial_g(t, y, aux, P, I, gprev):
     """Every event function at the start (crossings are sign changes from there)."""
     for e in range(I[I_N_EVENTS]):
         gprev[e] = event_g(I[event_i(I, e) + IE_COND], g_value(P, I, e), t, y, aux, P, I)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def any_due(t, I, ev_state, ev_t):
     for e in range(I[I_N_EVENTS]):
         if ev_state[e] == EV_PENDING and ev_t[e] <= t + TIME_TOL:
@@ -417,7 +418,7 @@ def any_due(t, I, ev_state, ev_t):
     return False
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def history_capacity(P, I, record):
     """Initial number of rows of the time history (it grows if needed)."""
     if not record:               # the rows at event instants only (the event log's states)
@@ -426,7 +427,7 @@ def history_capacity(P, I, record):
     return min(n, HISTORY_ROWS_MAX)
 
 
-@njit(cache=True, error_model="numpy")
+@jit.allocating
 def work_arrays(P, I, capacity, log_capacity):
     """The flight's arrays: mode, summary, window tracker, states, stages, aux values, monitors,
     one row, the history, the event log and the event work arrays."""
@@ -453,7 +454,7 @@ def work_arrays(P, I, capacity, log_capacity):
     return M, S, W, states, K, auxes, mon, row, rows, log_t, log_e, ev_state, ev
 
 
-@njit(cache=True, error_model="numpy")
+@jit.allocating
 def fly(P, I, T, record):
     """Fly one mission. Returns (status, summary S, rows[:n] if record, event log (t, index))."""
     capacity = history_capacity(P, I, record)
@@ -469,7 +470,7 @@ def fly(P, I, T, record):
         log_capacity *= 2
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e, ev_state, ev):
     """The flight loop on the given work arrays (no allocation). Returns (status, rows, events
     logged); ST_HISTORY_FULL when the history or the event log needs more room."""
@@ -551,7 +552,7 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
     return status, nrows, nlog
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def begin_flight(P, I, T, M, S, y, ev_state, ev_t):
     """The flight's start: the initial state (a start downwards is all descent), the events
     armed, the motors' curve impulses and the stability block's start in the summary."""
@@ -562,7 +563,7 @@ def begin_flight(P, I, T, M, S, y, ev_state, ev_t):
     stability_start(P, I, T, M, S)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def append_row(rows, nrows, row):
     """``row`` appended to the history. Returns nrows, -1 if the history is full."""
     if nrows >= rows.shape[0]:
@@ -571,7 +572,7 @@ def append_row(rows, nrows, row):
     return nrows + 1
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev_t, gprev, row):
     """A new interval from t (after a breakpoint or an event): its end, the mode flags, f(t, y)
     into k1 (again after a start of a routine's command or a change of the guidance mode), the
@@ -603,7 +604,7 @@ def new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev
     return tb, nrhs
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def guidance_settle(t, y, aux, P, I, T, M, ev_state, gprev):
     """At the start of an interval (after an action or a located switch): an axis following a
     command that already needs more than the pitch-rate limit turns at the limit from t; the
@@ -621,7 +622,7 @@ def guidance_settle(t, y, aux, P, I, T, M, ev_state, gprev):
     return changed
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def sample_instant(t, first, record, y, aux, P, I, M, rows, nrows, row, log_t, nlog):
     """A row at t: recording, if t is the start, on the output grid or an event instant; without
     recording, at an event instant (replacing a row at t: the state after every event of the
@@ -640,7 +641,7 @@ def sample_instant(t, first, record, y, aux, P, I, M, rows, nrows, row, log_t, n
     return nrows
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def accept(t, y, ynew, k1, f_end, aux, aux_end, mon, P, M):
     """The step's end becomes the current state (and its derivative, aux values, monitors)."""
     copy_into(y, ynew)
@@ -650,13 +651,13 @@ def accept(t, y, ynew, k1, f_end, aux, aux_end, mon, P, M):
     update_turns(y, t, P, M)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def copy_into(dst, src):
     for i in range(dst.shape[0]):
         dst[i] = src[i]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def instant(t, first, fired_any, y, aux, P, I, T, M, S, record, rows, nrows, row, ev_state,
             ev_t, log_t, log_e, nlog):
     """The instant t before its step: burnout states, a sample before the events if some are
@@ -675,7 +676,7 @@ def instant(t, first, fired_any, y, aux, P, I, T, M, S, record, rows, nrows, row
     return nrows, nlog, status, fired
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def observe(t, y, aux, P, I, M, rows, nrows, row):
     """One row of the history at t. Returns the number of rows, -1 if the history is full (the
     flight is then flown again with more room)."""
@@ -683,7 +684,7 @@ def observe(t, y, aux, P, I, M, rows, nrows, row):
     return append_row(rows, nrows, row)
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@jit.parallel
 def fly_batch(Pmat, I, T):
     """Many flights of one mission structure, one row of P each (Monte Carlo, sweeps, sizing)."""
     n = Pmat.shape[0]

@@ -6,8 +6,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.aerodynamics import aero_tables, flow_angles
 from lhvts.core.atmosphere import top_altitude_m
 from lhvts.core.attitude import axis, cross, sincos_deg
@@ -49,12 +48,12 @@ V_MIN_MPS = 1e-9         # below this speed a direction (alpha, flight-path angl
 ALPHA_LIMIT_TOL_RAD = 1e-9   # alpha beyond max_alpha_deg by more than this is a warning
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def asin_clamped_deg(x):
     return math.asin(max(-1.0, min(1.0, x))) / RAD
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def alpha_deg(y, aux, P):
     """The angle of attack (deg) the forces saw at this evaluation, nose above v_A positive
     (``aerodynamics.flow_angles``; formed here from the state's axis where the forces did not
@@ -69,7 +68,7 @@ def alpha_deg(y, aux, P):
     return NAN
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def azimuth_deg(e, n):
     """The azimuth (deg, from north clockwise, in [0, 360)) of a horizontal vector (east e,
     north n); NaN for the zero vector."""
@@ -79,7 +78,7 @@ def azimuth_deg(e, n):
     return a + 360.0 if a < 0.0 else a
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def elevation_deg(b_x, b_y, b_z, up_x, up_y, up_z, e_x, e_y, n_x, n_y, n_z, P):
     """The axis elevation above the local horizon (deg), measured over the top from the launch
     azimuth: in [-90, 90] while the axis' horizontal part points along the launch azimuth (a
@@ -95,7 +94,7 @@ def elevation_deg(b_x, b_y, b_z, up_x, up_y, up_z, e_x, e_y, n_x, n_y, n_z, P):
     return math.atan2(u, hh if along >= 0.0 else -hh) / RAD
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def fill_row(t, y, aux, P, I, M, row):
     """One output sample (layout O_*) from the state and the aux values of f(t, y)."""
     omega = P[P_EARTH_OMEGA]
@@ -172,7 +171,7 @@ def fill_row(t, y, aux, P, I, M, row):
         row[NCOL + k - NSTATE] = y[k]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def flow_columns(y, aux, P, row):
     """The flow angles in body axes (x along b, y along the right wing n, z along the bottom
     b x n), the unit air-relative velocity e = (u, v, w): alpha_total, the angle from v_A to b
@@ -196,7 +195,7 @@ def flow_columns(y, aux, P, row):
     row[O_ALPHA_TOTAL] = abs(a) / RAD
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def rigid_columns(y, aux, M, row):
     """The rigid model's columns (mass properties, static margin, body rates about the axis
     and the bottom b x n; NaN in the point-mass models)."""
@@ -212,7 +211,7 @@ def rigid_columns(y, aux, M, row):
     row[O_YAW_RATE] = (y[W_X] * d_x + y[W_Y] * d_y + y[W_Z] * d_z) / RAD
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def alpha_matters(pb, P, tabs):
     """The configuration's forces depend on alpha (an alpha table or a lift slope); ``tabs``:
     its tables (``aerodynamics.aero_tables``)."""
@@ -220,7 +219,7 @@ def alpha_matters(pb, P, tabs):
             or tabs[5] >= TAB_ALPHA)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def plausibility(y, aux, P, I, T, M, S):
     """Physical plausibility warnings at a step's end (bits in S[Y_WARN]): above the atmosphere
     model's top; where q >= 100 Pa: Mach beyond or below a CD/CL table, alpha beyond a table's
@@ -277,7 +276,7 @@ def plausibility(y, aux, P, I, T, M, S):
     S[Y_WARN] = w
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def record_burnouts(t, y, aux, P, I, M, S, row):
     """Burnout states (time, altitude, air speed, Mach, downrange, mass) of the motors whose
     burn ended by t and are not recorded yet."""
@@ -293,7 +292,7 @@ def record_burnouts(t, y, aux, P, I, M, S, row):
             S[bb + B_MASS] = row[O_MASS]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def record_deployments(t, y, aux, P, I, M, S, row):
     """Deployment states (time, altitude, air speed, dynamic pressure) of the recovery devices
     deployed by t and not recorded yet, and the first deployment."""

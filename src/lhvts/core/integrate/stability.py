@@ -32,8 +32,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.attitude import axis, cross, dot
 from lhvts.core.environment import AIR_MACH, AIR_VA, AIR_VA_X, AIR_VA_Y, AIR_VA_Z
 from lhvts.core.layout import (
@@ -56,14 +55,14 @@ ALPHA_TOL_RAD = 1e-4 * RAD   # by this (so the summary's value is within it of t
 GOLDEN_STEPS = 30        # the point-mass margin's search: 0.618^30 = 5e-7 of the step
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def has_stability(I, M):
     """The attached stack has aerodynamics with cn_alpha_per_rad and x_cp_m."""
     ib = stage_i(int(M[M_BOTTOM]))
     return I[ib + IS_HAS_AERO] != 0 and I[ib + IS_CNA_TAB] >= 0 and I[ib + IS_XCP_TAB] >= 0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def margin_at(t, mach, P, I, T, M):
     """(static margin in calibres, x_cg, I_t) of the attached stack at t and Mach; NaN without
     stability data (a stage without mass properties gives NaN through its cg)."""
@@ -75,7 +74,7 @@ def margin_at(t, mach, P, I, T, M):
     return (x_cp - x_cg) / reference_length(P, bottom), x_cg, i_t
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def total_alpha(y, va_x, va_y, va_z, v_A):
     """The total angle of attack (rad, 0 to pi): from v_A to the axis; NaN at rest in the air."""
     if not (v_A > V_MIN_MPS):
@@ -86,7 +85,7 @@ def total_alpha(y, va_x, va_y, va_z, v_A):
                       dot(va_x, va_y, va_z, b_x, b_y, b_z))
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def powered(I, M):
     """A motor of the attached stack burns in the current interval."""
     for k in range(int(M[M_BOTTOM]), I[I_N_STAGES]):
@@ -95,13 +94,13 @@ def powered(I, M):
     return False
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def counts(aux, M):
     """The extrema count here: after rail exit, where q >= Q_MIN_PA."""
     return int(M[M_DYN]) != DYN_RAMP and aux[X_Q_PA] >= Q_MIN_PA
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def stability_rates(y, aux, scratch, air, eps, P, I, T, M, g):
     """The monitors MON_MARGIN_FALL and MON_ALPHA_T_RATE at y; scratch is the state eps along
     the flow and air its environment (``extrema.monitor_values``)."""
@@ -120,7 +119,7 @@ def stability_rates(y, aux, scratch, air, eps, P, I, T, M, g):
         g[MON_ALPHA_T_RATE] = (a1 - a0) / eps
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def point_values(t, y, aux, P, I, T, M):
     """(margin or NaN, total alpha or NaN) of a point of the trajectory where it counts: both
     after rail exit where q >= Q_MIN_PA, the margin while a motor burns, alpha on the ascent
@@ -135,7 +134,7 @@ def point_values(t, y, aux, P, I, T, M):
     return m, total_alpha(y, aux[X_VA_X], aux[X_VA_Y], aux[X_VA_Z], aux[X_VA_MPS])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def stability_candidate(t, margin, alpha_t, aux, S):
     """A point of the trajectory: the running min margin and max total alpha (NaN: skipped)."""
     if margin == margin and not (margin >= S[Y_SMP_V]):
@@ -148,7 +147,7 @@ def stability_candidate(t, margin, alpha_t, aux, S):
         S[Y_ATM_ALT] = aux[X_ALT_M]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def may_beat(kind, hs, v0, v1, mon, S):
     """Whether an extremum inside the step (monitor ``kind``, end values v0, v1) can beat the
     running one, by the bound (the better end) + hs max(|slope|) (twice a parabola's rise)."""
@@ -162,7 +161,7 @@ def may_beat(kind, hs, v0, v1, mon, S):
     return not (bound / RAD <= S[Y_ATM_V] + ALPHA_TOL_RAD / RAD)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def stability_located(M):
     """The margin's minimum inside a step is located (RHS calls) only in the rigid model, where
     the margin turns the body; the point-mass models, which it does not act on, interpolate it
@@ -170,7 +169,7 @@ def stability_located(M):
     return int(M[M_DYN]) == DYN_RIGID
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def hermite(u, h, v0, v1, s0, s1):
     """The cubic Hermite interpolant over a step of length h at u in [0, 1] of the end values v0,
     v1 and their time rates s0, s1."""
@@ -179,7 +178,7 @@ def hermite(u, h, v0, v1, s0, s1):
     return v0 + u * (h * s0 + u * (c + u * d))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def margin_between(t, hs, mon, aux, aux_end, P, I, T, M, S):
     """The point-mass models' margin minimum inside a step, without RHS calls: a golden-section
     search over the step of margin_at(t + u hs, Mach(u)), Mach(u) the cubic Hermite interpolant
@@ -211,13 +210,13 @@ def margin_between(t, hs, mon, aux, aux_end, P, I, T, M, S):
                                aux_end[X_VR_MPS])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def stability_start(P, I, T, M, S):
     """At the start: the margin at Mach 0 (NaN: no stability data; the summary's reason)."""
     S[Y_SM_START] = margin_at(0.0, 0.0, P, I, T, M)[0]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def stability_rail_exit(t, aux, P, I, T, M, S):
     """At the located rail exit (or the start of a flight from an initial state): the static
     margin and the first pitch-oscillation frequency sqrt(CN_alpha q S (x_cp - x_cg) / I_t) /
@@ -234,7 +233,7 @@ def stability_rail_exit(t, aux, P, I, T, M, S):
             S[Y_PF_RAIL] = math.sqrt(k) / (2.0 * math.pi)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def stability_finish(S):
     """The end of the flight: a minimum margin below MARGIN_MIN_CAL is a warning, a negative
     one another."""

@@ -6,8 +6,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.attitude import set_axis, unit
 from lhvts.core.dynamics import evaluate, program_axis
 from lhvts.core.environment import air_state, wind_at
@@ -37,13 +36,13 @@ RK4_STEP_RHS = 3           # right-hand sides of one RK4 step past k1 = f(t, y),
 DOPRI_STEP_RHS = 6         # of one Dormand-Prince step: 5 stages past k1, then f(t + h, y_new)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def step_rhs(I):
     """Right-hand-side calls of one step of the mission's method (f(t, y) given)."""
     return RK4_STEP_RHS if I[I_METHOD] == METHOD_RK4 else DOPRI_STEP_RHS
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def trial_rhs(I):
     """Right-hand-side calls of one step and f at its end: a locator's trial, a step re-taken
     shorter (the adaptive step's f(t + h, y_new) is its last stage, which the trial's own
@@ -51,14 +50,14 @@ def trial_rhs(I):
     return step_rhs(I) + 1
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def axis_angle_x(y):
     """The angle of the axis from the inertial x axis (rad, 0..pi): the relative scale of the
     axis' error (the 2-D engine's |theta|)."""
     return math.atan2(math.sqrt(y[B_Y] * y[B_Y] + y[B_Z] * y[B_Z]), y[B_X])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def turning_split(I, M):
     """True when the paper's turning scheme applies: RK4 steps with only the axial
     acceleration, Eq. 10 after each step (not in the trim frame, not under an attitude
@@ -68,7 +67,7 @@ def turning_split(I, M):
             and M[M_GUIDE] == GUIDE_NONE)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def eq10(y_old, y_new, P, I, T, M):
     """Paper Eq. 10: turn the tangential (axial) velocity with the step's turn of the axis, in
     the frame whose normal components the turning model freezes (air-relative or inertial): the
@@ -90,7 +89,7 @@ def eq10(y_old, y_new, P, I, T, M):
     y_new[V_Z] = u_z - u_axial * o_z + u_axial * b_z + w_z
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, split):
     """Classical RK4 from (t, y) with k1 = f(t, y) given; fills ynew."""
     if y.shape[0] == NSTATE:     # the built-in state: a loop length the compiler knows
@@ -99,7 +98,7 @@ def rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, split):
         rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, y.shape[0])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, n):
     """The RK4 step over the first n slots of the state (all of them)."""
     for i in range(n):
@@ -117,7 +116,7 @@ def rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, n):
         eq10(y, ynew, P, I, T, M)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def dopri_step(t, y, h, k1, P, I, T, M, K, ynew, aux):
     """Dormand-Prince 5(4) from (t, y) with k1 given; fills ynew and K[K_F7] = f(t + h,
     ynew) (FSAL); returns the scaled RMS error norm (accept when <= 1)."""
@@ -126,7 +125,7 @@ def dopri_step(t, y, h, k1, P, I, T, M, K, ynew, aux):
     return dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, y.shape[0])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, n):
     """The Dormand-Prince step over the first n slots of the state (all of them); the error
     norm over the position, the velocity, the axis' angle and, under error control, the extra
@@ -176,7 +175,7 @@ def dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, n):
     return math.sqrt(acc / (ERR_DIVISOR + n - NSTATE))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def step(t, y, h, k1, P, I, T, M, K, ynew, aux):
     """One step of the mission's method; returns the error norm (adaptive) or 0 (RK4). K is the
     (K_N, n) stage work array (rows K_*), n = NSTATE + I_N_XSTATE the flight's state length."""
@@ -189,7 +188,7 @@ def step(t, y, h, k1, P, I, T, M, K, ynew, aux):
     return err
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def project_attitude(t, y, P, I, T, M, aux):
     """An attitude that is a command, not an integral, set onto it at (t, y): the command an
     axis follows (guidance), or the pitch program's (the program model)."""

@@ -8,8 +8,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.earth import earth_relative_velocity
 from lhvts.core.heating import has_nose, nose_wall_temperature_K
 from lhvts.core.integrate.design import design_finish
@@ -33,7 +32,7 @@ from lhvts.core.position import lat_lon, range_of
 RAD = math.pi / 180.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def record_position(S, i_dr, i_cr, i_lat, i_lon, y, t, P, I, M):
     """Downrange, crossrange, latitude and longitude of state y at t into the summary."""
     S[i_dr], S[i_cr] = range_of(y, t, P, I, M)
@@ -42,14 +41,14 @@ def record_position(S, i_dr, i_cr, i_lat, i_lon, y, t, P, I, M):
     S[i_lon] = lon / RAD
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def impact_speed(y, P):
     """Earth-relative speed of state y (m/s): the summary's speed at impact."""
     u_x, u_y, u_z = earth_relative_velocity(y, P[P_EARTH_OMEGA])
     return math.sqrt(u_x * u_x + u_y * u_y + u_z * u_z)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def record_impact(t, y, P, I, M, S):
     """The first impact, at t: its time, position and speed."""
     if not (S[Y_IMP_T] == S[Y_IMP_T]):
@@ -58,7 +57,7 @@ def record_impact(t, y, P, I, M, S):
         S[Y_IMP_V] = impact_speed(y, P)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def record_located(kind, t, y, aux, P, I, M, S, W, margin):
     """A located state event of condition ``kind`` at t: the highest apogee (a higher one
     restarts the descent's maxima and window; ``margin``: the window margin there), the first
@@ -80,7 +79,7 @@ def record_located(kind, t, y, aux, P, I, M, S, W, margin):
             S[Y_WARN] = int(S[Y_WARN]) | WARN_RAIL
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
     """The summary's end: the extrema and the window, heating, the final state, the cost, the
     failure. Returns the final status (a flight that ends on its rail is one)."""
@@ -111,7 +110,7 @@ def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
     return status
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def final_state(t, y, aux, P, I, M, S, row):
     """The final state into the summary (``row`` receives its history row), then the extra
     states' final values in the summary's last slots."""
