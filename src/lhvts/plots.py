@@ -172,10 +172,10 @@ def event_marks(traj, mission=None) -> list[tuple[float, str]]:
                 marks.append((t, f"alpha {arg} deg"))
             elif kind == "alpha_schedule":
                 marks.append((t, "alpha schedule"))
-            elif kind == "aero_config":                                     # issue 12 item 4
+            elif kind == "aero_config":
                 st, _, cfg = arg.partition(".")
                 marks.append((t, f"{st} aero {cfg}"))
-    marks += deployment_marks(s)                                            # issue 12 item 4
+    marks += deployment_marks(s)
     for nm, b in burnouts.items():
         t = _v(b, "time_s")
         if t is not None:
@@ -597,7 +597,7 @@ def _alpha(trajs, names, ascent: bool, marks):
 
 
 def _heating_time(trajs, names, marks):
-    """issue 14 item 4: heat flux (left axis) and heat load (right axis, dashed) vs time, the
+    """Heat flux (left axis) and heat load (right axis, dashed) vs time, the
     located max heat flux marked and the activation window shaded; None when no flight has a
     heat flux (no nose radius on the topmost stage)."""
     have = [k for k, t in enumerate(trajs)

@@ -253,7 +253,7 @@ def bind(c, I: np.ndarray | None = None) -> np.ndarray:
         cf = compiled_routine(i, r, n_extra)
         names = _numeric(r)
         p0 = c.paths[f"routine.{i}.parameters.{names[0]}"] if names else 0
-        if r.hook == "states":                  # issue 14 items 2, 5: extra states
+        if r.hook == "states":                  # extra states
             I[L.I_RT_STATES_ADDR] = cf.address
             I[L.I_RT_STATES_P] = p0
         elif r.hook == "force":

@@ -51,13 +51,13 @@ def summary_dict(name: str, S: np.ndarray, stage_names, has_window: bool, engine
         b = L.NY_G + k * L.B_N
         if math.isfinite(S[b + L.B_T]):
             out["burnouts"][nm] = _nested(S, L.BURNOUT_KEYS, b)
-    if devices:                       # issue 12 item 4
+    if devices:
         out["recovery"] = recovery_summary(S, len(stage_names), devices, recovery)
     if has_window:
         descent = None
         if math.isfinite(S[L.Y_W_T0]):
             descent = dict(window["descent"])
-            descent["duration_s"] = _num(S[L.Y_W_T1] - S[L.Y_W_T0])   # issue 12 item 7
+            descent["duration_s"] = _num(S[L.Y_W_T1] - S[L.Y_W_T0])
         out["window"] = {"descent": descent,
                          "mach_at_altitude_max": window["mach_at_altitude_max"]}
     design_summary(out, S, stage_names)
@@ -90,7 +90,7 @@ def recovery_summary(S, n_stages: int, devices, head: dict) -> dict:
         per[f"{stage}.{r.name}"] = entry
     out["devices"] = per
     return out
-# ---- issue 12 item 7: the design figures of the summary (lhvts.core.integrate.design)
+# ---- the design figures of the summary (lhvts.core.integrate.design)
 
 NO_LIFT_OFF = ("no lift-off: the flight starts in the air (an [initial_state]) or never leaves "
                "the launcher")

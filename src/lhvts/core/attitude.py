@@ -1,4 +1,4 @@
-"""3-D vectors and the vehicle's attitude (issue 13; docs/frames.md).
+"""3-D vectors and the vehicle's attitude (docs/frames.md).
 
 The attitude is two unit vectors of the state, inertial components: the axis b (nose direction)
 and the pitch axis n (normal to b, toward the right wing). The body's top, the side a positive

@@ -1,4 +1,4 @@
-"""The flight-path hold of ``flight_path_deg:<g>`` (issue 14 item 3; docs/model.md, "Guidance"):
+"""The flight-path hold of ``flight_path_deg:<g>`` (docs/model.md, "Guidance"):
 the angle of attack alpha* at which the flight-path angle gamma does not change, d(gamma)/dt = 0,
 solved from the force balance of the right-hand side at (t, y).
 

@@ -1,4 +1,4 @@
-"""Heating and flow quantities at the stagnation point (issue 14 item 4): functions of the
+"""Heating and flow quantities at the stagnation point: functions of the
 free-stream state that one right-hand-side call already has (density, temperature, air-relative
 speed). Formulas, constants and their sources: docs/model.md, "Heating".
 

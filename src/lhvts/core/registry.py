@@ -57,7 +57,7 @@ from lhvts.core.slots import Block, Slot, _b, _y  # noqa: F401  (the registry's 
 
 # ---- the state vector y (its derivative dy has the same layout)
 STATE = _b("", "NSTATE", "state vector y", [
-    # issue 13: 3-D. Inertial Earth-centred frame: z along the rotation axis (north), x through
+    # Inertial Earth-centred frame: z along the rotation axis (north), x through
     # the launch site's meridian at t = 0 (an equatorial site is on +x, local east is +y).
     ("R_X", "m", "I", "position, x (through the launch meridian at t = 0)"),
     ("R_Y", "m", "I", "position, y (90 deg east of x in the equatorial plane)"),
@@ -79,7 +79,7 @@ STATE = _b("", "NSTATE", "state vector y", [
     ("W_X", "rad/s", "I", "body angular velocity w (rigid model), x"),
     ("W_Y", "rad/s", "I", "body angular velocity w, y"),
     ("W_Z", "rad/s", "I", "body angular velocity w, z"),
-    # issue 14 item 4: heating. Quadratures from here on (integrals along the flight, not
+    # heating. Quadratures from here on (integrals along the flight, not
     # kinematics): the steppers integrate them with the state but leave them out of the adaptive
     # error norm and of everything that treats the state as position/velocity/attitude, so they
     # never change the trajectory. ``NKIN`` (constants()) counts the kinematic slots before them.
@@ -131,7 +131,7 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
     ("P_WINDOW_MACH", "-", "", "activation window: minimum Mach", "window.mach_min"),
     ("P_WINDOW_ALT_MIN_M", "m", "", "activation window: bottom altitude", "window.altitude_min_m"),
     ("P_WINDOW_ALT_MAX_M", "m", "", "activation window: top altitude", "window.altitude_max_m"),
-    # issue 14 item 3: guidance
+    # guidance
     ("P_MAX_PITCH_RATE_DPS", "deg/s", "I", "guidance: the axis turns no faster (NaN: no limit)",
      "guidance.max_pitch_rate_dps"),
     ("P_MAX_ALPHA_DEG", "deg", "A", "guidance: commanded |alpha| at most this (NaN: no limit)",
@@ -175,7 +175,7 @@ P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
     ("PS_CL_SCALE", "-", "", "multiplies CL", "aero.cl_scale"),
     ("PS_CL_ALPHA", "1/rad", "", "linear lift slope added to the CL table",
      "aero.cl_alpha_per_rad"),
-    # issue 14 item 4: heating (read from the topmost stage, the stack's nose)
+    # heating (read from the topmost stage, the stack's nose)
     ("PS_NOSE_RADIUS_M", "m", "", "stagnation-point nose radius (NaN: no heating)",
      "aero.nose_radius_m"),
     ("PS_EMISSIVITY", "-", "", "surface emissivity at the stagnation point (NaN: no wall "
@@ -220,7 +220,7 @@ P_ACTION = _b("PA_", "PA_N", "P, per action (after the events)", [
      "value", ""),
 ], path_prefix="event.{event}.do.{action}")
 
-# issue 12 item 4: recovery
+# recovery
 P_RECOVERY = _b("PR_", "PR_N", "P, per recovery device (after the actions)", [
     ("PR_CDS_M2", "m^2", "A", "drag area CdS of the fully open device", "cds_m2"),
     ("PR_INFLATION_S", "s", "", "time over which CdS grows linearly to each level (0: at once)",
@@ -251,15 +251,15 @@ I_GLOBAL = _b("I_", "I_NG", "I, global", [
     ("I_HAS_WINDOW", "0/1", "", "the mission file has a [window] (summary shows it)"),
     ("I_MAX_STEPS", "-", "", "step budget of one flight"),
     ("I_N_USER_EVENTS", "-", "", "events from the file (the rest are implied defaults)"),
-    # issue 14 item 3: guidance
+    # guidance
     ("I_SCHEDULE_TAB", "T offset", "", "alpha schedule (alpha vs time since the action, or vs "
      "Mach), -1 if none"),
     ("I_SCHEDULE_AXIS", "code", "", "the alpha schedule's axis (GUIDE_SCHEDULE_TIME or "
      "GUIDE_SCHEDULE_MACH)"),
-    # issue 12 item 4: recovery
+    # recovery
     ("I_N_DEVICES", "-", "", "number of recovery devices (every stage's, in stage order)"),
     ("I_N_CONFIGS", "-", "", "number of alternative aerodynamic configurations"),
-    # issue 14: routines -- a during-routine's extra force (docs/routines.md); the address is
+    # routines -- a during-routine's extra force (docs/routines.md); the address is
     # set only in the process that flies (lhvts.routines.bind), 0 everywhere else
     ("I_RT_FORCE_ADDR", "address", "", "compiled extra-force routine (C function), 0: none"),
     ("I_RT_FORCE_FRAME", "code", "", "its axes: 0 body (axial, normal), 1 air (along v_A, normal)"),
@@ -270,7 +270,7 @@ I_GLOBAL = _b("I_", "I_NG", "I, global", [
     ("I_RT_ELEV_P", "P offset", "", "first of its numeric parameters in P"),
     ("I_RT_ALPHA_ADDR", "address", "", "compiled alpha-command routine (guidance), 0: none"),
     ("I_RT_ALPHA_P", "P offset", "", "first of its numeric parameters in P"),
-    # issue 14 items 2 and 5: extra states of a during-routine (hook "states"), appended to the
+    # extra states of a during-routine (hook "states"), appended to the
     # state after the built-in NSTATE slots; their final values after the summary's blocks
     ("I_N_XSTATE", "-", "", "number of extra states (0: none; the state has NSTATE + this)"),
     ("I_XS_INIT_P", "P offset", "", "first of their initial values in P"),
@@ -309,7 +309,7 @@ I_EVENT = _b("IE_", "IE_N", "I, per event", [
     ("IE_FIRST_ACTION", "index", "", "first action of the event"),
     ("IE_N_ACTIONS", "-", "", "number of actions"),
     ("IE_REPEAT", "0/1", "", "re-armed after firing (the implied apogee: every apogee is logged)"),
-    # issue 12 item 4: recovery
+    # recovery
     ("IE_INERT", "0/1", "", "every action deploys a disabled device: never armed nor located, "
      "so it cannot change the flight"),
     # arming (``after``) and compound conditions (a list of levels, COND_ALL)
@@ -328,7 +328,7 @@ I_ACTION = _b("IA_", "IA_N", "I, per action", [
      "deploy:, the configuration of aero_config:, else -1"),
 ])
 
-# issue 12 item 4: recovery
+# recovery
 I_RECOVERY = _b("IR_", "IR_N", "I, per recovery device (after the actions)", [
     ("IR_STAGE", "index", "", "the stage carrying the device (its drag counts while attached)"),
     ("IR_ENABLED", "0/1", "", "the device is enabled (deploy: on a disabled one does nothing)"),
@@ -361,24 +361,24 @@ M_GLOBAL = _b("M_", "M_NG", "M, global", [
      "the plane of the launch azimuth's great circle) at the last step"),
     ("M_APOGEES", "-", "", "apogees so far (descending from the start counts as one)"),
     ("M_LIFTED", "0/1", "", "the vehicle has left the launcher (lift-off or a start in flight)"),
-    # issue 14 item 3: guidance
+    # guidance
     ("M_GUIDE", "code", "", "attitude command in force (GUIDE_*; GUIDE_NONE: the phase's own)"),
     ("M_GUIDE_VALUE", "deg", "A", "the commanded alpha of alpha_deg: (flight direction positive), "
      "or the commanded flight-path angle of flight_path_deg:"),
     ("M_GUIDE_T0", "s", "", "time the command started (the schedule's time axis starts there)"),
     ("M_GUIDE_LIMITED", "-1/0/1", "I", "0: the axis follows the command exactly; +-1: it turns at "
      "the pitch-rate limit (counter-clockwise sign) until it catches up"),
-    # issue 14: routines -- an elevation routine's switch-on (the axis set onto its command)
+    # routines -- an elevation routine's switch-on (the axis set onto its command)
     ("M_RT_ELEV_START", "0/1", "", "the program model just started with an elevation routine "
      "bound: the axis goes to the routine's elevation before the next step"),
     ("M_GUIDE_RATE", "deg/s", "A", "an alpha routine's command: d(alpha_cmd)/dt (its alpha is "
      "M_GUIDE_VALUE), as returned at the last evaluation"),
     ("M_RT_ALPHA_START", "0/1", "", "the alpha_routine action just fired: the command starts "
      "(guidance.start) once the routine's value at that instant is known"),
-    # issue 14 item 3: the flight_path_deg: hold (guidance.fpa)
+    # the flight_path_deg: hold (guidance.fpa)
     ("M_GUIDE_CAPTURE", "-1/0/1", "", "flight_path_deg: 0: holding the flight-path angle; +-1: "
      "capturing it at alpha = +-max_alpha_deg (flight direction) until it reaches the command"),
-    # issue 13: 3-D -- the site and the launch azimuth's great circle (Earth-fixed, in the
+    # the site and the launch azimuth's great circle (Earth-fixed, in the
     # launch-meridian frame: ECEF turned by the site's longitude), set at the start
     ("M_SITE_RHO", "m", "E", "distance of the launch site from the rotation axis"),
     ("M_SITE_Z", "m", "E", "launch site's z"),
@@ -404,12 +404,12 @@ M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
     ("MS_IGNITION_T", "s", "", "ignition time (NaN: not ignited)"),
     ("MS_BURN_END_T", "s", "", "burn end time"),
     ("MS_BURNING", "0/1", "", "the motor burns during the current interval"),
-    # issue 12 item 4: recovery
+    # recovery
     ("MS_AERO_CFG", "index", "", "aerodynamic configuration in force: 0 the stage's own "
      "[stage.aero], c + 1 the alternative configuration c (aero_config:)"),
 ])
 
-# issue 12 item 4: recovery
+# recovery
 M_RECOVERY = _b("MR_", "MR_N", "M, per recovery device (after the stages)", [
     ("MR_DEPLOY_T", "s", "", "deployment time (NaN: not deployed)"),
     ("MR_RELEASE_T", "s", "", "release time (release:; NaN: attached): no drag from then on"),
@@ -445,21 +445,21 @@ AUX = _b("X_", "NX", "aux values of f(t, y)", [
     ("X_BANK", "rad", "A", "bank angle in force (the lift turned about v_A, positive right)"),
     ("X_F_SIDE", "m/s^2", "B", "specific non-gravitational force along the pitch axis n (right "
      "wing)"),
-    # issue 14 item 4: heating
+    # heating
     ("X_HEAT_FLUX", "W/m^2", "A", "stagnation-point heat flux, cold wall (0 without a nose "
      "radius)"),
-    # issue 14 item 3: guidance
+    # guidance
     ("X_PITCH_RATE", "rad/s", "I", "rate of the axis about the pitch axis n (nose-up positive)"),
     ("X_GUIDE_CMD_RATE", "rad/s", "I", "guidance: the rate about n the command needs (NaN: no "
      "command)"),
     ("X_GUIDE_G", "rad/s, rad", "", "guidance switch function: a downward zero is the pitch-rate "
      "limit reached (following) or the command caught up (turning at the limit)"),
-    # issue 14 item 3: the flight_path_deg: hold (guidance.fpa)
+    # the flight_path_deg: hold (guidance.fpa)
     ("X_GUIDE_FPA_G", "rad", "", "flight_path_deg: capture switch function +-(command - gamma) "
      "(its downward zero: the flight-path angle reached the command; 1 when not capturing)"),
     ("X_GUIDE_SAT", "0/1", "", "flight_path_deg: 1 where the hold needs more than max_alpha_deg "
      "(the axis flies at the limit)"),
-    # issue 14: routines -- what a during extra-force routine returned (0 without one)
+    # routines -- what a during extra-force routine returned (0 without one)
     ("X_USER_F_A", "N", "", "extra force of a during-routine: axial (body or air axes)"),
     ("X_USER_F_N", "N", "", "extra force of a during-routine: normal (toward the body's top n x b, "
      "or the flow's n x v_A)"),
@@ -471,7 +471,7 @@ AUX = _b("X_", "NX", "aux values of f(t, y)", [
     ("X_USER_ALPHA_RATE", "deg/s", "A", "its time rate, as the routine returned it"),
     ("X_T_MID", "s", "", "mid time of the integrator's current interval between breakpoints "
      "(a piecewise-linear command's slope is that of the interval holding it)"),
-    # issue 12 item 7: summary
+    # summary
     ("X_TIME_S", "s", "", "time of the evaluation (the monitors' flow step needs it)"),
     ("X_SPEED_E_MPS", "m/s", "E", "Earth-relative speed |u_E|"),
     # the rigid model (NaN in the point-mass models)
@@ -484,7 +484,7 @@ AUX = _b("X_", "NX", "aux values of f(t, y)", [
 BLOCKS = (STATE, P_GLOBAL, P_STAGE, P_EVENT, P_ACTION, I_GLOBAL, I_STAGE, I_EVENT, I_ACTION,
           M_GLOBAL, M_STAGE, AUX, COLUMN_BLOCK, SUMMARY, BURNOUT, WINDOW_TRACKER,
           MONITOR,
-          P_RECOVERY, I_RECOVERY, I_AERO_CONFIG, M_RECOVERY, RECOVERY_Y,   # issue 12 item 4
+          P_RECOVERY, I_RECOVERY, I_AERO_CONFIG, M_RECOVERY, RECOVERY_Y,
           STAGE_ROWS, MONITOR_ROWS)
 
 
@@ -500,8 +500,8 @@ CODES: dict[str, dict[str, int]] = {
               "altitude_below": 6, "altitude_above": 7, "mach_below": 8, "mach_above": 9,
               "dynamic_pressure_below": 10, "dynamic_pressure_above": 11,
               "liftoff": 12,    # internal: the axial force on the rail first exceeds the weight
-              "guidance": 13,  # internal (issue 14 item 3): a switch of the attitude command
-              # issue 14: routines -- above:/below:<quantity>:<value> on a named aux value;
+              "guidance": 13,  # internal: a switch of the attitude command
+              # routines -- above:/below:<quantity>:<value> on a named aux value;
               # the engine's code is quantity + 2 k (+1 for above) for aux slot k
               "below": 14, "above": 15,
               # above environment.ground_altitude_m (altitude_* are above the ellipsoid)
@@ -510,10 +510,10 @@ CODES: dict[str, dict[str, int]] = {
               "quantity": 64},
     "ACT_": {"ignite": 0, "jettison": 1, "dynamics": 2, "pitch_rate_dps": 3, "elevation_deg": 4,
              "stop": 5, "turning_frame": 6,
-             # issue 14 item 3: guidance
+             # guidance
              "alpha_deg": 7, "alpha_schedule": 8,
-             "deploy": 9, "aero_config": 10,    # issue 12 item 4: recovery
-             "alpha_routine": 11,               # issue 14: routines
+             "deploy": 9, "aero_config": 10,    # recovery
+             "alpha_routine": 11,               # routines
              "flight_path_deg": 12,
              "bank_deg": 13, "bank_schedule": 14,
              "release": 15,                     # a recovery device cut away: its drag stops
@@ -525,9 +525,9 @@ CODES: dict[str, dict[str, int]] = {
              "rigid": 4},       # the rigid body (core/rigidbody.py)
     "FRAME_": {"air": 0, "inertial": 1, "trim": 2,
                "weathercock": 3},   # the axis along v_A (alpha 0), the air frame's manoeuvre
-    # issue 14 item 3: guidance (attitude commands, M_GUIDE)
+    # guidance (attitude commands, M_GUIDE)
     "GUIDE_": {"none": 0, "alpha": 1, "schedule_time": 2, "schedule_mach": 3,
-               "routine": 4,     # issue 14: an alpha command from a during-routine
+               "routine": 4,     # an alpha command from a during-routine
                "flight_path": 5},                  # flight_path_deg: (guidance.fpa)
     "SCHEME_": {"paper": 0, "continuous": 1},
     "METHOD_": {"rk4": 0, "adaptive": 1},
@@ -574,10 +574,10 @@ WARNINGS = (   # plausibility warning bits of Y_WARN: (name, text)
     ("WARN_ISP", "a motor's implied specific impulse (impulse / (propellant g0)) is outside "
                  "100-500 s"),
     ("WARN_CUT_OFF", "the flight ended at integrator.max_time_s before reaching the ground"),
-    # issue 14 item 3: guidance
+    # guidance
     ("WARN_GUIDANCE_ALPHA", "the angle of attack exceeded guidance.max_alpha_deg where q >= 100 "
                             "Pa while the axis turned at the pitch-rate limit toward its command"),
-    # issue 14: routines
+    # routines
     ("WARN_ELEV_RATE", "an elevation routine commanded more than guidance.max_pitch_rate_dps: the "
                        "axis turned at the limit and lagged the command"),
     ("WARN_GUIDANCE_FPA", "the flight_path_deg: hold needed more than guidance.max_alpha_deg: the "

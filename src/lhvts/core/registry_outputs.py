@@ -43,7 +43,7 @@ COLUMN_BLOCK = _b("O_", "NCOL", "time-history columns", [
     ("O_SOUND", "m/s", "", "speed_of_sound_mps: speed of sound (NaN where undefined)"),
     ("O_THETA", "rad", "I", "theta_rad: angle of the axis' projection on the inertial equatorial "
      "plane from x (the 2-D engine's axis angle; counter-clockwise)"),
-    # issue 14 item 4: heating and flow quantities
+    # heating and flow quantities
     ("O_HEAT_FLUX", "W/m^2", "A", "heat_flux_Wpm2: stagnation-point heat flux, cold wall, "
      "Sutton-Graves (NaN where the topmost stage has no nose radius)"),
     ("O_HEAT_LOAD", "J/m^2", "", "heat_load_Jpm2: heat load, integrated with the flight (NaN "
@@ -54,10 +54,10 @@ COLUMN_BLOCK = _b("O_", "NCOL", "time-history columns", [
     ("O_RE_UNIT", "1/m", "A", "unit_reynolds_per_m: free-stream unit Reynolds number rho V / mu "
      "(NaN where the atmosphere has no temperature)"),
     ("O_Q_ALPHA", "Pa deg", "A", "q_alpha_Pa_deg: dynamic pressure times angle of attack"),
-    # issue 14 item 3: guidance
+    # guidance
     ("O_PITCH_RATE", "deg/s", "I", "pitch_rate_dps: d(theta)/dt of the axis, positive nose-up "
      "(inertial; the limit max_pitch_rate_dps bounds it)"),
-    # issue 13: 3-D
+    # 3-D
     ("O_Z", "m", "I", "z_m: position z"),
     ("O_VZ", "m/s", "I", "vz_mps: velocity z"),
     ("O_LAT", "deg", "L", "latitude_deg: geodetic latitude"),
@@ -97,7 +97,7 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
     ("Y_APO_DR", "m", "E", "apogee downrange", "apogee.downrange_m"),
     ("Y_IMP_T", "s", "", "impact time", "impact.time_s"),
     ("Y_IMP_DR", "m", "E", "impact downrange", "impact.downrange_m"),
-    # issue 13: 3-D positions
+    # 3-D positions
     ("Y_APO_LAT", "deg", "L", "apogee latitude", "apogee.latitude_deg"),
     ("Y_APO_LON", "deg", "E", "apogee longitude", "apogee.longitude_deg"),
     ("Y_APO_CR", "m", "E", "apogee crossrange", "apogee.crossrange_m"),
@@ -143,7 +143,7 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
      "non-finite value", None),
     ("Y_RT_BAD_T", "s", "", "the time of its first non-finite output", None),
     ("Y_WARN", "bits", "", "plausibility warnings (WARN_*)", None),
-    # issue 14 item 4: heating (NaN where the topmost stage has no nose radius)
+    # heating (NaN where the topmost stage has no nose radius)
     ("Y_QH_V", "W/m^2", "A", "max stagnation-point heat flux (the whole flight)",
      "max_heat_flux.value_Wpm2"),
     ("Y_QH_T", "s", "", "its time", "max_heat_flux.time_s"),
@@ -165,13 +165,13 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
      "window.descent.unit_reynolds_min_per_m"),
     ("Y_WRE_MAX", "1/m", "A", "activation window: max unit Reynolds number",
      "window.descent.unit_reynolds_max_per_m"),
-    # issue 12 item 4: recovery
+    # recovery
     ("Y_IMP_V", "m/s", "E", "Earth-relative speed at impact", "impact.speed_mps"),
     ("Y_DEPLOY_T", "s", "", "first deployment of a recovery device (enabled, on the stack)",
      "recovery.deploy_time_s"),
     ("Y_DESCENT_S", "s", "", "descent time under recovery devices: first deployment to impact",
      "recovery.descent_time_s"),
-    # issue 12 item 7: summary
+    # summary
     ("Y_VMAX_V", "m/s", "E", "max Earth-relative speed", "max_speed.value_mps"),
     ("Y_VMAX_T", "s", "", "its time", "max_speed.time_s"),
     ("Y_VMAX_ALT", "m", "", "its altitude", "max_speed.altitude_m"),
@@ -240,13 +240,13 @@ BURNOUT = _y("B_", "B_N", "summary, per stage burnout (base NY_G + k B_N)", [
     ("B_MACH", "-", "A", "Mach", "mach"),
     ("B_DR", "m", "E", "downrange", "downrange_m"),
     ("B_MASS", "kg", "", "mass", "mass_kg"),
-    # issue 12 item 7: summary (in the summary's "stages", not its "burnouts")
+    # summary (in the summary's "stages", not its "burnouts")
     ("B_IMPULSE_NS", "N s", "", "total impulse of the motor's curve as given (scaled)", None),
     ("B_PROP_KG", "kg", "", "propellant mass", None),
     ("B_DELIVERED_NS", "N s", "", "impulse delivered in flight (NaN: never burned)", None),
 ])
 
-# issue 12 item 4: recovery
+# recovery
 RECOVERY_Y = _y("RY_", "RY_N", "summary, per recovery device deployment (base NY_G + stages "
                 "B_N + d RY_N)", [
     ("RY_T", "s", "", "deployment time", "time_s"),
@@ -260,7 +260,7 @@ WINDOW_TRACKER = _b("W_", "NW", "window tracker", [
     ("W_IN_RUN", "0/1", "", "inside a contiguous part of the window"),
     ("W_T0", "s", "", "start of the open part"),
     ("W_ALT0", "m", "", "altitude at its start"),
-    # issue 14 item 4: heating (running extremes over the open part)
+    # heating (running extremes over the open part)
     ("W_QH_MIN", "W/m^2", "A", "min heat flux in the open part"),
     ("W_QH_MAX", "W/m^2", "A", "max heat flux in the open part"),
     ("W_QA_MIN", "Pa deg", "A", "min q alpha in the open part"),
@@ -276,10 +276,10 @@ MONITOR = _b("MON_", "NMON", "monitors", [
     ("MON_MACH_RATE", "1/s", "A", "dMach/dt along the flow (a downward zero: a local max)"),
     ("MON_WINDOW", "-", "", "window margin: min(Mach - mach_min, alt_max - alt, alt - alt_min)"),
     ("MON_WINDOW_TOP", "m", "", "altitude above the window top (a downward zero: Mach there)"),
-    # issue 14 item 4: heating
+    # heating
     ("MON_HEAT_RATE", "W/m^2/s", "A", "d(heat flux)/dt along the flow (NaN without a nose "
      "radius; a downward zero is a local max)"),
-    # issue 12 item 7: summary
+    # summary
     ("MON_SPEED_RATE", "m/s^2", "E", "d|u_E|/dt (a downward zero is a local max of the speed)"),
     ("MON_LOAD_AXIAL_RATE", "m^2/s^5", "B", "f_axial d(f_axial)/dt along the flow (a downward "
      "zero: a local max of |axial load factor|)"),
