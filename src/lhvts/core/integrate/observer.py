@@ -82,8 +82,8 @@ def azimuth_deg(e, n):
 def elevation_deg(b_x, b_y, b_z, up_x, up_y, up_z, e_x, e_y, n_x, n_y, n_z, P):
     """The axis elevation above the local horizon (deg), measured over the top from the launch
     azimuth: in [-90, 90] while the axis' horizontal part points along the launch azimuth (a
-    positive component), beyond 90 deg when it points back against it (the 2-D engine's
-    elevation in its plane)."""
+    positive component), beyond 90 deg when it points back against it (the paper's pitch angle
+    theta in the plane of the launch azimuth)."""
     u = b_x * up_x + b_y * up_y + b_z * up_z
     h_x = b_x - u * up_x
     h_y = b_y - u * up_y

@@ -53,7 +53,7 @@ def trial_rhs(I):
 @jit.inline
 def axis_angle_x(y):
     """The angle of the axis from the inertial x axis (rad, 0..pi): the relative scale of the
-    axis' error (the 2-D engine's |theta|)."""
+    axis' error (the paper's |theta| in an equatorial flight)."""
     return math.atan2(math.sqrt(y[B_Y] * y[B_Y] + y[B_Z] * y[B_Z]), y[B_X])
 
 
