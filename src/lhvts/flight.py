@@ -23,18 +23,18 @@ def resolve(mission, overrides=(), allow_code: bool = False) -> Mission:
     ``overrides`` (``"PATH=VALUE"`` strings, one such string, or a mapping path -> value).
 
     A Mission built or edited in Python (``dataclasses.replace``) gets the mission file's rules
-    (``lhvts.io.mission.check_mission``): bad values raise InputError naming the key.
+    (``lhvts.input.check_mission``): bad values raise InputError naming the key.
     ``allow_code``: the mission's routines may run (docs/routines.md); without it (and unless
     the Mission was read with it) a mission with routines raises InputError naming the files."""
-    from lhvts.io.mission import check_mission
+    from lhvts.input import check_mission
     if isinstance(mission, Mission):
         if allow_code and mission.routines and not mission.allow_code:
             import dataclasses
             mission = dataclasses.replace(mission, allow_code=True)
         allow_code = allow_code or mission.allow_code
         if overrides:
-            from lhvts.io.mission import mission_from_dict, apply_overrides
-            from lhvts.io.mission import raw_is_current
+            from lhvts.input import mission_from_dict, apply_overrides
+            from lhvts.input import raw_is_current
             if mission.raw is None:
                 raise InputError("overrides apply to a mission read from a file; this Mission was "
                                  "built in Python (change it with dataclasses.replace instead)",
@@ -50,8 +50,16 @@ def resolve(mission, overrides=(), allow_code: bool = False) -> Mission:
                                      base_dir=Path(mission.source).parent if mission.source else None,
                                      allow_code=allow_code)
         return check_mission(mission)
-    from lhvts.io.mission import load_mission
+    from lhvts.input import load_mission
     return load_mission(mission, overrides, allow_code=allow_code)
+
+
+def resolve_compiled(mission) -> Compiled:
+    """The compiled mission of a study: a Compiled as it is, else a Mission, a mission file
+    path or a built-in name, validated (:func:`resolve`) and compiled."""
+    if isinstance(mission, Compiled):
+        return mission
+    return compile_mission(resolve(mission))
 
 
 def bad_routine(c: Compiled, S) -> str | None:
@@ -138,50 +146,6 @@ def wind_response_warnings(m) -> list[str]:
             "models it"]
 
 
-MARGIN_MIN_CAL = 1.0      # below one calibre a rocket's stability is marginal
-
-
-def _stack_cg(stages, full: bool) -> float:
-    """The centre of mass of a stack (its stages' inert parts, their propellant full or
-    none), aft of the nose tip."""
-    m = mx = 0.0
-    for st in stages:
-        mi = st.inert_mass_kg + (st.motor.case_mass_kg if st.motor is not None
-                                 and not st.motor.motor_case_in_inert else 0.0)
-        m += mi
-        mx += mi * st.mass_properties.cg_m
-        if full and st.motor is not None:
-            m += st.motor.propellant_mass_kg
-            mx += st.motor.propellant_mass_kg * st.motor.propellant_cg_m
-    return mx / m
-
-
-def stability_warnings(m) -> list[str]:
-    """A rigid flight whose powered stack (one with a motor) has a static margin below
-    MARGIN_MIN_CAL (or negative) somewhere on its x_cp table, with its propellant full or
-    burned out: the data say the rocket is marginally stable or unstable. A stack without a
-    motor (a coasting payload) is not checked: its margin is not the powered flight's."""
-    from lhvts.core.compile import flies_rigid
-    if not flies_rigid(m):
-        return []
-    out = []
-    for k, st in enumerate(m.stages):
-        ae = st.aero
-        if ae is None or ae.x_cp_m is None or all(x.motor is None for x in m.stages[k:]):
-            continue
-        d = ae.reference_length_m or float(np.sqrt(4.0 * ae.reference_area_m2 / np.pi))
-        x_cp = np.atleast_1d(np.asarray(getattr(ae.x_cp_m, "values", ae.x_cp_m), float))
-        for full in (True, False):
-            margin = (x_cp.min() - _stack_cg(m.stages[k:], full)) / d
-            if margin < MARGIN_MIN_CAL:
-                what = "negative: the rocket is unstable" if margin < 0 else "below 1 calibre"
-                out.append(f"stage {st.name}: the stack's static margin is {margin:.3g} cal "
-                           f"({what}) with its propellant {'full' if full else 'burned'}, at "
-                           "its most forward x_cp_m (the table's envelope, at any Mach; the "
-                           "flown margin is the summary's stability block)")
-    return out
-
-
 ISP_PLAUSIBLE_S = (100.0, 500.0)     # specific impulses of real rocket motors lie well inside
 
 
@@ -231,10 +195,9 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     check_status(c, status, S)
     summ = summary_dict(m.name, S, c.stage_names, m.window is not None, engine_s, m.integrator.method,
                         devices=c.devices)
-    summ["launch_site"] = launch_site(m)     # issue 13: where the flight starts
+    summ["launch_site"] = launch_site(m)     # where the flight starts
     why = bad_routine(c, S)
     summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, P) + wind_response_warnings(m)
-                        + stability_warnings(m)
                         + summ["warnings"]       # the mission file's, its motors', the flight's
                         + deployment_warnings(summ)
                         + ([f"{why}; the integrator stepped around it (a rejected trial "
@@ -265,7 +228,7 @@ DEPLOY_Q_MIN_PA = 10.0     # below this the air cannot inflate a canopy (a drogu
 
 def deployment_warnings(summary: dict) -> list[str]:
     """A recovery device deployed above DEPLOY_Q_MAX_PA: a real canopy would not survive the
-    opening, the engine's drag assumes it holds (issue 12 item 4); deployed below
+    opening, the engine's drag assumes it holds; deployed below
     DEPLOY_Q_MIN_PA: it would not inflate (an event firing where it was not meant to, e.g. a
     mach_below: drogue near the apogee: give it an ``after`` condition)."""
     out = []
@@ -331,7 +294,7 @@ def with_notes(traj: Trajectory, notes: list[dict]) -> Trajectory:
 
 def event_notes(c: Compiled) -> dict[int, str]:
     """Event index -> a note for the event log: the deploy actions that do nothing because
-    their device is disabled (issue 12 item 4)."""
+    their device is disabled."""
     enabled = {(st, r.name): r.enabled for st, r in c.devices}
     notes = {}
     for e, (_, ev) in enumerate(c.events):
@@ -348,6 +311,6 @@ def simulate(mission, overrides=(), record: bool = True, *, allow_code: bool = F
     lets the mission's ``[[routine]]`` files run (docs/routines.md); without it a mission that
     names routine files raises InputError."""
     m = resolve(mission, overrides, allow_code=allow_code)
-    from lhvts.io.mission import check_code_allowed
+    from lhvts.input import check_code_allowed
     check_code_allowed(m)
     return run_compiled(compile_mission(m), record=record)

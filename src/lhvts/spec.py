@@ -1,6 +1,6 @@
 """The validated mission: plain immutable data, no I/O and no integration.
 
-``lhvts.io.mission`` turns a TOML file into a :class:`Mission`; ``lhvts.core.compile`` turns a
+``lhvts.input`` turns a TOML file into a :class:`Mission`; ``lhvts.core.compile`` turns a
 :class:`Mission` into the flat arrays the compiled engine flies. Units are SI and carried in
 the field names; angles are in degrees where the name says ``_deg``.
 """
@@ -77,7 +77,7 @@ class Aero:
     cd_scale: float = 1.0
     cl_scale: float = 1.0
     cl_alpha_per_rad: float = 0.0
-    # issue 14 item 4: heating (only the topmost stage's are used: the stack's nose)
+    # heating (only the topmost stage's are used: the stack's nose)
     nose_radius_m: float | None = None      # stagnation-point radius; None: no heating
     emissivity: float | None = None         # None: no radiative-equilibrium wall temperature
     sutton_graves_k: float | None = None    # None: 1.7415e-4 kg^0.5/m (Earth air)
@@ -96,7 +96,7 @@ class Aero:
     fin_cant_deg: float = 0.0
 
 
-# issue 12 item 4: recovery
+# recovery
 @dataclass(frozen=True)
 class Reefing:
     """A reefed stage of a recovery device: drag area ``cds_m2`` held for ``duration_s`` (counted
@@ -137,8 +137,8 @@ class Stage:
     inert_mass_kg: float
     motor: Motor | None = None
     aero: Aero | None = None
-    recovery: tuple[Recovery, ...] = ()           # issue 12 item 4
-    aero_configs: tuple[AeroConfig, ...] = ()     # issue 12 item 4
+    recovery: tuple[Recovery, ...] = ()
+    aero_configs: tuple[AeroConfig, ...] = ()
     mass_properties: "MassProperties | None" = None   # the rigid model
 
 
@@ -160,7 +160,8 @@ class Environment:
     gravity: str = "j2"                   # "j2" | "point_mass" | "constant"
     g0_mps2: float = 9.80665              # used with gravity = "constant"
     rotation: bool = True
-    atmosphere: str = "us1962"            # "us1962" | "us1976" | "exponential" | "none"
+    atmosphere: str = "us1962"            # "us1962" | "us1976" | "nrlmsise00" | "exponential"
+                                          # | "none"
     rho0_kgpm3: float = 1.225             # exponential atmosphere
     scale_height_m: float = 7200.0        # exponential atmosphere
     wind: Table | None = None
@@ -171,6 +172,15 @@ class Environment:
     wind_bias_north_mps: float = 0.0      # effective_wind)
     ground_altitude_m: float | None = None  # where flights end; None: the launch site's altitude
                                             # ([launch]) or 0 m ([initial_state])
+    # atmosphere = "nrlmsise00": the day's atmosphere at the site (core.msisatm)
+    date_utc: str | None = None           # ISO 8601 date and time (UTC) of the flight
+    f107_sfu: float = 150.0               # the previous day's 10.7 cm solar flux (sfu)
+    f107a_sfu: float = 150.0              # its 81-day mean
+    ap_index: float = 4.0                 # the day's geomagnetic Ap
+    # the atmosphere's dispersion (parameter paths): density x scale (at the flown temperature),
+    # temperature + offset (at the flown pressure)
+    density_scale: float = 1.0
+    temperature_offset_K: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -241,13 +251,13 @@ class Dynamics:
 @dataclass(frozen=True)
 class Guidance:
     """The vehicle's limits on attitude commands and the alpha schedule (docs/model.md,
-    "Guidance"; issue 14 item 3). None: no limit."""
+    "Guidance"). None: no limit."""
 
     max_pitch_rate_dps: float | None = None   # the axis turns no faster (inertial rate)
     max_alpha_deg: float | None = None        # a commanded |alpha| is at most this
     alpha_schedule: Table | None = None       # axes ("time_s",) since the action, or ("mach",);
                                               # values alpha in deg
-    bank_schedule: Table | None = None        # issue 13: bank_deg vs time_s since the action
+    bank_schedule: Table | None = None        # bank_deg vs time_s since the action
 
 
 @dataclass(frozen=True)
@@ -400,7 +410,7 @@ class Mission:
     dispersion: tuple[tuple[str, Distribution], ...] = ()
     routines: tuple[Routine, ...] = ()          # user code (docs/routines.md)
     range_safety: RangeSafety | None = None     # the range's safety area (no effect on flights)
-    pitch_program_azimuth: Table | None = None  # issue 13: the program's axis azimuth vs time, deg
+    pitch_program_azimuth: Table | None = None  # the program's axis azimuth vs time, deg
     wind_dispersion: WindDispersion | None = None   # [dispersion.wind]: the profile error
     sounding_atmosphere: SoundingAtmosphere | None = None   # the sounding's T, p (environment.sounding)
     allow_code: bool = field(default=False, compare=False)   # the user allows the routines to run

@@ -2,7 +2,9 @@
 from the lowest attached stage up).
 
 Drag along -v_A, lift normal to v_A in the plane of v_A and the axis, on the side of the axis
-(CL odd in alpha), turned about v_A by the bank angle. The angle of attack alpha is the angle
+(CL odd in alpha), turned about v_A by the bank angle. In the rigid model, whose normal force is a
+body-axis component, the drag table is the axial coefficient CA and acts along -b (recovery
+devices keep theirs along -v_A). The angle of attack alpha is the angle
 from v_A to the axis, positive with the nose above the flow (``flow_angles``). Power-on CD applies while a motor of
 the stack burns. Alpha tables given only for alpha >= 0 are mirrored (CD even, CL odd).
 
@@ -17,8 +19,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.layout import (
     IC_CDP_KIND, IC_CDP_TAB, IC_CD_KIND, IC_CD_TAB, IC_CL_KIND, IC_CL_TAB, IR_ENABLED, IR_REEF_TAB,
     IR_STAGE, IS_CDP_KIND, IS_CDP_TAB, IS_CD_KIND, IS_CD_TAB, IS_CL_KIND, IS_CL_TAB, IS_HAS_AERO,
@@ -41,7 +42,7 @@ RAD = math.pi / 180.0
 V_MIN_MPS = 1e-9         # below this air speed there is no direction of v_A (no alpha, no lift)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def coefficient(T, off, kind, mach, alpha_deg, odd):
     """A CD or CL table lookup. Alpha tables that start at alpha >= 0 are mirrored to negative
     alpha: even (CD) or odd (CL, ``odd`` true)."""
@@ -64,7 +65,7 @@ def coefficient(T, off, kind, mach, alpha_deg, odd):
     return 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def flow_angles(v_A_x, v_A_y, v_A_z, v_A, b_x, b_y, b_z, n_x, n_y, n_z, bank):
     """(alpha, lift direction e_L (3)) of the axis b with pitch axis n in the air-relative
     velocity v_A (|v_A| > 0).
@@ -97,7 +98,7 @@ def flow_angles(v_A_x, v_A_y, v_A_z, v_A, b_x, b_y, b_z, n_x, n_y, n_z, bank):
     return alpha, l_x, l_y, l_z
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def aero_tables(k, I, M):
     """(CD offset, kind, CL offset, kind, power-on CD offset, kind) of stage k's configuration in
     force: its own [stage.aero], or the alternative configuration of an aero_config: action."""
@@ -111,7 +112,7 @@ def aero_tables(k, I, M):
             I[ic + IC_CDP_TAB], I[ic + IC_CDP_KIND])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def aero_forces(q_Pa, mach, alpha, burning, P, I, T, M):
     """(drag_N, lift_N) of the configuration flying at angle of attack alpha (``flow_angles``);
     zero without air or aerodynamics."""
@@ -138,9 +139,9 @@ def aero_forces(q_Pa, mach, alpha, burning, P, I, T, M):
     return drag, lift
 
 
-# ---- issue 12 item 4: recovery devices
+# ---- recovery devices: their drag, deployment and breakpoints
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def _opening(T, off, j, cds_full):
     """(level, duration) of opening j of a device: its reefed stages (packed at ``off``:
     [n, CdS_1, duration_1, ...]), then the full drag area, held for ever."""
@@ -149,7 +150,7 @@ def _opening(T, off, j, cds_full):
     return cds_full, math.inf
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def drag_area(tau, tau_mid, cds_full, inflation, T, off):
     """CdS of a device tau seconds after its deployment (m^2): opening j starts at the sum of
     the earlier durations and grows linearly from the previous level to its own over
@@ -173,7 +174,7 @@ def drag_area(tau, tau_mid, cds_full, inflation, T, off):
     return level
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def recovery_drag(t, q_Pa, P, I, T, M):
     """Drag of the deployed recovery devices of the attached stages (N): q CdS(t)."""
     drag = 0.0
@@ -191,7 +192,7 @@ def recovery_drag(t, q_Pa, P, I, T, M):
     return drag
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def recovery_breakpoint(t, tb, P, I, T, M, tol):
     """The earliest start or end of an opening of a deployed device after t (+ tol), or tb."""
     for d in range(I[I_N_DEVICES]):
@@ -214,7 +215,7 @@ def recovery_breakpoint(t, tb, P, I, T, M, tol):
     return tb
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def specific_force(thrust, drag, lift, mass, b_x, b_y, b_z, v_A_x, v_A_y, v_A_z, v_A, l_x, l_y,
                    l_z):
     """Specific non-gravitational force (m/s^2, inertial axes): thrust along the axis b, drag
@@ -230,7 +231,7 @@ def specific_force(thrust, drag, lift, mass, b_x, b_y, b_z, v_A_x, v_A_y, v_A_z,
     return f_x / mass, f_y / mass, f_z / mass
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def bank_angle(t, I, T, M):
     """The bank angle in force at t (rad): the bank_deg: action's, or the bank schedule's since
     its action (its points are breakpoints the integrator lands on)."""
@@ -240,7 +241,7 @@ def bank_angle(t, I, T, M):
     return M[M_BANK]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def needs_flow_angles(P, I, M):
     """The forces depend on alpha or have a lift direction (an alpha table, a CL table or a lift
     slope of the configuration flying), or a during-routine may read alpha: else alpha is not
@@ -253,7 +254,7 @@ def needs_flow_angles(P, I, M):
             or cdp_kind >= TAB_ALPHA or I[I_NEEDS_ALPHA] != 0)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def forces(t, s, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M, dy, rates):
     """Stages 2-4 of the right-hand side without the dynamic model: (mass, thrust, drag, lift,
     alpha, specific force (3)) of the axis (b, n) at the state s in the environment ``air``
@@ -272,10 +273,15 @@ def forces(t, s, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M, dy, rates):
                                               v_A, alpha, P, I, T, M, dy, rates)
     drag, lift = aero_forces(air[AIR_Q], air[AIR_MACH], alpha if alpha == alpha else 0.0,
                              burning, P, I, T, M)
-    if I[I_N_DEVICES] > 0:                       # issue 12 item 4: recovery
+    rigid = int(M[M_DYN]) == DYN_RIGID
+    axial = 0.0                # the rigid body's: its CD table is the axial coefficient, along -b
+    if rigid:
+        axial = drag
+        drag = 0.0
+    if I[I_N_DEVICES] > 0:                       # the recovery devices' drag
         drag += recovery_drag(t, air[AIR_Q], P, I, T, M)
-    f_x, f_y, f_z = specific_force(thrust, drag, lift, mass, b_x, b_y, b_z, v_A_x, v_A_y, v_A_z,
-                                   v_A, l_x, l_y, l_z)
+    f_x, f_y, f_z = specific_force(thrust - axial, drag, lift, mass, b_x, b_y, b_z, v_A_x,
+                                   v_A_y, v_A_z, v_A, l_x, l_y, l_z)
     if burning:                                  # a misaligned thrust (core/thrustline.py)
         tilted, t_x, t_y, t_z = thrust_tilt(t, air[AIR_PRES], b_x, b_y, b_z, n_x, n_y, n_z, P,
                                             I, T, M)
@@ -283,9 +289,9 @@ def forces(t, s, air, b_x, b_y, b_z, n_x, n_y, n_z, P, I, T, M, dy, rates):
             f_x += t_x / mass
             f_y += t_y / mass
             f_z += t_z / mass
-    if int(M[M_DYN]) == DYN_RIGID:               # the rigid body's normal force
+    if rigid:                                    # the rigid body's normal force
         n_x, n_y, n_z, _, _ = normal_force(air, b_x, b_y, b_z, P, I, T, M)
         f_x += n_x / mass
         f_y += n_y / mass
         f_z += n_z / mass
-    return mass, thrust, drag, lift, alpha, f_x, f_y, f_z
+    return mass, thrust, drag + axial, lift, alpha, f_x, f_y, f_z

@@ -26,7 +26,8 @@ from lhvts.core.earth import (GRAVITY_CODES, WGS84_A_M, WGS84_GM_M3PS2, WGS84_IN
                               WGS84_OMEGA_RADPS)
 from lhvts.core.tables import interp_1d, pack_1d, pack_1d_cum, pack_2d
 from lhvts.errors import InputError
-from lhvts.spec import Action, Condition, Event, Mission, Table, Window, start_heading
+from lhvts.spec import (Action, Condition, Event, Mission, Table, Window, launch_site,
+                         start_heading)
 
 DEFAULT_WINDOW = Window(mach_min=6.8, altitude_max_m=30000.0, altitude_min_m=0.0)
 NO_NUMBER = ("rail_exit", "burnout", "ignition", "apogee", "impact", "liftoff", "guidance",
@@ -182,22 +183,20 @@ def _environment(m: Mission, P, I, tables: _Tables, paths):
     P[L.P_EARTH_J2] = WGS84_J2
     P[L.P_EARTH_OMEGA] = WGS84_OMEGA_RADPS if env.rotation else 0.0
     I[L.I_GRAVITY] = GRAVITY_CODES[env.gravity]
-    I[L.I_ATMOSPHERE] = MODEL_CODES[env.atmosphere]
+    I[L.I_ATMOSPHERE] = base_model(env)
     wind_e, wind_n = effective_wind(env)
     I[L.I_WIND_TAB] = tables.add(wind_e)
     I[L.I_WIND_N_TAB] = tables.add(wind_n)
-    if m.sounding_atmosphere is not None:        # the sounding's T, p (core.soundatm)
-        from lhvts.core.soundatm import tables as sounding_tables
-        sa = m.sounding_atmosphere
-        z, dT, ln_r = sounding_tables(MODEL_CODES[env.atmosphere], sa.altitude_m,
-                                      sa.temperature_K, sa.pressure_Pa)
+    atm = atmosphere_tables(m)
+    if atm is not None:                # a sounding's or NRLMSISE-00's T, rho (core.soundatm)
+        z, dT, ln_r = atm
         I[L.I_ATM_DT_TAB] = tables.add_packed(pack_1d(z, dT))
         I[L.I_ATM_LNR_TAB] = tables.add_packed(pack_1d(z, ln_r))
     I[L.I_PROGRAM_AZ_TAB] = tables.add(m.pitch_program_azimuth)   # -1: the launch azimuth
     I[L.I_PROGRAM_TAB] = tables.add(m.pitch_program)
     sched = m.guidance.alpha_schedule
     I[L.I_SCHEDULE_TAB] = tables.add(sched)
-    I[L.I_BANK_TAB] = tables.add(m.guidance.bank_schedule)     # issue 13
+    I[L.I_BANK_TAB] = tables.add(m.guidance.bank_schedule)     # bank vs time
     I[L.I_SCHEDULE_AXIS] = SCHEDULE_AXES[sched.axes[0]] if sched is not None else L.GUIDE_NONE
 
 
@@ -225,18 +224,45 @@ def _start(m: Mission, P, I, paths):
         P[slot] = 0.0
 
 
-def initial_speed_of_sound(env, altitude_m: float, sounding=None) -> float:
+def base_model(env) -> int:
+    """The standard model the engine flies (atmosphere.MODEL_CODES): NRLMSISE-00 is flown as
+    US 1976 corrected by tables (``core.msisatm``)."""
+    return MODEL_CODES["us1976" if env.atmosphere == "nrlmsise00" else env.atmosphere]
+
+
+def atmosphere_tables(m: Mission):
+    """The (z, dT, ln r) tables that correct the standard model (``core.soundatm``): the
+    day's NRLMSISE-00 at the launch site, a sounding's temperature and pressure below its top
+    (blended into the standard, or into NRLMSISE-00, above), or None: the standard model."""
+    env = m.environment
+    base = None
+    if env.atmosphere == "nrlmsise00":
+        from lhvts.core import msisatm
+        site = launch_site(m)
+        base = msisatm.cached_tables(base_model(env), env.date_utc, site["latitude_deg"],
+                                     site["longitude_deg"], env.f107_sfu, env.f107a_sfu,
+                                     env.ap_index)
+    sa = m.sounding_atmosphere
+    if sa is None:
+        return base
+    from lhvts.core.soundatm import tables as sounding_tables
+    return sounding_tables(base_model(env), sa.altitude_m, sa.temperature_K, sa.pressure_Pa,
+                           base=base)
+
+
+def initial_speed_of_sound(env, altitude_m: float, tabs=None) -> float:
     """Speed of sound of the mission's atmosphere at altitude_m (m/s; 0 where it has none), the
-    engine's ``atmosphere_state``, with a sounding's temperature where the mission has one
-    (``sounding``: its spec.SoundingAtmosphere; ``core.soundatm``)."""
-    if sounding is not None:
+    engine's ``atmosphere_state``, corrected by the tables of ``atmosphere_tables`` where the
+    mission has them (``tabs``)."""
+    if tabs is not None:
         from lhvts.core import soundatm
-        code = MODEL_CODES[env.atmosphere]
-        tabs = soundatm.tables(code, sounding.altitude_m, sounding.temperature_K,
-                               sounding.pressure_Pa)
-        return float(soundatm.evaluate(code, *tabs, float(altitude_m))[3])
-    return float(atmosphere_state(MODEL_CODES[env.atmosphere], float(altitude_m), env.rho0_kgpm3,
-                                  env.scale_height_m)[3])
+        t, _, _, a = soundatm.evaluate(base_model(env), *tabs, float(altitude_m))
+    else:
+        t, _, _, a = atmosphere_state(base_model(env), float(altitude_m), env.rho0_kgpm3,
+                                      env.scale_height_m)
+    if not t > 0.0:
+        return float(a)
+    return float(a) * math.sqrt((t + env.temperature_offset_K) / t)    # the dispersed day's
 
 
 def sincos_deg(deg: float) -> tuple[float, float]:
@@ -261,7 +287,7 @@ def _initial_velocity(m: Mission, P, paths):
         speed = st.speed_mps
         if speed is None:            # Mach in still air at the initial altitude
             speed = st.mach * initial_speed_of_sound(m.environment, st.altitude_m,
-                                                     m.sounding_atmosphere)
+                                                     atmosphere_tables(m))
         gamma = math.radians(st.flight_path_angle_deg)
         P[L.P_START_VE_MPS] = speed * math.cos(gamma) * sin_h
         P[L.P_START_VN_MPS] = speed * math.cos(gamma) * cos_h
@@ -311,7 +337,7 @@ def _integrator_window(m: Mission, P, I):
     I[L.I_MAX_STEPS] = int(it.max_steps)
     # the window is always tracked (studies may set it); the summary shows it if the file has one
     I[L.I_HAS_WINDOW] = 1 if m.window is not None else 0
-    # issue 14: no during-routine bound (lhvts.routines.bind sets them in the flying process)
+    # no during-routine bound (lhvts.routines.bind sets them in the flying process)
     I[L.I_RT_FORCE_ADDR] = 0
     I[L.I_RT_FORCE_FRAME] = 0
     I[L.I_RT_FORCE_P] = 0
@@ -321,12 +347,12 @@ def _integrator_window(m: Mission, P, I):
     I[L.I_RT_ELEV_P] = 0
     I[L.I_RT_ALPHA_ADDR] = 0
     I[L.I_RT_ALPHA_P] = 0
-    I[L.I_RT_STATES_ADDR] = 0     # issue 14 items 2, 5: extra states (set by _routine_parameters)
+    I[L.I_RT_STATES_ADDR] = 0     # extra states (set by _routine_parameters)
     I[L.I_RT_STATES_P] = 0
     I[L.I_N_XSTATE] = 0
     I[L.I_XS_INIT_P] = 0
     I[L.I_XS_ERR] = 0
-    # issue 13: alpha formed at every call where a during-routine or a condition may read it
+    # alpha formed at every call where a during-routine or a condition may read it
     reads = any(r.kind == "during" for r in m.routines) or any(
         c.kind in ("above", "below") for c in _conditions(m))
     I[L.I_NEEDS_ALPHA] = 1 if reads else 0
@@ -394,7 +420,7 @@ def _stages(m: Mission, P, I, tables: _Tables, paths):
         P[pb + L.PS_CD_SCALE] = 1.0
         P[pb + L.PS_CL_SCALE] = 1.0
         P[pb + L.PS_CL_ALPHA] = 0.0
-        P[pb + L.PS_SG_K] = SUTTON_GRAVES_K_EARTH      # issue 14 item 4 (used with a nose radius)
+        P[pb + L.PS_SG_K] = SUTTON_GRAVES_K_EARTH      # heating (used with a nose radius)
         P[pb + L.PS_MISALIGN_DEG] = 0.0                # no thrust misalignment, no fin cant
         P[pb + L.PS_MISALIGN_ROLL_DEG] = 0.0
         P[pb + L.PS_FIN_CANT_DEG] = 0.0
@@ -410,7 +436,7 @@ def _stages(m: Mission, P, I, tables: _Tables, paths):
             _aero(k, s, I, tables)
 
 
-# issue 12 item 4: recovery devices and alternative aerodynamic configurations
+# recovery devices and alternative aerodynamic configurations
 
 def _devices(m: Mission) -> list[tuple[str, object]]:
     """(stage name, Recovery) of every device, in stage order (the engine's device index)."""
@@ -482,7 +508,7 @@ def _events(m: Mission, events, n_user, index, P, I, paths):
         I[ie + L.IE_FIRST_ACTION] = a_next
         I[ie + L.IE_N_ACTIONS] = len(ev.actions)
         I[ie + L.IE_REPEAT] = 1 if label in REPEATING else 0
-        I[ie + L.IE_INERT] = 1 if _inert(m, ev) else 0                    # issue 12 item 4
+        I[ie + L.IE_INERT] = 1 if _inert(m, ev) else 0           # deploys disabled devices only
         user = e < n_user
         _fill(P, pe, R.P_EVENT, _Filled(c, ev.delay_s), paths, register=False)
         if user:
@@ -529,7 +555,7 @@ def _event_links(m: Mission, first: int, hidden, I, paths):
 
 
 def quantity_names() -> dict[str, int]:
-    """issue 14: the named quantities of above:/below: conditions -> aux slot: the registry's
+    """The named quantities of above:/below: conditions -> aux slot: the registry's
     aux names without ``X_``, lower case (``alt_m``, ``mach``, ``q_pa``, ``mass_kg`` ...)."""
     return {slot.name[2:].lower(): k for k, slot in enumerate(R.AUX.slots)}
 
@@ -585,7 +611,7 @@ def compile_mission(m: Mission) -> Compiled:
     I = np.full(ni, -1, dtype=np.int64)
     tables = _Tables()
     paths: dict[str, int] = {}
-    I[L.I_N_DEVICES] = len(_devices(m))                                   # issue 12 item 4
+    I[L.I_N_DEVICES] = len(_devices(m))                                   # recovery devices
     I[L.I_N_CONFIGS] = len(_configs(m))
     _environment(m, P, I, tables, paths)
     _start(m, P, I, paths)
@@ -611,7 +637,7 @@ def compile_mission(m: Mission) -> Compiled:
 
 
 def _routine_parameters(m: Mission, P, I, paths):
-    """issue 14: the routines' numeric parameters appended to P (after every block the engine
+    """The routines' numeric parameters appended to P (after every block the engine
     reads), as ``routine.<i>.parameters.<name>`` paths: studies vary them like any slot; then
     the initial values of a states routine's extra states (``routine.<i>.initial.<name>``),
     whose count, first P slot and error-control flag go to I."""

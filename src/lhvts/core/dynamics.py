@@ -33,8 +33,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.aerodynamics import V_MIN_MPS, bank_angle, forces
 from lhvts.core.attitude import (
     axis, cross, dot, elevation_axis, pitch_about, sincos_deg, unit,
@@ -67,7 +66,7 @@ from lhvts.core.userfn import check_outputs, extra_state_rates
 RAD = math.pi / 180.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def rail_distance(t, s, P, M):
     """Distance from the rail's base, which turns with the Earth (the site at longitude omega t
     in the inertial frame)."""
@@ -79,7 +78,7 @@ def rail_distance(t, s, P, M):
     return math.sqrt(d_x * d_x + d_y * d_y + d_z * d_z)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def body_components(f_x, f_y, f_z, b_x, b_y, b_z, n_x, n_y, n_z):
     """(axial, normal, side) components in body axes of an inertial-axes vector: along b,
     n x b (the top) and n."""
@@ -88,7 +87,7 @@ def body_components(f_x, f_y, f_z, b_x, b_y, b_z, n_x, n_y, n_z):
             dot(f_x, f_y, f_z, n_x, n_y, n_z))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def program_axis(t, s, air, P, I, T):
     """The pitch program's attitude (b, n) at (t, s): the axis at the table's elevation above
     the local (geodetic) horizon, in the vertical plane of the table's azimuth or, without an
@@ -104,7 +103,7 @@ def program_axis(t, s, air, P, I, T):
     return elevation_axis(el, sa, ca, e_x, e_y, e_z, nn_x, nn_y, nn_z, up_x, up_y, up_z)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def frame_rate_about(s, n_x, n_y, n_z, r_m):
     """The local vertical's turn about n (rad/s): ((r x v) / r^2) . n, the rate at which an axis
     at constant elevation pitches in inertial space."""
@@ -112,7 +111,7 @@ def frame_rate_about(s, n_x, n_y, n_z, r_m):
     return dot(w_x, w_y, w_z, n_x, n_y, n_z) / (r_m * r_m)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def seen_axis(t, s, air, P, I, T, M):
     """The attitude (b, n) the forces see at (t, s): the command while following it (where v_A
     is defined), the pitch program's in the program model, else the integrated one."""
@@ -123,7 +122,7 @@ def seen_axis(t, s, air, P, I, T, M):
     return axis(s)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def body_specific_force(t, s, air, P, I, T, M):
     """(axial, normal, side) specific non-gravitational force (m/s^2) at (t, s) whose
     environment (``environment.air_state``) is ``air``: stages 2 to 4 of ``evaluate`` without the
@@ -133,7 +132,7 @@ def body_specific_force(t, s, air, P, I, T, M):
     return body_components(f[5], f[6], f[7], b_x, b_y, b_z, n_x, n_y, n_z)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def phase_rates(t, s, air, a_x, a_y, a_z, b_x, b_y, b_z, n_x, n_y, n_z, split, P, I, T, M, dy,
                 aux):
     """d(v_I)/dt and the attitude's rates by the dynamic model in force."""
@@ -148,14 +147,14 @@ def phase_rates(t, s, air, a_x, a_y, a_z, b_x, b_y, b_z, n_x, n_y, n_z, split, P
     elif dyn == DYN_PROGRAM:
         translate(a_x, a_y, a_z, dy)
         frame = frame_rate_about(s, n_x, n_y, n_z, air[AIR_R])
-        if I[I_RT_ELEV_ADDR] != 0:  # issue 14: a during-routine commands the axis elevation
+        if I[I_RT_ELEV_ADDR] != 0:  # a during-routine commands the axis elevation
             pitch_about(s, elevation_rate(t, s, P, I, M, aux) + frame, dy, aux)
         else:                       # the program's axis is algebraic: set after every step
             for k in range(B_X, N_Z + 1):
                 dy[k] = 0.0
             aux[X_PITCH_RATE] = slope1(T, I[I_PROGRAM_TAB], M[M_T_MID]) * RAD + frame
     else:
-        if I[I_RT_RATE_ADDR] != 0:  # issue 14: a during-routine commands the pitch rate
+        if I[I_RT_RATE_ADDR] != 0:  # a during-routine commands the pitch rate
             translate(a_x, a_y, a_z, dy)
             pitch_about(s, pitch_rate(t, s, P, I, aux), dy, aux)
             check_outputs(RT_PITCH_RATE, t, aux[X_USER_RATE], 0.0, M)
@@ -163,7 +162,7 @@ def phase_rates(t, s, air, a_x, a_y, a_z, b_x, b_y, b_z, n_x, n_y, n_z, split, P
             free(s, a_x, a_y, a_z, M, dy, aux)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def evaluate(t, s, P, I, T, M, split, dy, aux):
     """Right-hand side d(y)/dt at (t, s) for the current mode M; fills aux (layout X_*).
 
@@ -173,7 +172,7 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     g_x, g_y, g_z = gravity_vector(s[R_X], s[R_Y], s[R_Z], air[AIR_UP_X], air[AIR_UP_Y],
                                    air[AIR_UP_Z], I[I_GRAVITY], P[P_EARTH_GM], P[P_EARTH_A_M],
                                    P[P_EARTH_J2], P[P_G0_MPS2])
-    if M[M_GUIDE] == GUIDE_ROUTINE:  # issue 14: an alpha routine's command at this (t, s); it
+    if M[M_GUIDE] == GUIDE_ROUTINE:  # an alpha routine's command at this (t, s); it
         store_air(s, air, aux)       # sees this call's air state
         aux[X_TIME_S] = t
         alpha_refresh(t, s, P, I, M, aux)
@@ -187,7 +186,7 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     aux[X_LIFT_N] = lift
     aux[X_ALPHA] = alpha
     aux[X_BANK] = bank_angle(t, I, T, M)
-    if I[I_RT_FORCE_ADDR] != 0:     # issue 14: a during-routine's extra force (it sees the aux
+    if I[I_RT_FORCE_ADDR] != 0:     # a during-routine's extra force (it sees the aux
         u_x, u_y, u_z = extra_force(t, s, P, I, aux, mass, b_x, b_y, b_z, n_x, n_y, n_z,
                                     air[AIR_VA_X], air[AIR_VA_Y], air[AIR_VA_Z], air[AIR_VA],
                                     V_MIN_MPS)
@@ -221,15 +220,15 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     aux[X_RAIL_S_M] = rail_distance(t, s, P, M) if int(M[M_DYN]) == DYN_RAMP else 0.0
     aux[X_F_AXIAL], aux[X_F_NORMAL], aux[X_F_SIDE] = body_components(f_x, f_y, f_z, b_x, b_y,
                                                                      b_z, n_x, n_y, n_z)
-    aux[X_TIME_S] = t                                     # issue 12 item 7: summary
+    aux[X_TIME_S] = t                                     # the monitors' flow step
     u_x, u_y, u_z = air[AIR_UE_X], air[AIR_UE_Y], air[AIR_UE_Z]
     aux[X_SPEED_E_MPS] = math.sqrt(u_x * u_x + u_y * u_y + u_z * u_z)
     propellant_rates(t, air[AIR_PRES], air[AIR_RHO], air[AIR_MACH], air[AIR_VA], alpha, P, I, T,
                      M, dy)                                # d(propellant)/dt = -m_dot
-    # 5. quadratures (issue 14 item 4: heating): integrals along the flight, no feedback on it
+    # 5. quadratures (the heat load): integrals along the flight, no feedback on it
     heat_flux = stagnation_heat_flux(air[AIR_RHO], air[AIR_VA], P, I)
     dy[HEAT_LOAD] = heat_flux
     aux[X_HEAT_FLUX] = heat_flux
-    # 6. issue 14 items 2, 5: a states routine's extra states (after every aux value is set)
+    # 6. a states routine's extra states (after every aux value is set)
     if I[I_N_XSTATE] > 0:
         extra_state_rates(t, s, P, I, M, aux, dy)

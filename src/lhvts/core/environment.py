@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.atmosphere import atmosphere_state
 from lhvts.core.earth import earth_relative_velocity
 from lhvts.core.geodesy import geodetic_frame_n
 from lhvts.core.layout import (
-    I_ATM_DT_TAB, I_ATM_LNR_TAB, I_ATMOSPHERE, I_WIND_N_TAB, I_WIND_TAB, P_EARTH_A_M, P_EARTH_F,
+    I_ATM_DT_TAB, I_ATM_LNR_TAB, I_ATMOSPHERE, I_WIND_N_TAB, I_WIND_TAB, P_DENSITY_SCALE,
+    P_EARTH_A_M, P_EARTH_F, P_TEMPERATURE_OFFSET_K,
     P_EARTH_OMEGA, P_RHO0, P_SCALE_HEIGHT_M, R_X, R_Y, R_Z, V_X, V_Y, V_Z, X_ALT_M, X_MACH,
     X_PRESSURE_PA, X_Q_PA, X_RHO, X_SOUND_MPS, X_TEMP_K, X_VA_MPS, X_VA_X, X_VA_Y, X_VA_Z, X_VR_MPS,
 )
@@ -32,7 +32,7 @@ AIR_R, AIR_UP_X, AIR_UP_Y, AIR_UP_Z, AIR_ALT, AIR_TEMP, AIR_PRES, AIR_RHO, AIR_S
 AIR_UE_X, AIR_UE_Y, AIR_UE_Z, AIR_VA_X, AIR_VA_Y, AIR_VA_Z, AIR_VA, AIR_MACH, AIR_Q = range(9, 18)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def local_frame(s, P):
     """(|r|, geodetic altitude, sin lat, cos lat, sin lon, cos lon) of state s, the longitude
     the inertial one (from x); one Bowring iteration (``geodesy.geodetic_frame_n``: the altitude
@@ -45,7 +45,7 @@ def local_frame(s, P):
     return r_m, h, sp, cp, so, co
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def wind_vector(alt_m, sp, cp, so, co, I, T):
     """The wind (inertial components) at altitude alt_m where the local frame has the sines
     and cosines (sp, cp) of the latitude and (so, co) of the longitude."""
@@ -54,25 +54,31 @@ def wind_vector(alt_m, sp, cp, so, co, I, T):
     return (-so * w_e - sp * co * w_n, co * w_e - sp * so * w_n, cp * w_n)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def has_wind(I):
     return I[I_WIND_TAB] >= 0 or I[I_WIND_N_TAB] >= 0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def local_atmosphere(alt_m, P, I, T):
     """(temperature_K, pressure_Pa, density_kgpm3, sound_mps) at alt_m: the standard model,
-    corrected by a sounding's tables where the mission has them (``core.soundatm``: T + dT,
-    p r, rho r T / (T + dT), a sqrt((T + dT) / T))."""
+    corrected by a sounding's or NRLMSISE-00's tables where the mission has them
+    (``core.soundatm``: T + dT, p r, rho r T / (T + dT), a sqrt((T + dT) / T)), then dispersed
+    (``environment.density_scale``, ``temperature_offset_K``)."""
     t, p, rho, a = atmosphere_state(I[I_ATMOSPHERE], alt_m, P[P_RHO0], P[P_SCALE_HEIGHT_M])
-    if I[I_ATM_DT_TAB] < 0 or t <= 0.0:
+    if t <= 0.0:
         return t, p, rho, a
-    t2 = t + interp1(T, I[I_ATM_DT_TAB], alt_m)
-    r = math.exp(interp1(T, I[I_ATM_LNR_TAB], alt_m))
-    return t2, p * r, rho * r * t / t2, a * math.sqrt(t2 / t)
+    if I[I_ATM_DT_TAB] >= 0:
+        t2 = t + interp1(T, I[I_ATM_DT_TAB], alt_m)
+        r = math.exp(interp1(T, I[I_ATM_LNR_TAB], alt_m))
+        p, rho, a, t = p * r, rho * r * t / t2, a * math.sqrt(t2 / t), t2
+    # the dispersion: density x scale at the temperature, temperature + offset at the pressure
+    t3 = t + P[P_TEMPERATURE_OFFSET_K]
+    scale = P[P_DENSITY_SCALE]
+    return t3, p * scale, rho * (scale * (t / t3)), a * math.sqrt(t3 / t)   # exact at 1, 0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def air_state(s, P, I, T):
     """The environment at state s: the tuple (|r|, geodetic up (3), altitude_m, temperature_K,
     pressure_Pa, density_kgpm3, sound_mps, u_E (3), v_A (3), |v_A|, Mach, q_Pa) (``AIR_*``)."""
@@ -97,7 +103,7 @@ def air_state(s, P, I, T):
             v_A_x, v_A_y, v_A_z, v_A, mach, q_Pa)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def store_air(s, air, aux):
     """The air data of one evaluation into aux (the part a summary sample needs)."""
     aux[X_ALT_M] = air[AIR_ALT]
@@ -114,7 +120,7 @@ def store_air(s, air, aux):
     aux[X_VA_Z] = air[AIR_VA_Z]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def wind_rate(s, P, I, T):
     """d(wind)/dt along the trajectory (inertial components): the east and north winds change
     with the altitude (w'(h) dh/dt, dh/dt = u_E . up) and the east and north directions turn
@@ -155,7 +161,7 @@ def wind_rate(s, P, I, T):
             rn * n_z + w_n * dnz)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def wind_at(s, P, I, T):
     """The wind vector (inertial components) at state s's position."""
     if not has_wind(I):

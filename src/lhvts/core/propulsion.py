@@ -19,8 +19,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.layout import (
     IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, I_N_STAGES, I_PROP_Y, MASS_ISP, MASS_TABLE,
     MS_BURNING, MS_BURN_END_T, MS_FLOW_RATE, MS_IGNITION_T, M_BOTTOM, M_T_MID, PS_CASE_KG, PS_CONST_THRUST_N,
@@ -36,13 +35,13 @@ EXHAUST_MARGIN = 1e-12   # the exhaustion event fires when the propellant state 
                          # of the load below 0 (roundoff of a state landing on 0 stays above)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def constant_mass_flow(P, pb):
     """Mass flow of a constant-thrust motor (kg/s): m_dot = F scale / (Isp g0)."""
     return P[pb + PS_CONST_THRUST_N] * P[pb + PS_THRUST_SCALE] / (P[pb + PS_ISP_S] * P[pb + PS_ISP_G0_MPS2])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def propellant_left(k, t, P, I, T, M):
     """Propellant mass of stage k at time t (kg) in closed form, for a motor whose flow depends
     on time only (every kind but one fed by the air): what the state ``propellant_of`` holds,
@@ -71,13 +70,13 @@ def propellant_left(k, t, P, I, T, M):
     return max(prop - burned, 0.0)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def propellant_of(k, s, I):
     """Propellant mass of stage k in the state s (kg, >= 0): slot I_PROP_Y + k."""
     return max(s[I[I_PROP_Y] + k], 0.0)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def motor(k, t, p_atm, rho, mach, v_a, alpha, P, I, T, M):
     """(thrust N, propellant mass flow kg/s >= 0) of stage k's motor at time t in the air state
     (pressure p_atm Pa, density rho kg/m^3, Mach, air speed v_a m/s, angle of attack alpha rad,
@@ -122,21 +121,21 @@ def motor(k, t, p_atm, rho, mach, v_a, alpha, P, I, T, M):
     return max(thrust, 0.0), flow
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def thrust_of(k, t, p_atm, P, I, T, M):
     """Thrust of stage k's motor at time t (N) for a motor fed by the ambient pressure only
     (``motor``; the rocket motors' thrust line and delivered impulse)."""
     return motor(k, t, p_atm, math.nan, math.nan, math.nan, math.nan, P, I, T, M)[0]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def mass_flow(k, t, P, I, T, M):
     """Propellant mass flow of stage k's motor at time t (kg/s, >= 0) for a motor whose flow
     depends on time only (``motor``)."""
     return motor(k, t, 0.0, math.nan, math.nan, math.nan, math.nan, P, I, T, M)[1]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def stack_mass_thrust(t, s, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy, rates):
     """(mass_kg, thrust_N, any motor burning) of the attached stack at (t, s) in the air state
     (``motor``), the propellant from the state; with ``rates``, d(propellant)/dt = -m_dot of
@@ -160,7 +159,7 @@ def stack_mass_thrust(t, s, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy, rates)
     return mass, thrust, burning
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def propellant_rates(t, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy):
     """d(propellant)/dt = -m_dot of every stage into dy (0 for a stage jettisoned, not burning
     or without a motor), the motors in the air state (``motor``)."""
@@ -173,7 +172,7 @@ def propellant_rates(t, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy):
         dy[p0 + k] = -flow
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def initial_propellant(k, P, I, T):
     """Stage k's propellant at ignition (kg): the propellant-left table's value at 0 (a table
     may start below the loaded mass), else the loaded mass."""
@@ -183,7 +182,7 @@ def initial_propellant(k, P, I, T):
     return P[stage_p(k) + PS_PROP_KG]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _impulse_time(T, off, impulse):
     """Time (on the table's axis) at which the packed cumulative-impulse table ``off`` has
     delivered ``impulse`` (N s), inf if not before its last point: the segment by a search on
@@ -211,7 +210,7 @@ def _impulse_time(T, off, impulse):
     return xa + min(max(d, 0.0), h)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def _empty_time(T, off):
     """First time at which the packed 1-D propellant-left table ``off`` reaches 0 (inf if never;
     linear between points, held before the first)."""
@@ -226,7 +225,7 @@ def _empty_time(T, off):
     return math.inf
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def burn_time(k, P, I, T):
     """Burn duration of stage k's motor (s): the thrust table's last point, or the instant the
     propellant is gone if that comes first (m_dot = F scale / (Isp g0), or an explicit table of
@@ -246,7 +245,7 @@ def burn_time(k, P, I, T):
     return t_end
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def exhaustion_located(k, I):
     """Stage k's exhaustion is a located state event (its propellant state reaching 0): a
     motor whose flow is not the curve's own (an Isp, a constant thrust, later an engine fed by
@@ -258,7 +257,7 @@ def exhaustion_located(k, I):
             and (mode == MASS_ISP or I[ib + IS_THRUST_TAB] < 0))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def burn_end(k, P, I, T):
     """The burn end of stage k's motor known at its ignition (s after it): ``burn_time``, or
     where the exhaustion is located (``exhaustion_located``) the thrust curve's last point (inf
@@ -269,14 +268,14 @@ def burn_end(k, P, I, T):
     return last_x1(T, off) if off >= 0 else math.inf
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def exhaustion_g(k, s, P, I):
     """Event function of stage k's exhaustion: its propellant state as a fraction of the load,
     plus EXHAUST_MARGIN (a state that lands on 0 at a breakpoint, to roundoff, never crosses)."""
     return s[I[I_PROP_Y] + k] / P[stage_p(k) + PS_PROP_KG] + EXHAUST_MARGIN
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def next_breakpoint(t, tb, P, I, T, M):
     """The earliest propulsion breakpoint after t, or tb: thrust and propellant table points and
     burn ends of the ignited motors of the attached stack."""
@@ -295,7 +294,7 @@ def next_breakpoint(t, tb, P, I, T, M):
     return tb
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def set_burning_flags(tm, P, I, T, M):
     """The burning flag of every motor for the interval whose mid time is tm, and the rate of
     its mass flow there (``flow_rate``)."""
@@ -305,7 +304,7 @@ def set_burning_flags(tm, P, I, T, M):
         M[mb + MS_FLOW_RATE] = flow_rate(k, tm, P, I, T, M) if M[mb + MS_BURNING] != 0.0 else 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def flow_rate(k, tm, P, I, T, M):
     """d(m_dot)/dt of stage k's burning motor on the interval whose mid time is tm (kg/s^2): a
     thrust table's flow is linear between its points (F scale / (Isp g0), F m_p / I_table), the
@@ -323,7 +322,7 @@ def flow_rate(k, tm, P, I, T, M):
     return P[pb + PS_PROP_KG] * s / P[pb + PS_TABLE_IMPULSE_NS]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def second_order_propellant(d, s, I, M):
     """The propellant of the burning attached motors in a stage state s taken a time d after
     the step's start by one Euler step (the adaptive step's second stage): the term
@@ -334,7 +333,7 @@ def second_order_propellant(d, s, I, M):
         s[p0 + k] -= 0.5 * M[stage_m(k) + MS_FLOW_RATE] * d * d
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def ideal_delta_v(P, I, T):
     """An upper bound of the speed the motors can add (m/s): per stage, c ln(m0 / (m0 - m_p)),
     c = impulse / m_p (the curve's scaled impulse plus p_ref A_exit over the burn: its vacuum

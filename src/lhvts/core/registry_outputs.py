@@ -43,7 +43,7 @@ COLUMN_BLOCK = _b("O_", "NCOL", "time-history columns", [
     ("O_SOUND", "m/s", "", "speed_of_sound_mps: speed of sound (NaN where undefined)"),
     ("O_THETA", "rad", "I", "theta_rad: angle of the axis' projection on the inertial equatorial "
      "plane from x (the 2-D engine's axis angle; counter-clockwise)"),
-    # issue 14 item 4: heating and flow quantities
+    # heating and flow quantities
     ("O_HEAT_FLUX", "W/m^2", "A", "heat_flux_Wpm2: stagnation-point heat flux, cold wall, "
      "Sutton-Graves (NaN where the topmost stage has no nose radius)"),
     ("O_HEAT_LOAD", "J/m^2", "", "heat_load_Jpm2: heat load, integrated with the flight (NaN "
@@ -54,10 +54,10 @@ COLUMN_BLOCK = _b("O_", "NCOL", "time-history columns", [
     ("O_RE_UNIT", "1/m", "A", "unit_reynolds_per_m: free-stream unit Reynolds number rho V / mu "
      "(NaN where the atmosphere has no temperature)"),
     ("O_Q_ALPHA", "Pa deg", "A", "q_alpha_Pa_deg: dynamic pressure times angle of attack"),
-    # issue 14 item 3: guidance
+    # guidance
     ("O_PITCH_RATE", "deg/s", "I", "pitch_rate_dps: d(theta)/dt of the axis, positive nose-up "
      "(inertial; the limit max_pitch_rate_dps bounds it)"),
-    # issue 13: 3-D
+    # 3-D
     ("O_Z", "m", "I", "z_m: position z"),
     ("O_VZ", "m/s", "I", "vz_mps: velocity z"),
     ("O_LAT", "deg", "L", "latitude_deg: geodetic latitude"),
@@ -97,7 +97,7 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
     ("Y_APO_DR", "m", "E", "apogee downrange", "apogee.downrange_m"),
     ("Y_IMP_T", "s", "", "impact time", "impact.time_s"),
     ("Y_IMP_DR", "m", "E", "impact downrange", "impact.downrange_m"),
-    # issue 13: 3-D positions
+    # 3-D positions
     ("Y_APO_LAT", "deg", "L", "apogee latitude", "apogee.latitude_deg"),
     ("Y_APO_LON", "deg", "E", "apogee longitude", "apogee.longitude_deg"),
     ("Y_APO_CR", "m", "E", "apogee crossrange", "apogee.crossrange_m"),
@@ -143,7 +143,7 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
      "non-finite value", None),
     ("Y_RT_BAD_T", "s", "", "the time of its first non-finite output", None),
     ("Y_WARN", "bits", "", "plausibility warnings (WARN_*)", None),
-    # issue 14 item 4: heating (NaN where the topmost stage has no nose radius)
+    # heating (NaN where the topmost stage has no nose radius)
     ("Y_QH_V", "W/m^2", "A", "max stagnation-point heat flux (the whole flight)",
      "max_heat_flux.value_Wpm2"),
     ("Y_QH_T", "s", "", "its time", "max_heat_flux.time_s"),
@@ -165,13 +165,13 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
      "window.descent.unit_reynolds_min_per_m"),
     ("Y_WRE_MAX", "1/m", "A", "activation window: max unit Reynolds number",
      "window.descent.unit_reynolds_max_per_m"),
-    # issue 12 item 4: recovery
+    # recovery
     ("Y_IMP_V", "m/s", "E", "Earth-relative speed at impact", "impact.speed_mps"),
     ("Y_DEPLOY_T", "s", "", "first deployment of a recovery device (enabled, on the stack)",
      "recovery.deploy_time_s"),
     ("Y_DESCENT_S", "s", "", "descent time under recovery devices: first deployment to impact",
      "recovery.descent_time_s"),
-    # issue 12 item 7: summary
+    # summary
     ("Y_VMAX_V", "m/s", "E", "max Earth-relative speed", "max_speed.value_mps"),
     ("Y_VMAX_T", "s", "", "its time", "max_speed.time_s"),
     ("Y_VMAX_ALT", "m", "", "its altitude", "max_speed.altitude_m"),
@@ -240,13 +240,13 @@ BURNOUT = _y("B_", "B_N", "summary, per stage burnout (base NY_G + k B_N)", [
     ("B_MACH", "-", "A", "Mach", "mach"),
     ("B_DR", "m", "E", "downrange", "downrange_m"),
     ("B_MASS", "kg", "", "mass", "mass_kg"),
-    # issue 12 item 7: summary (in the summary's "stages", not its "burnouts")
+    # summary (in the summary's "stages", not its "burnouts")
     ("B_IMPULSE_NS", "N s", "", "total impulse of the motor's curve as given (scaled)", None),
     ("B_PROP_KG", "kg", "", "propellant mass", None),
     ("B_DELIVERED_NS", "N s", "", "impulse delivered in flight (NaN: never burned)", None),
 ])
 
-# issue 12 item 4: recovery
+# recovery
 RECOVERY_Y = _y("RY_", "RY_N", "summary, per recovery device deployment (base NY_G + stages "
                 "B_N + d RY_N)", [
     ("RY_T", "s", "", "deployment time", "time_s"),
@@ -260,7 +260,7 @@ WINDOW_TRACKER = _b("W_", "NW", "window tracker", [
     ("W_IN_RUN", "0/1", "", "inside a contiguous part of the window"),
     ("W_T0", "s", "", "start of the open part"),
     ("W_ALT0", "m", "", "altitude at its start"),
-    # issue 14 item 4: heating (running extremes over the open part)
+    # heating (running extremes over the open part)
     ("W_QH_MIN", "W/m^2", "A", "min heat flux in the open part"),
     ("W_QH_MAX", "W/m^2", "A", "max heat flux in the open part"),
     ("W_QA_MIN", "Pa deg", "A", "min q alpha in the open part"),
@@ -276,10 +276,10 @@ MONITOR = _b("MON_", "NMON", "monitors", [
     ("MON_MACH_RATE", "1/s", "A", "dMach/dt along the flow (a downward zero: a local max)"),
     ("MON_WINDOW", "-", "", "window margin: min(Mach - mach_min, alt_max - alt, alt - alt_min)"),
     ("MON_WINDOW_TOP", "m", "", "altitude above the window top (a downward zero: Mach there)"),
-    # issue 14 item 4: heating
+    # heating
     ("MON_HEAT_RATE", "W/m^2/s", "A", "d(heat flux)/dt along the flow (NaN without a nose "
      "radius; a downward zero is a local max)"),
-    # issue 12 item 7: summary
+    # summary
     ("MON_SPEED_RATE", "m/s^2", "E", "d|u_E|/dt (a downward zero is a local max of the speed)"),
     ("MON_LOAD_AXIAL_RATE", "m^2/s^5", "B", "f_axial d(f_axial)/dt along the flow (a downward "
      "zero: a local max of |axial load factor|)"),
@@ -293,3 +293,61 @@ MONITOR = _b("MON_", "NMON", "monitors", [
     ("MON_ALPHA_T_RATE", "rad/s", "A", "d(total angle of attack)/dt along the flow before the "
      "first apogee (a downward zero is a local max)"),
 ])
+
+# ---- rows of the flight loop's work arrays (``loop.work_arrays``)
+STAGE_ROWS = _b("K_", "K_N", "rows of the stage work array K (each as long as the state)", [
+    ("K_SCRATCH", "", "", "scratch: the state a flow step ahead (the monitors' forward "
+     "differences)"),
+    ("K_F2", "", "", "f at stage 2 of a step (RK4, Dormand-Prince); between steps the full "
+     "derivative the monitors need under the paper's split turning scheme"),
+    ("K_F3", "", "", "f at stage 3"),
+    ("K_F4", "", "", "f at stage 4"),
+    ("K_F5", "", "", "f at stage 5 (Dormand-Prince)"),
+    ("K_F6", "", "", "f at stage 6 (Dormand-Prince)"),
+    ("K_F7", "", "", "f(t + h, y_new), the Dormand-Prince step's last stage (first same as last); "
+     "the derivative of an output sample (scratch)"),
+    ("K_STAGE", "", "", "the state of a stage; the derivative at a locator's trial point"),
+])
+
+MONITOR_ROWS = _b("MV_", "MV_N", "rows of the monitors' array (each NMON values, MON_*)", [
+    ("MV_AT_T", "", "", "the monitors at the step's start t"),
+    ("MV_AT_END", "", "", "the monitors at the step's end t + h"),
+    ("MV_TRIAL", "", "", "scratch: the monitors at a locator's trial point"),
+])
+
+# ---- located quantities: what the locator (core/integrate/locator.py) finds inside a step on
+# the integrator's own one-step map, by the zero of which monitor. Columns: the monitor (MONITOR);
+# how (LOC_ codes: ``peak``, a downward zero of the rate is a local maximum, located to the
+# tolerance; ``trials``, at most max_iter Illinois trials, each trial point a candidate, for a
+# value that is flat at its maximum; ``edge``, a zero in either direction, located to the
+# tolerance); the tolerance of the step fraction (s); max_iter; the aux slot of the value (""
+# none); the summary slot of its value (its time and altitude follow it); keep: ``max`` (the
+# running maximum of the aux value where it is > 0, kept at every candidate point by
+# ``extrema.candidate``) or the kernel function that keeps it; where: the kernel function that
+# locates it (``watch``: the generic loop of ``located.watch`` over every such peak).
+LOCATED = (
+    ("MON_Q_RATE", "peak", 1e-7, 200, "X_Q_PA", "Y_QD_V", "max", "watch",
+     "max dynamic pressure since the highest apogee (a higher apogee moves it to the ascent "
+     "slots, extrema.restart_descent)"),
+    ("MON_MACH_RATE", "peak", 1e-7, 200, "X_MACH", "Y_MD_V", "extrema.mach_candidate", "watch",
+     "max Mach where q >= 100 Pa (a maximum cut by the threshold: MON_Q_CUT)"),
+    ("MON_HEAT_RATE", "peak", 1e-7, 200, "X_HEAT_FLUX", "Y_QH_V", "max", "watch",
+     "max stagnation-point heat flux (inside the window also its extremes there)"),
+    ("MON_SPEED_RATE", "trials", 1e-3, 4, "X_SPEED_E_MPS", "Y_VMAX_V", "design.design_candidate",
+     "located.design_peak (guard design.may_exceed)", "max Earth-relative speed"),
+    ("MON_LOAD_AXIAL_RATE", "trials", 1e-3, 4, "X_F_AXIAL", "Y_NXD_V", "design.design_candidate",
+     "located.design_peak (guard design.may_exceed)", "largest axial load factor"),
+    ("MON_LOAD_NORMAL_RATE", "trials", 1e-3, 4, "X_F_NORMAL", "Y_NND_V", "design.design_candidate",
+     "located.design_peak (guard design.may_exceed)", "largest normal load factor"),
+    ("MON_WINDOW", "edge", 1e-10, 200, "", "Y_W_T0", "extrema.open_window, close_window",
+     "located.window_edges", "the activation window's edges"),
+    ("MON_WINDOW_TOP", "edge", 1e-10, 200, "X_MACH", "Y_W_MACH_AT", "located.window_edges",
+     "located.window_edges", "Mach descending through the window's top altitude"),
+    ("MON_Q_CUT", "edge", 1e-10, 200, "X_MACH", "Y_MD_CUT", "extrema.mach_candidate",
+     "located.cutoff_mach", "the q = 100 Pa cut-off of the Mach maxima and stability extrema"),
+    ("MON_MARGIN_FALL", "peak", 1e-7, 200, "X_MARGIN_CAL", "Y_SMP_V",
+     "stability.stability_candidate", "located.stability_peaks (guard stability.may_beat)",
+     "min static margin over the powered flight"),
+    ("MON_ALPHA_T_RATE", "peak", 1e-7, 200, "", "Y_ATM_V", "stability.stability_candidate",
+     "located.stability_peaks (guard stability.may_beat)", "max total angle of attack on ascent"),
+)

@@ -19,11 +19,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from lhvts.core import jit
 
 
-
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def _bracket(T, x0, n, x):
     """Index i with T[x0+i] <= x < T[x0+i+1], clamped to [0, n-2]."""
     lo = 0
@@ -39,75 +39,75 @@ def _bracket(T, x0, n, x):
 
 # ---- accessors of a packed 1-D table (inline: an index computation each)
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def size1(T, o):
     """Number of points of the packed 1-D table at ``o``."""
     return int(T[o])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def x1(T, o, i):
     """Breakpoint i of the packed 1-D table at ``o``."""
     return T[o + 1 + i]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def y1(T, o, i):
     """Value i of the packed 1-D table at ``o``."""
     return T[o + 1 + int(T[o]) + i]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def cum1(T, o, i):
     """Cumulative integral at breakpoint i of a table packed by ``pack_1d_cum``."""
     return T[o + 1 + 2 * int(T[o]) + i]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def first_x1(T, o):
     """First breakpoint of the packed 1-D table at ``o``."""
     return T[o + 1]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def last_x1(T, o):
     """Last breakpoint of the packed 1-D table at ``o``."""
     return T[o + int(T[o])]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def total1c(T, o):
     """Integral over the whole table packed by ``pack_1d_cum`` (its last cumulative value)."""
     return T[o + 3 * int(T[o])]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def first_x2(T, o, axis):
     """First breakpoint of axis 0 (x) or 1 (y) of the packed 2-D table at ``o``."""
     return T[o + 2] if axis == 0 else T[o + 2 + int(T[o])]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def last_x2(T, o, axis):
     """Last breakpoint of axis 0 (x) or 1 (y) of the packed 2-D table at ``o``."""
     nx = int(T[o])
     return T[o + 1 + nx] if axis == 0 else T[o + 1 + nx + int(T[o + 1])]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def record_count(T, o):
     """Number of records of a packed record list ``[n, r_0 fields.., r_1 fields..]`` (-1 offset:
     none)."""
     return int(T[o]) if o >= 0 else 0
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def record_field(T, o, j, width, f):
     """Field f of record j of a packed record list of ``width`` fields per record."""
     return T[o + 1 + width * j + f]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def interp1(T, o, x):
     """Linear interpolation of the packed 1-D table at offset ``o``; clamped at both ends."""
     n = int(T[o])
@@ -123,7 +123,7 @@ def interp1(T, o, x):
     return T[ys + i] + w * (T[ys + i + 1] - T[ys + i])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def slope1(T, o, x):
     """Slope of the packed 1-D table on the interval containing x (0 outside the table)."""
     n = int(T[o])
@@ -135,7 +135,7 @@ def slope1(T, o, x):
     return (T[ys + i + 1] - T[ys + i]) / (T[xs + i + 1] - T[xs + i])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def next_breakpoint1(T, o, x):
     """Smallest breakpoint of the 1-D table strictly greater than x (inf if none)."""
     n = int(T[o])
@@ -148,7 +148,7 @@ def next_breakpoint1(T, o, x):
     return T[xs + i + 1]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def integral1c(T, o, x):
     """Integral of the 1-D table from its first breakpoint to x (trapezoids; 0 before the
     first breakpoint, the last value held constant after the last one), in logarithmic time,
@@ -170,7 +170,7 @@ def integral1c(T, o, x):
     return T[cs + i] + 0.5 * (ya + yx) * (x - xa)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def interp2(T, o, x, y):
     """Bilinear interpolation of the packed 2-D table at offset ``o``; clamped on both axes."""
     nx = int(T[o])
@@ -214,7 +214,7 @@ def interp2(T, o, x, y):
 MAX_DIMS = 3        # interpn's axes at most
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def _cell(T, ax, n, x):
     """(i, w) of x on the breakpoints T[ax .. ax + n - 1]: the interval and the weight of its
     upper end, clamped at both ends."""
@@ -226,13 +226,13 @@ def _cell(T, ax, n, x):
     return j, (x - T[ax + j]) / (T[ax + j + 1] - T[ax + j])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def ndims(T, o):
     """Number of axes of the packed n-D table at ``o``."""
     return int(T[o])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def axis_x(T, o, axis, i):
     """Breakpoint i of axis ``axis`` of the packed n-D table at ``o``."""
     base = o + 1 + int(T[o])
@@ -241,7 +241,7 @@ def axis_x(T, o, axis, i):
     return T[base + i]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def interpn(T, o, x0, x1_, x2):
     """Multilinear interpolation of the packed n-D table at ``o`` (1 to MAX_DIMS axes, clamped
     on each) at (x0, .., x_{d-1}) in the order of its axes; arguments past its d are ignored."""

@@ -22,7 +22,7 @@ SECTIONS: dict[str, str] = {
              "inert section.",
     "aero": "Aerodynamics of the stack from this stage up (this stage and everything above it). "
             "Required unless the atmosphere is `\"none\"`.",
-    # issue 12 item 4: recovery
+    # recovery devices
     "recovery": "Optional, any number per stage: recovery devices (parachutes, drag devices) "
                 "opened by a `deploy:` action. Once deployed, a device's drag q CdS(t) along "
                 "-v_A adds to the stack's drag while its stage is attached, whatever the stage's "
@@ -100,7 +100,7 @@ KEYS: dict[tuple[str, str], str] = {
                                 "constant `g0_mps2`.",
     ("environment", "g0_mps2"): "The constant gravity.",
     ("environment", "rotation"): "Earth rotation (the atmosphere turns with the Earth).",
-    ("environment", "atmosphere"): "Atmosphere model.",
+    ("environment", "atmosphere"): "Atmosphere model: the U.S. Standard Atmospheres 1962 or 1976, NRLMSISE-00 (the day's atmosphere at the launch site: `date_utc`, with the indices `f107_sfu`, `f107a_sfu`, `ap_index`; evaluated by `pymsis` on a grid from 0 to 1000 km, 250 m steps to 120 km and 2 km above, and flown as US 1976 corrected by two tables: temperature exact, density exact at the grid points and linear in ln rho between them, pressure rho R T with the standards' gas constant, so below MSIS's own pressure above ~90 km by its lighter mean molecular weight; its horizontal variation over the flight is left out; with a `sounding` the sounding's temperature holds below its top and blends into NRLMSISE-00 over the 5 km above, `lhvts.core.msisatm`), the exponential model, or none.",
     ("environment", "rho0_kgpm3"): "Sea-level density of the exponential atmosphere.",
     ("environment", "scale_height_m"): "Scale height of the exponential atmosphere.",
     ("environment", "ground_altitude_m"): "Altitude of the ground where flights end (impact: the located crossing of this altitude from above); default: the launch site's `altitude_m`, or 0 m for an `[initial_state]`. A start below it (`launch.altitude_m` or `initial_state.altitude_m` lower) is an input error.",
@@ -109,6 +109,12 @@ KEYS: dict[tuple[str, str], str] = {
     ("environment", "wind_scale"): "The flown wind is `wind_scale` times the profile (`wind`, `wind_north` or `sounding`) plus the biases: a parameter path to disperse the wind's strength (`[dispersion]` `\"environment.wind_scale\" = { sigma = 0.2 }`). Studies that vary it fly one compile per flight (it changes a table, not a slot).",
     ("environment", "wind_bias_east_mps"): "A constant east wind (toward) added at every altitude to the profile times `wind_scale` (a bias alone, without a profile, is a constant wind); for wind dispersion.",
     ("environment", "wind_bias_north_mps"): "A constant north wind (toward) added at every altitude, as `wind_bias_east_mps`.",
+    ("environment", "date_utc"): "The flight's date and time, UTC, ISO 8601 (`\"2002-07-30T00:00\"`) for `atmosphere = \"nrlmsise00\"` (required there): the season and local time of the day's atmosphere. The solar and geomagnetic indices are not looked up from it (nothing is downloaded): give them as `f107_sfu`, `f107a_sfu`, `ap_index`.",
+    ("environment", "f107_sfu"): "NRLMSISE-00: the previous day's 10.7 cm solar radio flux, in solar flux units (default 150: moderate activity; 70 at solar minimum, 200+ at maximum). It matters above ~90 km.",
+    ("environment", "f107a_sfu"): "NRLMSISE-00: the 81-day mean of the 10.7 cm flux centred on the day (default 150).",
+    ("environment", "ap_index"): "NRLMSISE-00: the day's geomagnetic Ap index (default 4: a quiet day), used for all seven of the model's Ap inputs.",
+    ("environment", "density_scale"): "The flown density is the model's (standard, sounding or NRLMSISE-00) times this, at the model's temperature (the pressure scales with it, p = rho R T): a parameter path for the atmosphere's dispersion (`[dispersion]` `\"environment.density_scale\" = { sigma = 0.05 }`), a slot of the compiled flight (no recompile per sample).",
+    ("environment", "temperature_offset_K"): "The flown temperature is the model's plus this, at the model's pressure (the density then rho T / (T + offset), the speed of sound sqrt(gamma R (T + offset))): a hot or cold day as a parameter path for dispersion; a slot, as `density_scale`.",
     ("environment", "sounding"): "The wind from a sounding file (relative to the mission file): a CSV with `altitude_m` and `east_mps`, `north_mps` (toward) or `speed_mps`, `direction_deg` (from, meteorological), or a University of Wyoming text listing (geopotential heights converted to geometric). Interpolated linearly, held above the top and below the bottom level; not with `wind`/`wind_north`. Its temperature (and pressure) columns replace the standard atmosphere (`atmosphere` `us1962` or `us1976`; with another model they are not used, a warning says so) below the top level with a temperature level: T linear between the levels, the offset to the standard falling linearly to 0 over the 5 km above the top; pressure by hydrostatic integration of that temperature (d ln p/dz = -g/(R T), from the sounding's pressure at its lowest level, else the standard's), the standard's profile times a constant ratio above the band; density p/(R T) (`lhvts.core.soundatm`). The Oakland fixture's measured pressures come out within 1 %.",
     ("launch", "altitude_m"): "Altitude of the launch site.",
     ("launch", "elevation_deg"): "Rail elevation above the local horizon.",
@@ -292,7 +298,7 @@ KEYS: dict[tuple[str, str], str] = {
                               "about the axis b (clockwise seen from behind). In a rigid flight "
                               "it needs `roll_forcing_per_rad` and `roll_damping_per_rad`; the "
                               "roll rate tends to -2 V C_l_delta cant / (C_lp d).",
-    # issue 14 item 4: heating
+    # stagnation-point heating
     ("aero", "nose_radius_m"): "Stagnation-point nose radius R_n of the stack's nose; only on the "
                                "topmost (last) stage. Turns on the heating outputs: cold-wall "
                                "Sutton-Graves heat flux k sqrt(rho/R_n) V^3, heat load, summary "
@@ -512,7 +518,7 @@ SUMMARY: dict[str, str] = {
               "`altitude_max_m`. Inside the window: min and max of the heat flux (null without "
               "`nose_radius_m`), of q alpha and of the unit Reynolds number, taken at the "
               "integrator's step ends, the located window edges and the located heat-flux maxima.",
-    # issue 14 item 4: heating
+    # stagnation-point heating
     "max_heat_flux": "Largest stagnation-point heat flux of the whole flight (cold wall, "
                      "Sutton-Graves), located on the integrator's step where q >= 1 Pa; null "
                      "when the topmost stage has no `nose_radius_m`.",

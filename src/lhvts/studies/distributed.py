@@ -66,7 +66,7 @@ def _compiled(token: str, payload):
         from lhvts.core.compile import compile_mission
         kind = payload[0]
         if kind == "raw":
-            from lhvts.io.mission import mission_from_dict
+            from lhvts.input import mission_from_dict
             _, raw, source, base_dir = payload
             m = mission_from_dict(raw, source=source, base_dir=Path(base_dir) if base_dir else None)
         # (a mission with routines arrives whole: its code is checked against its sha256 and
@@ -108,7 +108,7 @@ def _warm(token: str, payload) -> str:
 def _chunk_task(token: str, payload, seed: int, start: int, n: int):
     import os
 
-    from lhvts.studies.montecarlo import HOLD_TASKS, fly_chunk, hold_for_test
+    from lhvts.studies.mcflights import HOLD_TASKS, fly_chunk, hold_for_test
     hold_for_test(HOLD_TASKS, f"task-{os.getpid()}-{start}")     # tests only (montecarlo.HOLD_ENV)
     c = _compiled(token, payload)
     with _KERNEL_LOCK:
@@ -116,7 +116,7 @@ def _chunk_task(token: str, payload, seed: int, start: int, n: int):
 
 
 def _nominal_task(token: str, payload):
-    from lhvts.studies.montecarlo import fly_nominal
+    from lhvts.studies.mcflights import fly_nominal
     c = _compiled(token, payload)
     with _KERNEL_LOCK:
         return fly_nominal(c, _threads())
@@ -132,7 +132,7 @@ class DaskRun:
         from lhvts.extras import require
         require("dask", key="--scheduler")
         from distributed import Client
-        from lhvts.studies.montecarlo import mission_token
+        from lhvts.studies.mcflights import mission_token
         self.address = address
         try:
             self.client = Client(address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
@@ -147,7 +147,7 @@ class DaskRun:
                 raise InputError(f"no Dask worker joined the scheduler at {address!r} within "
                                  f"{WORKER_WAIT_S} s", key="--scheduler") from None
             self.token = mission_token(mission)
-            from lhvts.io.mission import raw_is_current
+            from lhvts.input import raw_is_current
             # a mission with routines travels whole: the routine source by value (text and
             # sha256, checked and compiled on the worker), with its allow_code flag
             if mission.raw is not None and not mission.routines and raw_is_current(mission):

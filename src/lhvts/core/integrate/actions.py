@@ -8,8 +8,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core import guidance
 from lhvts.core.integrate.events import arm_after
 from lhvts.core.layout import (
@@ -39,10 +38,10 @@ from lhvts.core.propulsion import burn_end, initial_propellant
 RAD = math.pi / 180.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def program_start(t, y, P, I, T, M):
-    """The program model starts at t: the axis at the pitch program's attitude, or (issue 14:
-    an elevation routine bound) at the routine's, set by the flight loop once f(t, y) is known
+    """The program model starts at t: the axis at the pitch program's attitude, or (an
+    elevation routine bound) at the routine's, set by the flight loop once f(t, y) is known
     (M_RT_ELEV_START, ``userfn.elevation_start``)."""
     if I[I_RT_ELEV_ADDR] != 0:
         M[M_RT_ELEV_START] = 1.0
@@ -51,7 +50,7 @@ def program_start(t, y, P, I, T, M):
         set_axis(y, b[0], b[1], b[2], b[3], b[4], b[5])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def ignite(st, t, y, P, I, T, M, ev_state, ev_t):
     """Ignite stage st's motor (if attached, with a motor, not yet ignited): its propellant state
     at its value at ignition (``initial_propellant``); its ignition and burnout events become
@@ -65,7 +64,7 @@ def ignite(st, t, y, P, I, T, M, ev_state, ev_t):
         arm_after(st, t, M[mb + MS_BURN_END_T], P, I, ev_state, ev_t)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def exhaust(st, t, P, I, M, ev_state, ev_t):
     """Stage st's propellant is exhausted at t (a located state event): its burn ends now if
     it had not ended; its pending burnout events fire at t plus their delay."""
@@ -80,7 +79,7 @@ def exhaust(st, t, P, I, M, ev_state, ev_t):
             ev_t[e] = t + P[event_p(I, e) + PE_DELAY_S]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
     """The actions of event e, in file order, at time t. Returns a status (ST_EMPTY when the
     last stage is jettisoned)."""
@@ -127,7 +126,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
             guidance.start(GUIDE_ALPHA, val, t, y, P, I, T, M)
         elif kind == ACT_ALPHA_SCHEDULE:
             guidance.start(I[I_SCHEDULE_AXIS], 0.0, t, y, P, I, T, M)
-        elif kind == ACT_ALPHA_ROUTINE:          # issue 14: started by the flight loop once
+        elif kind == ACT_ALPHA_ROUTINE:          # an alpha routine: started by the loop once
             guidance.start(GUIDE_ROUTINE, 0.0, t, y, P, I, T, M)   # its value at t is known
             M[M_RT_ALPHA_START] = 1.0
         elif kind == ACT_FLIGHT_PATH_DEG:        # the flight-path hold (guidance.hold_alpha)
@@ -137,7 +136,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
         elif kind == ACT_TURNING_FRAME:
             M[M_FRAME] = I[ai + IA_ARG]
             align = True
-        elif kind == ACT_DEPLOY:                 # issue 12 item 4: recovery
+        elif kind == ACT_DEPLOY:                 # a recovery device opens
             deploy(I[ai + IA_ARG], t, I, M)
         elif kind == ACT_RELEASE:                # the device is cut away: no drag from t on
             mb = device_m(I, I[ai + IA_ARG])
@@ -149,7 +148,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
                 align = True
         elif kind == ACT_AERO_CONFIG:
             M[stage_m(st) + MS_AERO_CFG] = I[ai + IA_ARG]
-        elif kind == ACT_BANK_DEG:               # issue 13: the lift turned about v_A
+        elif kind == ACT_BANK_DEG:               # the lift turned about v_A
             M[M_BANK] = val * RAD
             M[M_BANK_T0] = math.nan
         elif kind == ACT_BANK_SCHEDULE:          # the bank schedule, from now
@@ -161,7 +160,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
     return status
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def after_rail(model, t, y, P, I, T, M):
     """The implied switch at rail exit to ``dynamics.after_rail`` (turning or rigid). An
     attitude command given at this same instant (an explicit rail_exit event's alpha_deg:,
@@ -180,7 +179,7 @@ def after_rail(model, t, y, P, I, T, M):
         guidance.start(guide, value, t, y, P, I, T, M)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def deploy(d, t, I, M):
     """Deploy recovery device d at t: only an enabled device, not deployed yet nor released, of
     an attached stage (a disabled device, or one jettisoned with its stage, does nothing)."""

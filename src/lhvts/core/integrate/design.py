@@ -1,21 +1,23 @@
-"""The summary's design figures (issue 12 item 7): max Earth-relative speed, the lift-off state,
-the largest axial and normal load factors (ascent and descent), and each motor's curve and
-delivered impulse.
+"""The summary's design figures: max Earth-relative speed, the lift-off state, the largest
+axial and normal load factors (ascent and descent), and each motor's curve and delivered
+impulse.
 
 - max speed and the load factors are running maxima (the normal one: the whole specific force
   normal to the axis, pitch and side components, so a banked lift counts; its monitor is
-  f_perp . d(f_perp)/dt) over every step end and every located
-  maximum inside a step, like max q and Mach (``extrema``): the monitors MON_SPEED_RATE
-  (d|u_E|/dt, exact from the full derivative) and MON_LOAD_*_RATE (f df/dt of each body
-  component of the specific non-gravitational force, a forward difference along the flow) go
-  from > 0 to <= 0 over a step that holds a local maximum of the speed or of |load factor|,
-  found by a few Illinois iterations on their zero on the integrator's own step
-  (``located.design_peak``: every trial state is a candidate). The speed's rate is formed where
-  q >= 1 Pa, like those of q and Mach; the load factors' where q >= LOAD_RATE_Q_MIN_PA (100 Pa,
-  where Mach maxima count too): above, drag and lift are below about 0.001 g for a sounding
-  rocket, and thrust over mass changes its trend at breakpoints only, which are step ends. A load factor's maximum is the largest magnitude, kept with its sign: axial positive is
-  a forward acceleration (thrust wins), negative a deceleration (drag wins); normal signed like
-  alpha (the history columns ``load_factor_axial`` / ``load_factor_normal``).
+  f_perp . d(f_perp)/dt) over every step end and every located maximum inside a step, like max q
+  and Mach (``extrema``): the monitors MON_SPEED_RATE (d|u_E|/dt, exact from the full
+  derivative) and MON_LOAD_*_RATE (f df/dt of each body component of the specific
+  non-gravitational force, a forward difference along the flow) go from > 0 to <= 0 over a step
+  that holds a local maximum of the speed or of |load factor|, found by a few Illinois trials on
+  their zero on the integrator's own step (``located.design_peak``, a G_TRIALS search of
+  ``locator.locate``: every trial state is a candidate; the registry's LOCATED table gives its
+  tolerance and trials). The speed's rate is formed where q >= 1 Pa, like those of q and Mach;
+  the load factors' where q >= LOAD_RATE_Q_MIN_PA (100 Pa, where Mach maxima count too): above,
+  drag and lift are below about 0.001 g for a sounding rocket, and thrust over mass changes its
+  trend at breakpoints only, which are step ends. A load factor's maximum is the largest
+  magnitude, kept with its sign: axial positive is a forward acceleration (thrust wins),
+  negative a deceleration (drag wins); normal signed like alpha (the history columns
+  ``load_factor_axial`` / ``load_factor_normal``).
 - lift-off: mass, thrust and thrust / (mass g) at the lift-off instant, g the model's
   gravitational acceleration at the vehicle (``earth.gravity_radial``: radial, with J2, without
   the centrifugal term).
@@ -31,8 +33,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from lhvts.core import jit
 from lhvts.core.dynamics import body_specific_force
 from lhvts.core.earth import G0_MPS2, gravity_vector
 from lhvts.core.layout import (
@@ -45,6 +46,7 @@ from lhvts.core.layout import (
     Y_NND_ALT, Y_NND_T, Y_NND_V, Y_NXA_ALT, Y_NXA_T, Y_NXA_V, Y_NXD_ALT, Y_NXD_T, Y_NXD_V,
     Y_VMAX_ALT, Y_VMAX_T, Y_VMAX_V, burnout_y, stage_i, stage_m, stage_p,
 )
+from lhvts.core.layout import MV_AT_END, MV_AT_T
 from lhvts.core.layout import X_F_SIDE, Y_NNA_PITCH, Y_NNA_SIDE, Y_NND_PITCH, Y_NND_SIDE
 from lhvts.core.propulsion import burn_time, thrust_of
 
@@ -53,7 +55,7 @@ LOAD_LOCATE_MIN_G = 1e-3  # load-factor maxima below this are not located (step 
 LOAD_RATE_Q_MIN_PA = 100.0  # the load factors' rates are formed where q is at least this
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def speed_rate(y, dy, P):
     """d|u_E|/dt of the Earth-relative velocity u_E = v_I - omega x r from the full derivative:
     du_E/dt = dv_I/dt - omega x v_I."""
@@ -68,7 +70,7 @@ def speed_rate(y, dy, P):
             + u_z * dy[V_Z]) / u
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def design_rates(y, dy, scratch, air, aux, eps, P, I, T, M, g, want):
     """The monitors MON_SPEED_RATE and MON_LOAD_*_RATE at y (full derivative dy); scratch is the
     state eps along the flow and air its environment. ``want`` = MON_SPEED_RATE: that one only."""
@@ -83,20 +85,13 @@ def design_rates(y, dy, scratch, air, aux, eps, P, I, T, M, g, want):
                                + aux[X_F_SIDE] * (f_s - aux[X_F_SIDE])) / eps
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
-def no_design_rates(g):
-    g[MON_SPEED_RATE] = NAN
-    g[MON_LOAD_AXIAL_RATE] = NAN
-    g[MON_LOAD_NORMAL_RATE] = NAN
-
-
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def _rate(g, f):
     """d(f)/dt from the monitor g = f df/dt."""
     return g / f if f != 0.0 else 0.0
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def may_exceed(kind, hs, aux, aux_end, mon, S):
     """Whether a maximum inside the step (t, t + hs] can exceed the running maximum, by the bound
     max(|x0|, |x1|) + hs max(|x0'|, |x1'|) on the quantity x (twice the rise of a parabola with
@@ -105,20 +100,20 @@ def may_exceed(kind, hs, aux, aux_end, mon, S):
     if kind == MON_SPEED_RATE:
         x0 = aux[X_SPEED_E_MPS]
         x1 = aux_end[X_SPEED_E_MPS]
-        r0 = mon[0, kind]
-        r1 = mon[1, kind]
+        r0 = mon[MV_AT_T, kind]
+        r1 = mon[MV_AT_END, kind]
         best = S[Y_VMAX_V]
     elif kind == MON_LOAD_AXIAL_RATE:
         x0 = abs(aux[X_F_AXIAL])
         x1 = abs(aux_end[X_F_AXIAL])
-        r0 = _rate(mon[0, kind], aux[X_F_AXIAL])
-        r1 = _rate(mon[1, kind], aux_end[X_F_AXIAL])
+        r0 = _rate(mon[MV_AT_T, kind], aux[X_F_AXIAL])
+        r1 = _rate(mon[MV_AT_END, kind], aux_end[X_F_AXIAL])
         best = abs(S[Y_NXD_V]) * G0_MPS2
     else:
         x0 = normal_magnitude(aux)
         x1 = normal_magnitude(aux_end)
-        r0 = _rate(mon[0, kind], x0)
-        r1 = _rate(mon[1, kind], x1)
+        r0 = _rate(mon[MV_AT_T, kind], x0)
+        r1 = _rate(mon[MV_AT_END, kind], x1)
         best = abs(S[Y_NND_V]) * G0_MPS2
     bound = max(x0, x1) + hs * max(abs(r0), abs(r1))
     if kind != MON_SPEED_RATE and bound < LOAD_LOCATE_MIN_G * G0_MPS2:
@@ -126,13 +121,13 @@ def may_exceed(kind, hs, aux, aux_end, mon, S):
     return not (bound <= best)
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def normal_magnitude(aux):
     """|specific force normal to the axis| (m/s^2): pitch and side components together."""
     return math.sqrt(aux[X_F_NORMAL] * aux[X_F_NORMAL] + aux[X_F_SIDE] * aux[X_F_SIDE])
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def keep_normal(S, i_value, i_pitch, i_side, value, pitch, side, t, alt_m):
     """The normal load factor's running maximum (``keep_max_abs``) with its two components."""
     if not (abs(value) <= abs(S[i_value])):
@@ -143,7 +138,7 @@ def keep_normal(S, i_value, i_pitch, i_side, value, pitch, side, t, alt_m):
         S[i_side] = side
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def keep_max_abs(S, i_value, i_time, i_alt, value, t, alt_m):
     """S[i_value] = value (signed; with its time and altitude) if |value| exceeds |S[i_value]|
     (NaN: none yet)."""
@@ -153,7 +148,7 @@ def keep_max_abs(S, i_value, i_time, i_alt, value, t, alt_m):
         S[i_alt] = alt_m
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def design_candidate(t, aux, S):
     """A point of the trajectory: the running max speed, and the largest load factors since the
     highest apogee (the normal one in the engine's orientation; ``design_finish`` signs it like
@@ -170,7 +165,7 @@ def design_candidate(t, aux, S):
                 aux[X_F_SIDE] / G0_MPS2, t, alt)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def design_restart(S):
     """A new highest apogee: the load-factor maxima so far are the ascent's, the descent's start
     again (``extrema.restart_descent``)."""
@@ -184,7 +179,7 @@ def design_restart(S):
         S[i] = NAN
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def design_finish(P, M, S):
     """The end of the flight (after ``extrema.finish_extrema``): without an apogee there is no
     descent (the normal load factors are signed like alpha: + toward the body's top)."""
@@ -194,7 +189,7 @@ def design_finish(P, M, S):
             S[i] = NAN
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def record_lift_off(t, aux, P, I, M, S):
     """The state at lift-off: time, mass, thrust, the gravitational acceleration at the site and
     the thrust-to-weight ratio."""
@@ -210,7 +205,7 @@ def record_lift_off(t, aux, P, I, M, S):
     S[Y_LO_TW] = aux[X_THRUST_N] / (aux[X_MASS_KG] * g)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@jit.kernel
 def design_start(P, I, T, S):
     """Each motor's curve impulse and propellant mass (NaN for a stage without a motor)."""
     for k in range(I[I_N_STAGES]):
@@ -227,7 +222,7 @@ def design_start(P, I, T, S):
         S[bb + B_PROP_KG] = P[pb + PS_PROP_KG]
 
 
-@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+@jit.inline
 def burn_impulse(t, hs, aux, aux_end, P, I, T, M, S):
     """The impulse each attached burning motor delivered over the step (t, t + hs], by the
     trapezoidal rule on its thrust at the step's ends."""
