@@ -64,6 +64,21 @@ def trial_g(what, kind, value, tc, yev, aux, P, I, T, M, S, K, gmon):
     return monitor_value(kind, yev, K[K_STAGE], aux, P, I, T, M, K, gmon)
 
 
+@jit.inline
+def end_probe(c_, a_, b_, tol, probed):
+    """The trial when the secant point c_ is not inside (a_, b_): an end whose g is 0 to
+    roundoff puts it on that end, so the root lies within roundoff of it; the first time, a trial
+    half a tolerance inside that end closes the bracket if so (else the bisection would take
+    log2(width / tol) trials to reach it); otherwise (or a NaN c_) the midpoint. Returns (trial,
+    probed)."""
+    if not probed and b_ - a_ > tol:
+        if c_ >= b_:
+            return b_ - 0.5 * tol, True
+        if c_ <= a_:
+            return a_ + 0.5 * tol, True
+    return 0.5 * (a_ + b_), probed
+
+
 @jit.kernel
 def locate(what, kind, value, down, g0, g1, tol, max_iter, t, y, hs, k1, P, I, T, M, S, K, yev,
            aux, gmon):
@@ -76,12 +91,13 @@ def locate(what, kind, value, down, g0, g1, tol, max_iter, t, y, hs, k1, P, I, T
     gb = g1
     side = 0
     nrhs = 0
+    probed = False
     for it in range(max_iter):
         if b_ - a_ <= tol and (it > 0 or what != G_TRIALS):   # G_TRIALS: one trial at least
             break
         c_ = (a_ * gb - b_ * ga) / (gb - ga)
         if not (a_ < c_ < b_):
-            c_ = 0.5 * (a_ + b_)
+            c_, probed = end_probe(c_, a_, b_, tol, probed)
         nrhs += state_at(t, y, c_, k1, P, I, T, M, K, yev, aux)
         gc = trial_g(what, kind, value, t + c_, yev, aux, P, I, T, M, S, K, gmon)
         if down:

@@ -90,29 +90,46 @@ def eq10(y_old, y_new, P, I, T, M):
     y_new[V_Z] = u_z - u_axial * o_z + u_axial * b_z + w_z
 
 
-@jit.kernel
-def rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, split):
-    """Classical RK4 from (t, y) with k1 = f(t, y) given; fills ynew."""
-    if y.shape[0] == NSTATE:     # the built-in state: a loop length the compiler knows
-        rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, NSTATE)
-    else:                        # with the propellant states, a routine's extra states
-        rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, y.shape[0])
+@jit.inline
+def combine_slots(dst, y, scale, k1, K, c1, c2, c3, c4, c5, lo, hi):
+    """dst = y + scale (c1 k1 + c2 K[K_F2] + c3 K[K_F3] + c4 K[K_F4] + c5 K[K_F5]) over the
+    slots lo..hi-1, a zero coefficient's term left out (the coefficients are the methods'
+    constants, so the compiler drops those terms), the sum taken left to right."""
+    for i in range(lo, hi):
+        acc = 0.0
+        if c1 != 0.0:
+            acc += c1 * k1[i]
+        if c2 != 0.0:
+            acc += c2 * K[K_F2, i]
+        if c3 != 0.0:
+            acc += c3 * K[K_F3, i]
+        if c4 != 0.0:
+            acc += c4 * K[K_F4, i]
+        if c5 != 0.0:
+            acc += c5 * K[K_F5, i]
+        dst[i] = y[i] + scale * acc
 
 
 @jit.inline
-def rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, n):
-    """The RK4 step over the first n slots of the state (all of them)."""
-    for i in range(n):
-        K[K_STAGE, i] = y[i] + 0.5 * h * k1[i]
-    evaluate(t + 0.5 * h, K[K_STAGE], P, I, T, M, split, K[K_F2], aux)
-    for i in range(n):
-        K[K_STAGE, i] = y[i] + 0.5 * h * K[K_F2, i]
-    evaluate(t + 0.5 * h, K[K_STAGE], P, I, T, M, split, K[K_F3], aux)
-    for i in range(n):
-        K[K_STAGE, i] = y[i] + h * K[K_F3, i]
-    evaluate(t + h, K[K_STAGE], P, I, T, M, split, K[K_F4], aux)
-    for i in range(n):
-        ynew[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * K[K_F2, i] + 2.0 * K[K_F3, i] + K[K_F4, i])
+def combine(dst, y, scale, k1, K, c1, c2, c3, c4, c5, n):
+    """``combine_slots`` over the first n slots of the state: the built-in ones in a loop of a
+    length the compiler knows, then the extra and propellant states."""
+    combine_slots(dst, y, scale, k1, K, c1, c2, c3, c4, c5, 0, NSTATE)
+    combine_slots(dst, y, scale, k1, K, c1, c2, c3, c4, c5, NSTATE, n)
+
+
+@jit.kernel
+def rk4_step(t, y, h, k1, P, I, T, M, K, ynew, aux, split):
+    """Classical RK4 from (t, y) with k1 = f(t, y) given; fills ynew."""
+    n = y.shape[0]
+    S = K_STAGE
+    combine(K[S], y, h, k1, K, 0.5, 0.0, 0.0, 0.0, 0.0, n)
+    evaluate(t + 0.5 * h, K[S], P, I, T, M, split, K[K_F2], aux)
+    combine(K[S], y, h, k1, K, 0.0, 0.5, 0.0, 0.0, 0.0, n)
+    evaluate(t + 0.5 * h, K[S], P, I, T, M, split, K[K_F3], aux)
+    combine(K[S], y, h, k1, K, 0.0, 0.0, 1.0, 0.0, 0.0, n)
+    evaluate(t + h, K[S], P, I, T, M, split, K[K_F4], aux)
+    combine(ynew, y, h / 6.0, k1, K, 1.0, 2.0, 2.0, 1.0, 0.0, n)
     if split:
         eq10(y, ynew, P, I, T, M)
 
@@ -120,39 +137,34 @@ def rk4_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, split, n):
 @jit.kernel
 def dopri_step(t, y, h, k1, P, I, T, M, K, ynew, aux):
     """Dormand-Prince 5(4) from (t, y) with k1 given; fills ynew and K[K_F7] = f(t + h,
-    ynew) (FSAL); returns the scaled RMS error norm (accept when <= 1)."""
-    if y.shape[0] == NSTATE:     # the built-in state: a loop length the compiler knows
-        return dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, NSTATE)
-    return dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, y.shape[0])
-
-
-@jit.inline
-def dopri_stages(t, y, h, k1, P, I, T, M, K, ynew, aux, n):
-    """The Dormand-Prince step over the first n slots of the state (all of them); the error
-    norm over the position, the velocity, the axis' angle and, under error control, the extra
-    states."""
+    ynew) (FSAL); returns the scaled RMS error norm (accept when <= 1): over the position,
+    the velocity, the axis' angle and, under error control, a routine's extra states."""
+    n = y.shape[0]
     S = K_STAGE                        # the stage state's row
-    for i in range(n):
-        K[S, i] = y[i] + h * A21 * k1[i]
+    combine(K[S], y, h * A21, k1, K, 1.0, 0.0, 0.0, 0.0, 0.0, n)   # y + (h A21) k1
     second_order_propellant(h * A21, K[S], I, M)     # the only stage not exact for the flow
     evaluate(t + h / 5, K[S], P, I, T, M, False, K[K_F2], aux)
-    for i in range(n):
-        K[S, i] = y[i] + h * (A31 * k1[i] + A32 * K[K_F2, i])
+    combine(K[S], y, h, k1, K, A31, A32, 0.0, 0.0, 0.0, n)
     evaluate(t + 3 * h / 10, K[S], P, I, T, M, False, K[K_F3], aux)
-    for i in range(n):
-        K[S, i] = y[i] + h * (A41 * k1[i] + A42 * K[K_F2, i] + A43 * K[K_F3, i])
+    combine(K[S], y, h, k1, K, A41, A42, A43, 0.0, 0.0, n)
     evaluate(t + 4 * h / 5, K[S], P, I, T, M, False, K[K_F4], aux)
-    for i in range(n):
-        K[S, i] = y[i] + h * (A51 * k1[i] + A52 * K[K_F2, i] + A53 * K[K_F3, i] + A54 * K[K_F4, i])
+    combine(K[S], y, h, k1, K, A51, A52, A53, A54, 0.0, n)
     evaluate(t + 8 * h / 9, K[S], P, I, T, M, False, K[K_F5], aux)
-    for i in range(n):
-        K[S, i] = y[i] + h * (A61 * k1[i] + A62 * K[K_F2, i] + A63 * K[K_F3, i] + A64 * K[K_F4, i]
-                              + A65 * K[K_F5, i])
+    combine(K[S], y, h, k1, K, A61, A62, A63, A64, A65, n)
     evaluate(t + h, K[S], P, I, T, M, False, K[K_F6], aux)
-    for i in range(n):
+    for i in range(NSTATE):            # B2 = 0; K[K_F6]'s term, past combine's rows, added here
+        ynew[i] = y[i] + h * (B1 * k1[i] + B3 * K[K_F3, i] + B4 * K[K_F4, i] + B5 * K[K_F5, i]
+                              + B6 * K[K_F6, i])
+    for i in range(NSTATE, n):
         ynew[i] = y[i] + h * (B1 * k1[i] + B3 * K[K_F3, i] + B4 * K[K_F4, i] + B5 * K[K_F5, i]
                               + B6 * K[K_F6, i])
     evaluate(t + h, ynew, P, I, T, M, False, K[K_F7], aux)
+    return error_norm(h, y, ynew, k1, K, P, I)
+
+
+@jit.inline
+def error_norm(h, y, ynew, k1, K, P, I):
+    """The Dormand-Prince step's scaled RMS error norm (``dopri_step``)."""
     rtol = P[P_RTOL]
     atol = P[P_ATOL]
     acc = 0.0
