@@ -63,35 +63,17 @@ def tables(model: int, altitude_m, temperature_K,
     """(z, dT, ln r) on ``grid(altitude_m)`` for a standard model (atmosphere MODEL_CODES).
 
     ``base``: the (z, dT, ln r) tables of the atmosphere the sounding blends into above its top
-    instead of the standard (NRLMSISE-00, ``core.msisatm``); the result then covers both: the
-    sounding below, the base above the blend band."""
+    instead of the standard (NRLMSISE-00, ``core.msisatm``): the same rule with the base's T and
+    p in place of the standard's, added to the base's corrections on the union of the grids, so
+    the result covers both (the sounding below, the base above the blend band)."""
     z_lv = np.asarray(altitude_m, dtype=float)
     z = grid(z_lv)
-    if base is not None:
-        return _over_base(model, z, z_lv, temperature_K, pressure_Pa, base)
-    T_s, p_s = _standard(model, z)
-    T_lv_s, p_lv_s = _standard(model, z_lv)
-    T_lv = np.asarray(temperature_K, dtype=float)
-    dT = np.interp(z, z_lv, T_lv) - T_s
-    band = z > z_lv[-1]
-    dT[band] = (T_lv[-1] - T_lv_s[-1]) * (1.0 - (z[band] - z_lv[-1]) / BLEND_M)
-    dT[-1] = 0.0
-    T = T_s + dT
-    g = G0_MPS2 * (R0_M / (R0_M + z)) ** 2
-    f = -(g / R_AIR_J_PER_KG_K) * (1.0 / T - 1.0 / T_s)
-    r0 = 1.0 if pressure_Pa is None else float(pressure_Pa[0]) / p_lv_s[0]
-    ln_r = math.log(r0) + np.concatenate(([0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(z))))
-    return z, dT, ln_r
-
-
-def _over_base(model, z, z_lv, temperature_K, pressure_Pa, base):
-    """The sounding's tables relative to a base atmosphere given as corrections (z_b, dT_b,
-    ln r_b) of the standard: the same hydrostatic rule with the base's T and p in place of the
-    standard's, then added to the base's corrections on the union of the grids."""
-    z_b, dT_b, lnr_b = (np.asarray(a, dtype=float) for a in base)
 
     def base_tp(h):
         T_s, p_s = _standard(model, h)
+        if base is None:
+            return T_s, p_s
+        z_b, dT_b, lnr_b = base
         return T_s + np.interp(h, z_b, dT_b), p_s * np.exp(np.interp(h, z_b, lnr_b))
 
     T_b, _ = base_tp(z)
@@ -105,13 +87,14 @@ def _over_base(model, z, z_lv, temperature_K, pressure_Pa, base):
     f = -(g / R_AIR_J_PER_KG_K) * (1.0 / (T_b + dT) - 1.0 / T_b)
     r0 = 1.0 if pressure_Pa is None else float(pressure_Pa[0]) / p_lv_b[0]
     ln_r = math.log(r0) + np.concatenate(([0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(z))))
+    if base is None:
+        return z, dT, ln_r
+    z_b, dT_b, lnr_b = (np.asarray(x, dtype=float) for x in base)
     zu = np.union1d(z, z_b)
     above = zu > z[-1]
     d_rel = np.where(above, 0.0, np.interp(zu, z, dT))
     r_rel = np.where(above, ln_r[-1], np.interp(zu, z, ln_r))
-    T_s, _ = _standard(model, zu)
-    T_base = T_s + np.interp(zu, z_b, dT_b)
-    return zu, T_base + d_rel - T_s, np.interp(zu, z_b, lnr_b) + r_rel
+    return zu, np.interp(zu, z_b, dT_b) + d_rel, np.interp(zu, z_b, lnr_b) + r_rel
 
 
 def evaluate(model: int, z_tab, dT_tab, ln_r_tab, z_m: float) -> tuple[float, float, float, float]:
