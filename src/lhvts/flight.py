@@ -14,6 +14,7 @@ from lhvts.core.compile import Compiled, compile_mission
 from lhvts.errors import FlightError, InputError
 from lhvts.spec import launch_site
 from lhvts.spec import Mission
+from lhvts import airbreathing as AB
 from lhvts.stacklog import stack_entries
 from lhvts.trajectory import Trajectory, make_trajectory, summary_dict
 
@@ -217,6 +218,9 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     # entry: the burnout: events of the stage fire there, its burnout state is in the summary
     traj = with_notes(traj, rail_exit_notes(c, traj.events))
     summ["events"] = [dict(e) for e in traj.events]
+    if AB.airbreathing_names(m):                     # the air-breathing motors' blocks
+        AB.attach(summ, c, S, traj.events)
+        AB.add_engine_off(summ, c, S, fly(AB.engine_off_P(c, P), I, c.T, False)[1])
     if routines and m.routines:
         traj = U.run_after(c, traj, P)
     return traj

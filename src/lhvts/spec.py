@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 # Axis names a table may use.
-TABLE_AXES = ("time_s", "mach", "alpha_deg", "altitude_m")
+TABLE_AXES = ("time_s", "mach", "alpha_deg", "altitude_m", "equivalence_ratio")
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,6 +62,40 @@ class Motor:
     thrust_misalignment_deg: float = 0.0
     thrust_misalignment_roll_deg: float = 0.0
     nozzle_m: float | None = None
+
+
+# stoichiometric fuel-air mass ratios of the fuels ``[stage.airbreathing] fuel`` names: from the
+# complete combustion in air (21 % O2, 79 % N2 by volume; 28.96 g/mol): hydrogen
+# 2 H2 + O2 -> 2 H2O gives 0.0292, ethylene C2H4 + 3 O2 -> 2 CO2 + 2 H2O gives 0.0678 (Heiser &
+# Pratt, Hypersonic Airbreathing Propulsion, AIAA 1994, table of fuel properties)
+STOICHIOMETRIC_FUEL_AIR = {"hydrogen": 0.0292, "ethylene": 0.0678}
+
+
+@dataclass(frozen=True)
+class AirBreathing:
+    """An air-breathing motor (a scramjet): fuel flow phi f_st rho V A_c eta(M), thrust from a
+    specific-impulse table Isp(M, phi) or a thrust-coefficient table C_T(M, phi[, alpha]) = F /
+    (q A_c), unstarted outside its operability limits (docs/model.md)."""
+
+    fuel_mass_kg: float
+    capture_area_m2: float
+    stoichiometric_fuel_air_ratio: float
+    isp_s: Table | None = None                 # axes (mach,) or (mach, equivalence_ratio), s
+    thrust_coefficient: Table | None = None    # (mach, equivalence_ratio) or with alpha_deg
+    fuel: str | None = None                    # the fuel f_st was taken from, if named
+    equivalence_ratio: float | None = 1.0      # None: the schedule
+    equivalence_ratio_schedule: Table | None = None   # axes (time_s,) since ignition
+    capture_efficiency: float | None = 1.0     # None: the table
+    capture_efficiency_table: Table | None = None     # axes (mach,)
+    capture_efficiency_scale: float = 1.0
+    performance_scale: float = 1.0             # multiplies Isp or C_T
+    isp_g0_mps2: float = 9.80665
+    q_min_Pa: float | None = None
+    q_max_Pa: float | None = None
+    mach_min: float | None = None
+    alpha_max_deg: float | None = None
+    restart: bool = False                      # restarts once back inside its limits
+    fuel_cg_m: float | None = None             # the rigid model (None: the stage's cg_m)
 
 
 @dataclass(frozen=True)
@@ -140,6 +174,7 @@ class Stage:
     recovery: tuple[Recovery, ...] = ()
     aero_configs: tuple[AeroConfig, ...] = ()
     mass_properties: "MassProperties | None" = None   # the rigid model
+    airbreathing: AirBreathing | None = None          # an air-breathing motor
 
 
 @dataclass(frozen=True)

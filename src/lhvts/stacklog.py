@@ -17,7 +17,7 @@ import numpy as np
 from lhvts.core import layout as L
 from lhvts.core.propulsion import propellant_left
 
-STAGE_ACTIONS = ("ignite", "jettison", "aero_config", "deploy")
+STAGE_ACTIONS = ("ignite", "jettison", "aero_config", "deploy", "shutdown")
 
 
 def _stage_mass(k: int, t: float, P, I, T, M) -> float:

@@ -24,7 +24,9 @@ from lhvts.core.atmosphere import MODEL_CODES, atmosphere_state
 from lhvts.core.heating import SUTTON_GRAVES_K_EARTH
 from lhvts.core.earth import (GRAVITY_CODES, WGS84_A_M, WGS84_GM_M3PS2, WGS84_INV_F, WGS84_J2,
                               WGS84_OMEGA_RADPS)
-from lhvts.core.tables import interp_1d, pack_1d, pack_1d_cum, pack_2d
+from lhvts.core.tables import interp_1d, pack_1d, pack_2d
+from lhvts.core.compile_motor import (OPERABILITY, engines_read_alpha, exhausts, operability_events,
+                                      pack_airbreathing, pack_motor, quadrature_slots)
 from lhvts.errors import InputError
 from lhvts.spec import (Action, Condition, Event, Mission, Table, Window, launch_site,
                          start_heading)
@@ -132,18 +134,13 @@ def _implied_events(m: Mission) -> tuple[list[tuple[str, Event]], int]:
         events.append((IMPLIED_GUIDANCE, Event(Condition("guidance"), ())))
     events.append(("impact", Event(Condition("impact"), (Action("stop"),))))
     for k, s in enumerate(m.stages):             # a burn that ends when its propellant is gone
-        if exhausts(s.motor):
-            events.append((f"burnout: {s.name}'s propellant exhausted",
+        if exhausts(s.motor) or s.airbreathing is not None:
+            what = "fuel" if s.airbreathing is not None else "propellant"
+            events.append((f"burnout: {s.name}'s {what} exhausted",
                            Event(Condition("exhausted", float(k), stage=s.name),
                                  (Action("exhaust", stage=s.name),))))
+    events += operability_events(m)                # an air-breathing motor's limits
     return events, n_user
-
-
-def exhausts(mo) -> bool:
-    """The motor's burn ends at the located exhaustion of its propellant state (the engine's
-    ``propulsion.exhaustion_located``): an Isp or a constant thrust, no propellant-left table."""
-    return (mo is not None and mo.propellant_remaining is None
-            and (mo.isp_s is not None or mo.thrust is None))
 
 
 def _at_rail_exit(e: Event) -> bool:
@@ -353,47 +350,9 @@ def _integrator_window(m: Mission, P, I):
     I[L.I_XS_INIT_P] = 0
     I[L.I_XS_ERR] = 0
     # alpha formed at every call where a during-routine or a condition may read it
-    reads = any(r.kind == "during" for r in m.routines) or any(
-        c.kind in ("above", "below") for c in _conditions(m))
+    reads = (any(r.kind == "during" for r in m.routines)
+             or any(c.kind in ("above", "below") for c in _conditions(m)) or engines_read_alpha(m))
     I[L.I_NEEDS_ALPHA] = 1 if reads else 0
-
-
-def _motor(m: Mission, k, s, P, I, tables: _Tables, paths):
-    pb = L.stage_p.py_func(k)
-    ib = L.stage_i.py_func(k)
-    mo = s.motor
-    mk = f"stage.{s.name}.motor"
-    I[ib + L.IS_HAS_MOTOR] = 1
-    I[ib + L.IS_VACUUM] = 1 if mo.thrust_is_vacuum else 0
-    # F = F_table scale + (p_ref - p) A_exit: p_ref = 0 for a vacuum table
-    if not mo.thrust_is_vacuum:
-        P[pb + L.PS_REF_PRESSURE_PA] = mo.reference_pressure_Pa
-        paths[R.P_STAGE.path("PS_REF_PRESSURE_PA", stage=s.name)] = pb + L.PS_REF_PRESSURE_PA
-    P[pb + L.PS_CASE_KG] = 0.0 if mo.motor_case_in_inert else mo.case_mass_kg
-    if mo.thrust is not None:
-        I[ib + L.IS_THRUST_TAB] = tables.add_packed(pack_1d_cum(mo.thrust.grid[0], mo.thrust.values))
-        tt = np.asarray(mo.thrust.grid[0], float)
-        vv = np.asarray(mo.thrust.values, float)
-        P[pb + L.PS_TABLE_IMPULSE_NS] = float(np.sum(0.5 * (vv[1:] + vv[:-1]) * np.diff(tt)))
-        if P[pb + L.PS_TABLE_IMPULSE_NS] <= 0:
-            raise InputError("the thrust table delivers no impulse", file=m.source, key=f"{mk}.thrust")
-    else:
-        if mo.constant_thrust_N is None or mo.isp_s is None:
-            raise InputError("a motor needs a thrust table, or constant_thrust_N with isp_s",
-                             file=m.source, key=f"{mk}.thrust")
-        I[ib + L.IS_THRUST_TAB] = -1
-    if mo.propellant_remaining is not None:
-        I[ib + L.IS_MASS_MODE] = L.MASS_TABLE
-        I[ib + L.IS_PROP_TAB] = tables.add(mo.propellant_remaining)
-    elif mo.isp_s is not None:
-        I[ib + L.IS_MASS_MODE] = L.MASS_ISP
-        if mo.thrust is not None:
-            need = mo.thrust_scale * P[pb + L.PS_TABLE_IMPULSE_NS] / (mo.isp_s * mo.isp_g0_mps2)
-            if need > mo.propellant_mass_kg * (1 + 1e-9):
-                raise InputError(
-                    f"the thrust table at isp_s = {mo.isp_s:g} s burns {need:.6g} kg, more "
-                    f"than propellant_mass_kg = {mo.propellant_mass_kg:g}", file=m.source,
-                    key=f"{mk}.isp_s")
 
 
 def _aero(k, s, I, tables: _Tables):
@@ -431,7 +390,10 @@ def _stages(m: Mission, P, I, tables: _Tables, paths):
         if s.aero is not None and s.aero.nose_radius_m is not None:   # heating: k is a parameter
             paths[R.P_STAGE.path("PS_SG_K", stage=s.name)] = pb + L.PS_SG_K
         if s.motor is not None:
-            _motor(m, k, s, P, I, tables, paths)
+            pack_motor(m, k, s, P, I, tables, paths)
+        I[ib + L.IS_AB_Q] = -1
+        if s.airbreathing is not None:
+            pack_airbreathing(m, k, s, P, I, tables, paths)
         if s.aero is not None:
             _aero(k, s, I, tables)
 
@@ -507,7 +469,7 @@ def _events(m: Mission, events, n_user, index, P, I, paths):
         I[ie + L.IE_FIRST_PART] = I[ie + L.IE_N_PARTS] = -1
         I[ie + L.IE_FIRST_ACTION] = a_next
         I[ie + L.IE_N_ACTIONS] = len(ev.actions)
-        I[ie + L.IE_REPEAT] = 1 if label in REPEATING else 0
+        I[ie + L.IE_REPEAT] = 1 if label in REPEATING or c.kind in OPERABILITY else 0
         I[ie + L.IE_INERT] = 1 if _inert(m, ev) else 0           # deploys disabled devices only
         user = e < n_user
         _fill(P, pe, R.P_EVENT, _Filled(c, ev.delay_s), paths, register=False)
@@ -632,6 +594,7 @@ def compile_mission(m: Mission) -> Compiled:
     _recovery(m, {n: i for i, n in enumerate(names)}, P, I, tables, paths)
     P = _routine_parameters(m, P, I, paths)
     I[L.I_PROP_Y] = L.NSTATE + I[L.I_N_XSTATE]      # the propellant states after the extra ones
+    quadrature_slots(m, I)                           # then the air-breathing motors' quadratures
     return Compiled(m, P, I, tables.array(), paths, tuple(names), tuple(events), n_user,
                     tuple(_devices(m)))
 

@@ -45,6 +45,8 @@ from lhvts.core.environment import (
     AIR_VA_X, AIR_VA_Y, AIR_VA_Z, air_state, store_air, wind_rate,
 )
 from lhvts.core.heating import stagnation_heat_flux
+from lhvts.core import airbreathing
+from lhvts.core.layout import I_N_ABQ
 from lhvts.core.propulsion import propellant_rates
 from lhvts.core.layout import RT_FORCE, RT_PITCH_RATE, X_USER_F_A, X_USER_F_N, X_USER_RATE
 from lhvts.core.layout import (
@@ -225,6 +227,9 @@ def evaluate(t, s, P, I, T, M, split, dy, aux):
     aux[X_SPEED_E_MPS] = math.sqrt(u_x * u_x + u_y * u_y + u_z * u_z)
     propellant_rates(t, air[AIR_PRES], air[AIR_RHO], air[AIR_MACH], air[AIR_VA], alpha, P, I, T,
                      M, dy)                                # d(propellant)/dt = -m_dot
+    if I[I_N_ABQ] > 0:                   # the air-breathing motors' quadratures and outputs
+        airbreathing.rates(t, air[AIR_RHO], air[AIR_MACH], air[AIR_VA], alpha, mass, f_x, f_y, f_z,
+                           air[AIR_VA_X], air[AIR_VA_Y], air[AIR_VA_Z], P, I, T, M, dy, aux)
     # 5. quadratures (the heat load): integrals along the flight, no feedback on it
     heat_flux = stagnation_heat_flux(air[AIR_RHO], air[AIR_VA], P, I)
     dy[HEAT_LOAD] = heat_flux

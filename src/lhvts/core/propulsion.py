@@ -21,11 +21,13 @@ import math
 
 from lhvts.core import jit
 from lhvts.core.layout import (
-    IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, I_N_STAGES, I_PROP_Y, MASS_ISP, MASS_TABLE,
+    IS_AB_PHI_TAB, IS_HAS_MOTOR, IS_MASS_MODE, IS_PROP_TAB, IS_THRUST_TAB, I_N_STAGES, I_PROP_Y,
+    MASS_AIR, MASS_ISP, MASS_TABLE,
     MS_BURNING, MS_BURN_END_T, MS_FLOW_RATE, MS_IGNITION_T, M_BOTTOM, M_T_MID, PS_CASE_KG, PS_CONST_THRUST_N,
     PS_EXIT_AREA_M2, PS_INERT_KG, PS_ISP_G0_MPS2, PS_ISP_S, PS_PROP_KG, PS_REF_PRESSURE_PA,
     PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE, stage_i, stage_m, stage_p,
 )
+from lhvts.core import airbreathing
 from lhvts.core.tables import (
     cum1, first_x1, integral1c, interp1, last_x1, next_breakpoint1, size1, slope1, total1c, x1, y1,
 )
@@ -57,6 +59,8 @@ def propellant_left(k, t, P, I, T, M):
     tau = t - t_ign
     mode = I[ib + IS_MASS_MODE]
     scale = P[pb + PS_THRUST_SCALE]
+    if mode == MASS_AIR:                           # fed by the air: no closed form
+        return math.nan
     if mode == MASS_TABLE:                         # explicit table of propellant left
         return max(interp1(T, I[ib + IS_PROP_TAB], tau), 0.0)
     off = I[ib + IS_THRUST_TAB]
@@ -87,9 +91,9 @@ def motor(k, t, p_atm, rho, mach, v_a, alpha, P, I, T, M):
     or the constant thrust; zero on an interval (by its mid time) before the table's first
     point. The flow m_dot = F_table scale / (Isp g0), or F_table m_prop / I_table (burned in
     proportion to the table's impulse), or minus the slope of the propellant-left table (by
-    the interval's mid time), or F scale / (Isp g0) at constant thrust. A new motor kind (an
-    air-breathing engine: m_dot = phi f_st rho V A_capture eta(M), F from Isp(M, phi)) is one
-    more branch here, on a code of its own in IS_MASS_MODE, with its parameters as PS_/IS_ rows."""
+    the interval's mid time), or F scale / (Isp g0) at constant thrust. An air-breathing motor
+    (MASS_AIR): ``airbreathing.engine``. A new motor kind is one more branch here, on a code of
+    its own in IS_MASS_MODE, with its parameters as PS_/IS_ rows."""
     ib = stage_i(k)
     mb = stage_m(k)
     if I[ib + IS_HAS_MOTOR] == 0 or M[mb + MS_BURNING] == 0.0:
@@ -97,6 +101,9 @@ def motor(k, t, p_atm, rho, mach, v_a, alpha, P, I, T, M):
     pb = stage_p(k)
     t_ign = M[mb + MS_IGNITION_T]
     mode = I[ib + IS_MASS_MODE]
+    if mode == MASS_AIR:                           # an air-breathing motor (core/airbreathing.py)
+        f, fuel, _, _ = airbreathing.engine(k, t, rho, mach, v_a, alpha, P, I, T, M)
+        return f, fuel
     off = I[ib + IS_THRUST_TAB]
     scale = P[pb + PS_THRUST_SCALE]
     if off < 0:
@@ -137,7 +144,8 @@ def mass_flow(k, t, P, I, T, M):
 
 @jit.inline
 def stack_mass_thrust(t, s, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy, rates):
-    """(mass_kg, thrust_N, any motor burning) of the attached stack at (t, s) in the air state
+    """(mass_kg, thrust_N, any rocket motor burning: the power-on aerodynamics) of the attached
+    stack at (t, s) in the air state
     (``motor``), the propellant from the state; with ``rates``, d(propellant)/dt = -m_dot of
     every stage into dy (0 for a stage jettisoned, not burning or without a motor)."""
     mass = 0.0
@@ -151,7 +159,7 @@ def stack_mass_thrust(t, s, p_atm, rho, mach, v_a, alpha, P, I, T, M, dy, rates)
         pb = stage_p(k)
         mass += P[pb + PS_INERT_KG] + P[pb + PS_CASE_KG] + propellant_of(k, s, I)
         if M[stage_m(k) + MS_BURNING] != 0.0:
-            burning = True
+            burning = burning or I[stage_i(k) + IS_MASS_MODE] != MASS_AIR   # a rocket's plume
             f, flow = motor(k, t, p_atm, rho, mach, v_a, alpha, P, I, T, M)
             thrust += f
             if rates:
@@ -232,6 +240,8 @@ def burn_time(k, P, I, T):
     propellant left); a constant thrust burns the propellant over its mass flow."""
     ib = stage_i(k)
     pb = stage_p(k)
+    if I[ib + IS_MASS_MODE] == MASS_AIR:       # fed by the air: until exhausted or shut down
+        return math.inf
     off = I[ib + IS_THRUST_TAB]
     if off < 0:
         return P[pb + PS_PROP_KG] / constant_mass_flow(P, pb)
@@ -289,6 +299,8 @@ def next_breakpoint(t, tb, P, I, T, M):
                 tb = min(tb, ti + next_breakpoint1(T, I[ib + IS_THRUST_TAB], tau))
             if I[ib + IS_PROP_TAB] >= 0:
                 tb = min(tb, ti + next_breakpoint1(T, I[ib + IS_PROP_TAB], tau))
+            if I[ib + IS_AB_PHI_TAB] >= 0:       # an air-breathing motor's phi schedule
+                tb = min(tb, ti + next_breakpoint1(T, I[ib + IS_AB_PHI_TAB], tau))
             if M[mb + MS_BURN_END_T] > t + TIME_TOL:
                 tb = min(tb, M[mb + MS_BURN_END_T])
     return tb
@@ -339,7 +351,9 @@ def ideal_delta_v(P, I, T):
     c = impulse / m_p (the curve's scaled impulse plus p_ref A_exit over the burn: its vacuum
     impulse), m0 the stage with every stage above it full. (The ideal rocket equation; a motor
     that burns less propellant than m_p adds less, and gravity, drag and lower stages carried
-    along only reduce it.)"""
+    along only reduce it. An air-breathing motor adds nothing here: with a thrust coefficient its
+    thrust is not bounded by its fuel; the speed guard's other bound, 3 times the escape speed,
+    still holds.)"""
     dv = 0.0
     above = 0.0
     for k in range(I[I_N_STAGES] - 1, -1, -1):
@@ -347,8 +361,8 @@ def ideal_delta_v(P, I, T):
         prop = P[pb + PS_PROP_KG]
         m0 = above + P[pb + PS_INERT_KG] + P[pb + PS_CASE_KG] + prop
         above = m0
-        if I[stage_i(k) + IS_HAS_MOTOR] == 0:
-            continue
+        if I[stage_i(k) + IS_HAS_MOTOR] == 0 or I[stage_i(k) + IS_MASS_MODE] == MASS_AIR:
+            continue             # (an air-breathing motor's thrust is not bounded by its fuel)
         burn = burn_time(k, P, I, T)
         if I[stage_i(k) + IS_THRUST_TAB] >= 0:
             impulse = P[pb + PS_TABLE_IMPULSE_NS] * P[pb + PS_THRUST_SCALE]

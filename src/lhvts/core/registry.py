@@ -180,7 +180,8 @@ P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
     ("PS_INERT_KG", "kg", "", "inert mass", "inert_mass_kg"),
     ("PS_CASE_KG", "kg", "", "motor case mass of a RASP .eng header (total - propellant), added "
      "to the inert mass unless motor_case_in_inert (derived)"),
-    ("PS_PROP_KG", "kg", "", "propellant mass", "motor.propellant_mass_kg"),
+    ("PS_PROP_KG", "kg", "", "propellant mass (an air-breathing motor's fuel)",
+     ("motor.propellant_mass_kg", "airbreathing.fuel_mass_kg")),
     ("PS_THRUST_SCALE", "-", "", "multiplies thrust (and, with an Isp, the mass flow)",
      "motor.thrust_scale"),
     ("PS_EXIT_AREA_M2", "m^2", "", "nozzle exit area (thrust corrected by (p_ref - p) A_exit)",
@@ -229,6 +230,27 @@ P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
      "arm, jet damping; NaN: not given)", "motor.nozzle_m"),
     ("PS_FIN_CANT_DEG", "deg", "B", "fin cant of the stack (roll forcing C_l_delta cant)",
      "aero.fin_cant_deg"),
+    # an air-breathing motor ([stage.airbreathing]; its fuel is PS_PROP_KG)
+    ("PS_AB_FST", "-", "", "stoichiometric fuel-air mass ratio f_st",
+     "airbreathing.stoichiometric_fuel_air_ratio"),
+    ("PS_AB_PHI", "-", "", "equivalence ratio phi (NaN: a schedule vs time since ignition)",
+     "airbreathing.equivalence_ratio"),
+    ("PS_AB_CAPTURE_M2", "m^2", "A", "capture area A_c", "airbreathing.capture_area_m2"),
+    ("PS_AB_ETA", "-", "", "capture efficiency when no table vs Mach is given",
+     "airbreathing.capture_efficiency"),
+    ("PS_AB_ETA_SCALE", "-", "", "multiplies the capture efficiency",
+     "airbreathing.capture_efficiency_scale"),
+    ("PS_AB_PERF_SCALE", "-", "", "multiplies the specific impulse or the thrust coefficient",
+     "airbreathing.performance_scale"),
+    ("PS_AB_Q_MIN", "Pa", "A", "operability: lowest dynamic pressure (NaN: no limit)",
+     "airbreathing.q_min_Pa"),
+    ("PS_AB_Q_MAX", "Pa", "A", "operability: highest dynamic pressure (NaN: no limit)",
+     "airbreathing.q_max_Pa"),
+    ("PS_AB_MACH_MIN", "-", "A", "operability: lowest Mach number (NaN: no limit)",
+     "airbreathing.mach_min"),
+    ("PS_AB_ALPHA_MAX", "deg", "A", "operability: largest total angle of attack (NaN: no limit)",
+     "airbreathing.alpha_max_deg"),
+    ("PS_AB_ON", "0/1", "", "the engine may burn (0: the engine-off twin flight; derived)"),
 ], path_prefix="stage.{stage}.")
 
 P_EVENT = _b("PE_", "PE_N", "P, per event (after the stages)", [
@@ -305,6 +327,11 @@ I_GLOBAL = _b("I_", "I_NG", "I, global", [
     # the propellant states: one per stage, after the built-in slots and the extra states
     ("I_PROP_Y", "y index", "", "slot of stage 0's propellant mass in y (NSTATE + I_N_XSTATE); "
      "stage k's is this + k (the state has NSTATE + I_N_XSTATE + I_N_STAGES slots)"),
+    # the air-breathing motors' quadratures: AB_NQ per stage with such a motor, after the
+    # propellant states (propulsion.airbreathing_rates)
+    ("I_N_ABQ", "-", "", "number of air-breathing quadrature slots (AB_NQ per air-breathing "
+     "motor; 0 without one); they follow the propellant states"),
+    ("I_ABQ_Y", "y index", "", "first of them (I_PROP_Y + I_N_STAGES)"),
 ], extra=1)
 
 I_STAGE = _b("IS_", "IS_N", "I, per stage (base I_NG + k IS_N)", [
@@ -326,6 +353,14 @@ I_STAGE = _b("IS_", "IS_N", "I, per stage (base I_NG + k IS_N)", [
     ("IS_CMQ_TAB", "T offset", "", "pitch/yaw damping Cm_q (per q d / (2 V)) vs Mach"),
     ("IS_CLP_TAB", "T offset", "", "roll damping C_lp (per p d / (2 V)) vs Mach"),
     ("IS_CLD_TAB", "T offset", "", "roll forcing C_l_delta (per radian of fin cant) vs Mach"),
+    # an air-breathing motor (IS_MASS_MODE = MASS_AIR)
+    ("IS_AB_PERF_TAB", "T offset", "", "n-D table of its performance: Isp (s) or the thrust "
+     "coefficient vs (Mach, phi) or (Mach, alpha_deg, phi)"),
+    ("IS_AB_PERF_KIND", "code", "", "AB_ISP, AB_CT or AB_CT_ALPHA (the table's meaning and axes)"),
+    ("IS_AB_ETA_TAB", "T offset", "", "capture efficiency vs Mach, -1: PS_AB_ETA"),
+    ("IS_AB_PHI_TAB", "T offset", "", "equivalence ratio vs time since ignition, -1: PS_AB_PHI"),
+    ("IS_AB_RESTART", "0/1", "", "the engine restarts when back inside its limits"),
+    ("IS_AB_Q", "y index", "", "its first quadrature slot (-1: not air-breathing)"),
 ])
 
 I_EVENT = _b("IE_", "IE_N", "I, per event", [
@@ -435,6 +470,11 @@ M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
     ("MS_FLOW_RATE", "kg/s^2", "", "d(m_dot)/dt of the motor over the current interval (a rocket "
      "motor's flow is linear between the breakpoints; 0 where unknown): the adaptive step's "
      "second stage takes its propellant to second order with it"),
+    # an air-breathing motor
+    ("MS_AB_STARTED", "0/1", "", "the engine is started (burning inside its limits; 0: "
+     "unstarted or off)"),
+    ("MS_AB_UNSTARTS", "-", "", "number of unstarts while burning"),
+    ("MS_AB_IGN_LIMIT", "code", "", "the limit violated at ignition (AB_LIM_* + 1; 0: none)"),
 ])
 
 # recovery
@@ -506,11 +546,26 @@ AUX = _b("X_", "NX", "aux values of f(t, y)", [
     ("X_XCG_M", "m", "B", "centre of mass of the stack, aft of the nose tip"),
     ("X_IT_KGM2", "kg m^2", "B", "transverse inertia of the stack about its centre of mass"),
     ("X_MARGIN_CAL", "cal", "B", "static margin (x_cp - x_cg) / d"),
+    # the air-breathing motors of the attached stack (NaN without one)
+    ("X_AB_FUEL_FLOW", "kg/s", "", "their fuel flow (sum)"),
+    ("X_AB_AIR_FLOW", "kg/s", "A", "their captured air flow rho V A_c eta (sum)"),
+    ("X_AB_PHI", "-", "", "the equivalence ratio of the lowest one (NaN: none ignited)"),
+    ("X_AB_STATE", "code", "", "the state of the lowest one: 0 off, 1 started, 2 unstarted"),
+    ("X_NET_ACC", "m/s^2", "A", "thrust minus drag along the velocity per unit mass: the specific "
+     "non-gravitational force along v_A"),
 ], extra=1)
+
+# ---- the quadratures of an air-breathing motor (AB_NQ slots from I_ABQ_Y + its IS_AB_Q)
+AB_QUADRATURE = _b("ABQ_", "AB_NQ", "air-breathing quadratures, per air-breathing motor", [
+    ("ABQ_ON_S", "s", "", "time the engine was started (burning inside its limits)"),
+    ("ABQ_DV", "m/s", "", "delta-v its thrust delivered: the integral of F / m"),
+    ("ABQ_NET", "m/s", "A", "the integral of the net acceleration along v_A (X_NET_ACC) while "
+     "it is started"),
+])
 
 
 BLOCKS = (STATE, P_GLOBAL, P_STAGE, P_EVENT, P_ACTION, I_GLOBAL, I_STAGE, I_EVENT, I_ACTION,
-          M_GLOBAL, M_STAGE, AUX, COLUMN_BLOCK, SUMMARY, BURNOUT, WINDOW_TRACKER,
+          M_GLOBAL, M_STAGE, AUX, AB_QUADRATURE, COLUMN_BLOCK, SUMMARY, BURNOUT, WINDOW_TRACKER,
           MONITOR,
           P_RECOVERY, I_RECOVERY, I_AERO_CONFIG, M_RECOVERY, RECOVERY_Y,
           STAGE_ROWS, MONITOR_ROWS)
@@ -537,6 +592,9 @@ CODES: dict[str, dict[str, int]] = {
               "all": 18,       # internal: a compound condition (every level of its parts holds)
               # internal: a motor's propellant state reaches 0 (its value: the stage index)
               "exhausted": 19,
+              # internal: an air-breathing motor's operability (value: stage * 4 + AB_LIM_*):
+              # a limit crossed (an unstart), or every limit holding again (a restart)
+              "ab_limit": 30, "ab_inside": 31,
               "quantity": 64},
     "ACT_": {"ignite": 0, "jettison": 1, "dynamics": 2, "pitch_rate_dps": 3, "elevation_deg": 4,
              "stop": 5, "turning_frame": 6,
@@ -552,7 +610,8 @@ CODES: dict[str, dict[str, int]] = {
              "after_rail": 16,
              "spin_rps": 17,                    # the body's roll rate (rigid model)
              # internal: the burn of the stage ends now (its propellant is exhausted)
-             "exhaust": 18},
+             "exhaust": 18,
+             "shutdown": 19},                   # a motor's burn ends now (air-breathing)
     "DYN_": {"ramp": 0, "turning": 1, "free": 2, "program": 3,
              "rigid": 4},       # the rigid body (core/rigidbody.py)
     "FRAME_": {"air": 0, "inertial": 1, "trim": 2,
@@ -564,7 +623,11 @@ CODES: dict[str, dict[str, int]] = {
     "SCHEME_": {"paper": 0, "continuous": 1},
     "METHOD_": {"rk4": 0, "adaptive": 1},
     "START_": {"rail": 0, "state": 1},
-    "MASS_": {"impulse": 0, "isp": 1, "table": 2},
+    "MASS_": {"impulse": 0, "isp": 1, "table": 2,
+              "air": 3},         # an air-breathing motor: its flow from the captured air
+    # an air-breathing motor's performance table, and its operability limits
+    "AB_": {"isp": 0, "ct": 1, "ct_alpha": 2},
+    "AB_LIM_": {"q_min": 0, "q_max": 1, "mach_min": 2, "alpha_max": 3},
     "TAB_": {"none": 0, "mach": 1, "alpha": 2, "mach_alpha": 3},
     "EV_": {"armed": 0, "pending": 1, "done": 2,         # event states in the flight loop
             "waiting": 3},                                # not armed yet: its after condition

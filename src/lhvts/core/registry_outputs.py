@@ -88,6 +88,14 @@ COLUMN_BLOCK = _b("O_", "NCOL", "time-history columns", [
      "along east (0 in still air)"),
     ("O_WIND_NORTH", "m/s", "E", "wind_north_mps: the wind the vehicle sees, north (toward): "
      "u_E - v_A along north"),
+    # the air-breathing motors of the attached stack (NaN without one)
+    ("O_AB_FUEL_FLOW", "kg/s", "", "fuel_flow_kgps: fuel flow of the air-breathing motors"),
+    ("O_AB_AIR_FLOW", "kg/s", "A", "captured_air_flow_kgps: air flow they capture, rho V A_c eta"),
+    ("O_AB_PHI", "-", "", "equivalence_ratio: equivalence ratio of the lowest ignited one"),
+    ("O_AB_STATE", "code", "", "engine_state: its state, 0 off, 1 started, 2 unstarted"),
+    ("O_NET_ACC", "m/s^2", "A", "net_acceleration_mps2: thrust minus drag along the velocity "
+     "per unit mass (the specific non-gravitational force along v_A; NaN without an "
+     "air-breathing motor)"),
 ])
 
 # ---- the summary vector S (NaN: does not occur); ``key`` is its place in the JSON summary
@@ -244,6 +252,19 @@ BURNOUT = _y("B_", "B_N", "summary, per stage burnout (base NY_G + k B_N)", [
     ("B_IMPULSE_NS", "N s", "", "total impulse of the motor's curve as given (scaled)", None),
     ("B_PROP_KG", "kg", "", "propellant mass", None),
     ("B_DELIVERED_NS", "N s", "", "impulse delivered in flight (NaN: never burned)", None),
+    # an air-breathing motor (its summary block airbreathing.<stage>)
+    ("B_AB_ON_S", "s", "", "time it was started (burning inside its limits)", None),
+    ("B_AB_DV", "m/s", "", "delta-v its thrust delivered", None),
+    ("B_AB_NET", "m/s", "A", "integral of the net acceleration along v_A while started", None),
+    ("B_AB_FUEL_LEFT", "kg", "", "fuel left at the end", None),
+    ("B_AB_UNSTARTS", "-", "", "unstarts while burning", None),
+    ("B_AB_IGN_LIMIT", "code", "", "the limit violated at ignition (AB_LIM_* + 1; 0: none)", None),
+    ("B_AB_IGN_T", "s", "", "its ignition time (NaN: never ignited)", None),
+    ("B_AB_END_T", "s", "", "the end of its burn: exhausted or shut down (NaN: not before the "
+     "flight's end)", None),
+    ("B_AB_FUEL_USED", "kg", "", "fuel used", None),
+    ("B_AB_MEAN_NET", "m/s^2", "A", "mean net acceleration along v_A while started (NaN: never "
+     "started)", None),
 ])
 
 # recovery

@@ -22,7 +22,7 @@ def _stage_ref(name, text: str, stages: dict[str, spec.Stage], key, ctx, *, moto
     if name not in stages:
         raise ctx.err(f"unknown stage '{name}' in '{text}'{_did_you_mean(str(name), stages)} "
                       f"(stages: {', '.join(stages)})", key)
-    if motor and stages[name].motor is None:
+    if motor and stages[name].motor is None and stages[name].airbreathing is None:
         raise ctx.err(f"stage '{name}' in '{text}' has no motor", key)
     return name
 
@@ -108,8 +108,8 @@ def _check_action(a, m: spec.Mission, stages: dict[str, spec.Stage], key: str, c
     if not isinstance(a, spec.Action):
         raise ctx.err(f"expected a lhvts.spec.Action, got {type(a).__name__}", key)
     text, kind = action_text(a), a.kind
-    if kind in ("ignite", "jettison"):
-        _stage_ref(a.stage, text, stages, key, ctx, motor=(kind == "ignite"))
+    if kind in ("ignite", "jettison", "shutdown"):
+        _stage_ref(a.stage, text, stages, key, ctx, motor=(kind != "jettison"))
         if kind == "jettison" and a.stage == m.stages[-1].name:
             raise ctx.err(f"cannot jettison '{a.stage}': it is the last stage (the payload)", key)
     elif kind in ("dynamics", "turning_frame"):

@@ -90,7 +90,7 @@ def _action(text, key, ctx) -> spec.Action:
         if arg is not None:
             raise ctx.err(f"'{kind}' takes no value (got '{text}'){_NO_VALUE[kind]}", key)
         return spec.Action(kind)
-    if kind in ("ignite", "jettison"):
+    if kind in ("ignite", "jettison", "shutdown"):
         return spec.Action(kind, stage=arg or "")
     if kind in ("dynamics", "turning_frame"):     # the model or frame: checked on the Mission
         return spec.Action(kind, dynamics=arg)
@@ -164,7 +164,7 @@ def condition_text(c: spec.Condition) -> str:
 
 def action_text(a: spec.Action) -> str:
     """The mission file's words for an action (messages)."""
-    if a.kind in ("ignite", "jettison"):
+    if a.kind in ("ignite", "jettison", "shutdown"):
         return f"{a.kind}:{a.stage}" if a.stage else a.kind
     if a.kind in ("dynamics", "turning_frame"):
         return f"{a.kind}:{a.dynamics}" if a.dynamics is not None else a.kind

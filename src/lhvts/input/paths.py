@@ -35,6 +35,9 @@ class _Slot:
     implicit: bool                             # the default applies when the key is absent
 
 
+STAGE_SECTIONS = ("motor", "aero", "mass_properties", "airbreathing")   # a stage's keyed sections
+
+
 def _sub(parent: dict, name: str, missing: str | None = None) -> Callable[[bool], dict | None]:
     """Getter of the section ``parent[name]``; with create=True it is made if absent, unless
     ``missing`` says why it cannot be (a stage's motor or aero section)."""
@@ -137,7 +140,7 @@ def _slots(raw: Mapping) -> Iterator[_Slot]:
             for key, ks in _SCHEMA["stage"].items():
                 if ks.kind in _SCALAR and key != "name":
                     yield _Slot(f"stage.{name}.{key}", key, ks, lambda create, st=st: st, True)
-            for sub in ("motor", "aero", "mass_properties"):
+            for sub in STAGE_SECTIONS:
                 subd = st.get(sub)
                 present = isinstance(subd, dict)
                 for key, ks in _SCHEMA[sub].items():
@@ -302,7 +305,7 @@ def path_rule(mission: spec.Mission, path: str) -> _Key | None:
         return _SCHEMA[head].get(parts[1])
     if head == "stage" and len(parts) == 3:
         return _SCHEMA["stage"].get(parts[2])
-    if head == "stage" and len(parts) == 4 and parts[2] in ("motor", "aero", "mass_properties"):
+    if head == "stage" and len(parts) == 4 and parts[2] in STAGE_SECTIONS:
         return _SCHEMA[parts[2]].get(parts[3])
     if head == "stage" and len(parts) == 5 and parts[2] == "recovery":
         return _SCHEMA["recovery"].get(parts[4])

@@ -143,6 +143,7 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "aero_config": _Key("tables"),
         "mass_properties": _Key("section"),          # the rigid model
         "geometry": _Key("section"),                 # stability from geometry (input/geometry.py)
+        "airbreathing": _Key("section"),             # an air-breathing motor (input/airbreathing.py)
     },
     "mass_properties": {
         "cg_m": _Key("number", _REQ, (">=0",)),
@@ -194,6 +195,26 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "roll_damping_per_rad": _Key("coefficient"),
         "roll_forcing_per_rad": _Key("coefficient"),
         "fin_cant_deg": _num(_A, "fin_cant_deg", ">-90", "<90"),
+    },
+    # an air-breathing motor (a scramjet; input/airbreathing.py)
+    "airbreathing": {
+        "fuel_mass_kg": _Key("number", _REQ, (">0",)),
+        "capture_area_m2": _Key("number", _REQ, (">0",)),
+        "fuel": _Key("string", None, choices=tuple(spec.STOICHIOMETRIC_FUEL_AIR)),
+        "stoichiometric_fuel_air_ratio": _Key("number", None, (">0", "<1")),
+        "equivalence_ratio": _Key("coefficient", 1.0),
+        "capture_efficiency": _Key("coefficient", 1.0),
+        "capture_efficiency_scale": _num(spec.AirBreathing, "capture_efficiency_scale", ">0"),
+        "isp_s": _Key("table"),
+        "thrust_coefficient": _Key("table"),
+        "performance_scale": _num(spec.AirBreathing, "performance_scale", ">0"),
+        "isp_g0_mps2": _num(spec.AirBreathing, "isp_g0_mps2", ">0", needs=("isp_s", _PRESENT)),
+        "q_min_Pa": _num(spec.AirBreathing, "q_min_Pa", ">0"),
+        "q_max_Pa": _num(spec.AirBreathing, "q_max_Pa", ">0"),
+        "mach_min": _num(spec.AirBreathing, "mach_min", ">=0"),
+        "alpha_max_deg": _num(spec.AirBreathing, "alpha_max_deg", ">0", "<=90"),
+        "restart": _Key("boolean", _dflt(spec.AirBreathing, "restart")),
+        "fuel_cg_m": _num(spec.AirBreathing, "fuel_cg_m", ">=0"),
     },
     # a recovery device ([[stage.recovery]]) and its reefing stages
     "recovery": {
@@ -333,6 +354,17 @@ _TABLES = {
     "bank_schedule": _TableKind((("time_s",),), "bank_deg", 1, False,
                                 "[guidance.bank_schedule] time_s = [...] (since the action), "
                                 "bank_deg = [...]"),
+    # an air-breathing motor's tables
+    "isp_s": _TableKind((("mach",), ("mach", "equivalence_ratio")), "value", 1, True,
+                        "{ mach = [...], equivalence_ratio = [...], value = [[...], ...] }"),
+    "thrust_coefficient": _TableKind((("mach", "equivalence_ratio"),
+                                      ("mach", "alpha_deg", "equivalence_ratio")), "value", 1,
+                                     False, "{ mach = [...], equivalence_ratio = [...], "
+                                     "value = [[...], ...] }"),
+    "equivalence_ratio": _TableKind((("time_s",),), "value", 1, True,
+                                    "{ time_s = [...], value = [...] } (since ignition)"),
+    "capture_efficiency": _TableKind((("mach",),), "value", 1, True,
+                                     "{ mach = [...], value = [...] }"),
     "alpha_schedule": _TableKind((("time_s",), ("mach",)), "alpha_deg", 1, False,
                                  "[guidance.alpha_schedule] time_s = [...] (since the action) or "
                                  "mach = [...], alpha_deg = [...]"),
@@ -357,7 +389,7 @@ _ACTION_NUMBER = ("pitch_rate_dps", "elevation_deg", "alpha_deg", "flight_path_d
                   "spin_rps")
 _ACTION_RANGES = {"elevation_deg": (">-180", "<=180"), "alpha_deg": _ALPHA_RANGE,   # of the value
                   "flight_path_deg": _ALPHA_RANGE, "bank_deg": (">=-180", "<=180")}
-_ACTION_ARGS = {"ignite": "<stage>", "jettison": "<stage>",     # the forms: name:<argument>
+_ACTION_ARGS = {"ignite": "<stage>", "jettison": "<stage>", "shutdown": "<stage>",     # the forms: name:<argument>
                 "dynamics": "<" + "|".join(_DYNAMICS_MODELS) + ">",
                 "turning_frame": "<" + "|".join(_TURNING_FRAMES) + ">",
                 "deploy": "<device>", "release": "<device>", "aero_config": "<stage>.<config>",

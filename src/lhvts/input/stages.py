@@ -260,6 +260,14 @@ def _stages(raw_stages, atmosphere: str, ctx) -> tuple[spec.Stage, ...]:
         v = _section(d, _SCHEMA["stage"], prefix, ctx)
         motor = _motor(v["motor"], f"{prefix}.motor", ctx) if v["motor"] is not None else None
         aero = _aero(v["aero"], f"{prefix}.aero", ctx) if v["aero"] is not None else None
+        engine = None
+        if v["airbreathing"] is not None:                # an air-breathing motor
+            from lhvts.input.airbreathing import airbreathing
+            if motor is not None:
+                raise ctx.err("a stage carries one motor: give either [stage.motor] or "
+                              "[stage.airbreathing] (put the other on a stage of its own)",
+                              f"{prefix}.airbreathing")
+            engine = airbreathing(v["airbreathing"], f"{prefix}.airbreathing", ctx)
         if aero is None and atmosphere != "none":
             raise ctx.err("missing [stage.aero]: the aerodynamics of the stack from this stage up "
                           f"are required (the atmosphere is '{atmosphere}')", f"{prefix}.aero")
@@ -272,7 +280,7 @@ def _stages(raw_stages, atmosphere: str, ctx) -> tuple[spec.Stage, ...]:
             mass_props = spec.MassProperties(**mp)
         out.append(spec.Stage(name=name, inert_mass_kg=v["inert_mass_kg"], motor=motor, aero=aero,
                               recovery=recovery, aero_configs=configs,
-                              mass_properties=mass_props))
+                              mass_properties=mass_props, airbreathing=engine))
     _check_nose(out, ctx)
     from lhvts.input.geometry import apply_geometry # [stage.geometry] -> the aero tables
     return apply_geometry(raw_stages, tuple(out), ctx)

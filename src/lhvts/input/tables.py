@@ -54,7 +54,7 @@ def _table_from_columns(cols: Mapping, tk: _TableKind, key: str, ctx) -> spec.Ta
         if len(vals) != shape[0]:
             raise ctx.err(f"has {len(vals)} values but {axes[0]} has {shape[0]} breakpoints "
                           "(the lengths must match)", vkey)
-    else:
+    elif len(axes) == 2:
         if not isinstance(raw_values, list) or not all(isinstance(r, list) for r in raw_values):
             raise ctx.err(f"a 2-D table needs a list of rows, one per {axes[0]} breakpoint, each "
                           f"with one value per {axes[1]} breakpoint", vkey)
@@ -67,6 +67,8 @@ def _table_from_columns(cols: Mapping, tk: _TableKind, key: str, ctx) -> spec.Ta
                 raise ctx.err(f"row {i} has {len(r)} values but {axes[1]} has {shape[1]} breakpoints",
                               vkey)
             vals.append(r)
+    else:
+        vals = _nested(raw_values, axes, shape, vkey, ctx)
     arr = check_values(vals, shape, key=vkey, file=ctx.label)
     if tk.nonneg and np.any(arr < 0):
         raise ctx.err(f"values must be >= 0 (found {_fmt(float(arr.min()))})", vkey)
@@ -74,6 +76,21 @@ def _table_from_columns(cols: Mapping, tk: _TableKind, key: str, ctx) -> spec.Ta
         a.setflags(write=False)
     arr.setflags(write=False)
     return spec.Table(axes=axes, grid=grid, values=arr)
+
+
+def _nested(raw, axes, shape, key: str, ctx) -> list:
+    """The values of a table of 3 or more axes: lists nested one level per axis (the first
+    axis outermost), each as long as its axis."""
+    if len(axes) == 1:
+        vals = _num_list(raw, key, ctx)
+        if len(vals) != shape[0]:
+            raise ctx.err(f"has {len(vals)} values but {axes[0]} has {shape[0]} breakpoints", key)
+        return vals
+    if not isinstance(raw, list) or len(raw) != shape[0]:
+        n = len(raw) if isinstance(raw, list) else "no"
+        raise ctx.err(f"needs a list of {shape[0]} entries, one per {axes[0]} breakpoint (got "
+                      f"{n}), each nested over {', '.join(axes[1:])}", key)
+    return [_nested(r, axes[1:], shape[1:], f"{key}[{i}]", ctx) for i, r in enumerate(raw)]
 
 
 def _table_file(name: str, key: str, ctx) -> tuple[Path, str]:

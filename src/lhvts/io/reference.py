@@ -456,6 +456,15 @@ def _summary_page() -> list[str]:
         meaning = SUMMARY[group] if group not in seen else ""
         seen.add(group)
         lines.append(f"| `{key}` | {kind} | {'yes' if key in FLAT else '-'} | {_cell(meaning)} |")
+    from lhvts.airbreathing import FLAT as ENGINE_FLAT
+    engine = [(k, "number") for k in ENGINE_FLAT] + [
+        ("fuel_mass_kg", "number"), ("unstart_events", "list of objects"),
+        ("window_duration_s", "number"), ("window_duration_engine_off_s", "number"),
+        ("window_note", "string"), ("reason", "string")]
+    for i, (k, kind) in enumerate(engine):
+        meaning = SUMMARY["airbreathing"] if i == 0 else ""
+        lines.append(f"| `airbreathing.<stage>.{k}` | {kind} | {'yes' if k in ENGINE_FLAT else '-'} "
+                     f"| {_cell(meaning)} |")
     from lhvts.trajectory import EVENT_STATE
     state = ", ".join(f"`{k}`" for k, _ in EVENT_STATE)
     lines.append(f"| `events` | list of objects | - | {_cell(EVENTS_MEANING + state + '.')} |")

@@ -20,6 +20,12 @@ SECTIONS: dict[str, str] = {
     "stage": "One entry per stage, bottom first; the last entry is the payload. At least one.",
     "motor": "Optional: the stage's solid motor. A stage without a motor is a payload or an "
              "inert section.",
+    "airbreathing": "Optional: the stage's air-breathing motor (a scramjet), instead of a "
+                    "`[stage.motor]`: fuel flow phi f_st rho V A_c eta(M) from the captured air, "
+                    "thrust Isp(M, phi) g0 m_dot_f or C_T(M, phi[, alpha]) q A_c along the body "
+                    "axis, unstarted (no thrust, no flow) outside its operability limits; ignited "
+                    "by an event's `ignite:<stage>`, ended by its fuel's exhaustion or "
+                    "`shutdown:<stage>` (the model page, air-breathing motors).",
     "aero": "Aerodynamics of the stack from this stage up (this stage and everything above it). "
             "Required unless the atmosphere is `\"none\"`.",
     # recovery devices
@@ -182,6 +188,43 @@ KEYS: dict[tuple[str, str], str] = {
                        "and events).",
     ("stage", "inert_mass_kg"): "Mass of the stage without propellant.",
     ("stage", "motor"): "The stage's motor, `[stage.motor]`.",
+    ("stage", "airbreathing"): "The stage's air-breathing motor, `[stage.airbreathing]` (a stage "
+                               "has one motor: a rocket or an air-breathing one).",
+    ("airbreathing", "fuel_mass_kg"): "Fuel load (its mass is part of the stage's until burned).",
+    ("airbreathing", "capture_area_m2"): "Inlet capture area A_c (the air flow rho V A_c eta and "
+                                         "the thrust coefficient's area).",
+    ("airbreathing", "fuel"): "The fuel, which sets the stoichiometric fuel-air ratio: "
+                              "`\"hydrogen\"` 0.0292, `\"ethylene\"` 0.0678 (complete combustion "
+                              "in air; Heiser & Pratt 1994). Give this or "
+                              "`stoichiometric_fuel_air_ratio`.",
+    ("airbreathing", "stoichiometric_fuel_air_ratio"): "Stoichiometric fuel-air mass ratio f_st "
+                                                       "(instead of `fuel`).",
+    ("airbreathing", "equivalence_ratio"): "Equivalence ratio phi: a number (a parameter path), or "
+                                           "a table `{ time_s = [...], value = [...] }` vs the "
+                                           "time since ignition (its points are breakpoints).",
+    ("airbreathing", "capture_efficiency"): "Capture efficiency eta (0 to 1): a number (a parameter "
+                                            "path) or a table `{ mach = [...], value = [...] }`.",
+    ("airbreathing", "capture_efficiency_scale"): "Multiplies the capture efficiency (dispersion).",
+    ("airbreathing", "isp_s"): "Specific impulse (s, > 0) vs `mach` or (`mach`, "
+                               "`equivalence_ratio`): F = Isp g0 m_dot_f. Give this or "
+                               "`thrust_coefficient`.",
+    ("airbreathing", "thrust_coefficient"): "Thrust coefficient F / (q A_c) vs (`mach`, "
+                                            "`equivalence_ratio`) or (`mach`, `alpha_deg`, "
+                                            "`equivalence_ratio`; values nested one list per "
+                                            "axis, the first outermost).",
+    ("airbreathing", "performance_scale"): "Multiplies the specific impulse or the thrust "
+                                           "coefficient (dispersion).",
+    ("airbreathing", "isp_g0_mps2"): "g0 of the specific impulse's definition.",
+    ("airbreathing", "q_min_Pa"): "Operability: below this dynamic pressure the engine unstarts "
+                                  "(no thrust, no flow; a located event). None: no limit.",
+    ("airbreathing", "q_max_Pa"): "Operability: above this dynamic pressure the engine unstarts.",
+    ("airbreathing", "mach_min"): "Operability: below this Mach number the engine unstarts.",
+    ("airbreathing", "alpha_max_deg"): "Operability: beyond this total angle of attack the engine "
+                                       "unstarts.",
+    ("airbreathing", "restart"): "The engine starts again where it is back inside every limit "
+                                 "(false: it stays unstarted until its burn ends).",
+    ("airbreathing", "fuel_cg_m"): "The fuel's centre of mass aft of the nose tip (the rigid "
+                                   "model; default: the stage's `cg_m`).",
     ("stage", "aero"): "The stack's aerodynamics, `[stage.aero]`.",
     ("stage", "recovery"): "The stage's recovery devices, `[[stage.recovery]]`.",
     ("stage", "aero_config"): "Alternative aerodynamic configurations, `[[stage.aero_config]]`.",
@@ -443,6 +486,7 @@ CONDITION_UNITS = {"time": "s", "altitude_below": "m", "altitude_above": "m", "h
 
 ACTIONS: dict[str, str] = {
     "ignite": "ignite the named stage's motor",
+    "shutdown": "end the named stage's burn now (an air-breathing motor stops; burnout: fires)",
     "jettison": "separate the stack above the named stage: that stage and every stage still "
                 "attached below it leave (their mass leaves; the next stack's aerodynamics "
                 "apply); not the last stage. The event log's entry says what left "
@@ -494,6 +538,16 @@ ACTIONS: dict[str, str] = {
 
 SUMMARY: dict[str, str] = {
     "mission": "The mission name.",
+    "airbreathing": "Only with an air-breathing motor, per such stage (`<stage>`): its ignition "
+                    "time, the end of its burn (fuel exhausted or shut down; null: not before the "
+                    "flight's end), `burn_time_s` (the time it was started: burning inside its "
+                    "limits), the fuel used and left, `delta_v_mps` (the integral of F / m), the "
+                    "mean net acceleration along the velocity while started, `unstarts` (the "
+                    "count) with `unstart_events` (time and reason each, an unstart at ignition "
+                    "included), and the window's duration with the engine and without it "
+                    "(`window_duration_engine_off_s`: the same mission flown with the engine "
+                    "off in the same run; null in studies, with `window_note`). Null values "
+                    "carry a `reason`.",
     "apogee": "Highest point: altitude, time, downrange.",
     "impact": "The ground on descent: time, downrange and the Earth-relative speed there (under "
               "a parachute: the terminal speed at splash-down).",

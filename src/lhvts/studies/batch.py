@@ -71,6 +71,12 @@ class BatchResult:
                 for k, j in flat_keys(self.compiled).items() if k.startswith("user.")}
         if user:
             out["user"] = user
+        from lhvts import airbreathing as AB
+        if AB.airbreathing_names(m):     # (no event log, no engine-off twin in a study)
+            AB.attach(out, self.compiled, self.S[i], ())
+            for d in out["airbreathing"].values():
+                d["window_duration_s"] = d["window_duration_engine_off_s"] = None
+                d["window_note"] = AB.NO_TWIN
         return out
 
 
@@ -84,11 +90,13 @@ def summary_width(c: Compiled) -> int:
 def flat_keys(c: Compiled) -> dict[str, int]:
     """Flat summary key -> column of a study's summary rows: ``FLAT``, then ``user.<name>``."""
     from lhvts.routines import user_keys
+    from lhvts.airbreathing import flat_keys as engine_keys
     users = user_keys(c.mission)
-    if not users:
+    engines = engine_keys(c)            # airbreathing.<stage>.<key>
+    if not users and not engines:
         return FLAT
     base = L.summary_size(len(c.stage_names), len(c.devices))
-    return {**FLAT, **{k: base + j for j, k in enumerate(users)}}
+    return {**FLAT, **engines, **{k: base + j for j, k in enumerate(users)}}
 
 
 def status_text(status: int) -> str:

@@ -34,6 +34,8 @@ from lhvts.core.environment import air_state
 from lhvts.core.phases import weathercock_align
 from lhvts.core.rigidbody import rigid_start, spin
 from lhvts.core.propulsion import burn_end, initial_propellant
+from lhvts.core.airbreathing import ignite_engine, is_airbreathing
+from lhvts.core.layout import ACT_SHUTDOWN
 
 RAD = math.pi / 180.0
 
@@ -61,13 +63,16 @@ def ignite(st, t, y, P, I, T, M, ev_state, ev_t):
         M[mb + MS_IGNITION_T] = t
         y[I[I_PROP_Y] + st] = initial_propellant(st, P, I, T)
         M[mb + MS_BURN_END_T] = t + burn_end(st, P, I, T)
+        if is_airbreathing(st, I):
+            ignite_engine(st, M)
         arm_after(st, t, M[mb + MS_BURN_END_T], P, I, ev_state, ev_t)
 
 
 @jit.kernel
 def exhaust(st, t, P, I, M, ev_state, ev_t):
-    """Stage st's propellant is exhausted at t (a located state event): its burn ends now if
-    it had not ended; its pending burnout events fire at t plus their delay."""
+    """Stage st's propellant is exhausted at t (a located state event), or it is shut down
+    (shutdown:): its burn ends now if it had not ended; its pending burnout events fire at t
+    plus their delay."""
     mb = stage_m(st)
     if not (M[mb + MS_BURN_END_T] > t):
         return
@@ -94,7 +99,7 @@ def do_actions(e, t, y, P, I, T, M, ev_state, ev_t):
         val = P[action_p(I, a) + PA_VALUE]
         if kind == ACT_IGNITE:
             ignite(st, t, y, P, I, T, M, ev_state, ev_t)
-        elif kind == ACT_EXHAUST:
+        elif kind == ACT_EXHAUST or kind == ACT_SHUTDOWN:   # the burn ends now
             exhaust(st, t, P, I, M, ev_state, ev_t)
         elif kind == ACT_JETTISON:
             if st >= int(M[M_BOTTOM]):

@@ -37,7 +37,8 @@ from lhvts.core import jit
 from lhvts.core.dynamics import body_specific_force
 from lhvts.core.earth import G0_MPS2, gravity_vector
 from lhvts.core.layout import (
-    B_DELIVERED_NS, B_IMPULSE_NS, B_PROP_KG, IS_HAS_MOTOR, IS_THRUST_TAB, I_GRAVITY, I_N_STAGES,
+    B_DELIVERED_NS, B_IMPULSE_NS, B_PROP_KG, IS_HAS_MOTOR, IS_MASS_MODE, IS_THRUST_TAB, I_GRAVITY,
+    I_N_STAGES, MASS_AIR,
     MON_LOAD_AXIAL_RATE, MON_LOAD_NORMAL_RATE, MON_SPEED_RATE, MS_BURNING, M_APOGEES, M_BOTTOM,
     M_SITE_RHO, M_SITE_Z, PS_CONST_THRUST_N, PS_PROP_KG, PS_TABLE_IMPULSE_NS, PS_THRUST_SCALE,
     P_EARTH_A_M, P_EARTH_GM, P_EARTH_J2, P_EARTH_OMEGA, P_G0_MPS2, R_X, R_Y, V_X, V_Y, V_Z,
@@ -227,7 +228,8 @@ def burn_impulse(t, hs, aux, aux_end, P, I, T, M, S):
     """The impulse each attached burning motor delivered over the step (t, t + hs], by the
     trapezoidal rule on its thrust at the step's ends."""
     for k in range(int(M[M_BOTTOM]), I[I_N_STAGES]):
-        if M[stage_m(k) + MS_BURNING] == 0.0 or I[stage_i(k) + IS_HAS_MOTOR] == 0:
+        if (M[stage_m(k) + MS_BURNING] == 0.0 or I[stage_i(k) + IS_HAS_MOTOR] == 0
+                or I[stage_i(k) + IS_MASS_MODE] == MASS_AIR):     # (its own summary block)
             continue
         f0 = thrust_of(k, t, aux[X_PRESSURE_PA], P, I, T, M)
         f1 = thrust_of(k, t + hs, aux_end[X_PRESSURE_PA], P, I, T, M)

@@ -41,6 +41,8 @@ from lhvts.core.guidance import switch as guidance_switch
 from lhvts.core.aerodynamics import recovery_breakpoint
 from lhvts.core.earth import ground_altitude_m, track_angle, turns_now
 from lhvts.core.integrate.actions import do_actions
+from lhvts.core.airbreathing import settle as ab_settle, switch as ab_switch
+from lhvts.core.layout import COND_AB_INSIDE, COND_AB_LIMIT, I_N_ABQ
 from lhvts.core.userfn import alpha_at, elevation_start
 from lhvts.core.integrate.design import burn_impulse, design_start
 from lhvts.core.integrate.events import (
@@ -282,6 +284,10 @@ def fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gpr
             gprev[e] = event_g(kind, g_value(P, I, e), t, y, aux, P, I)   # reference once armed
             continue
         if hloc[e] == hloc[e] and hloc[e] <= hs + ROOT_TOL:
+            if ((kind == COND_AB_LIMIT or kind == COND_AB_INSIDE)
+                    and not ab_switch(kind, g_value(P, I, e), t, P, I, M)):
+                gprev[e] = event_g(kind, g_value(P, I, e), t, y, aux, P, I)   # no change: not
+                continue                                                     # logged
             record_located(kind, t, y, aux, P, I, M, S, W, mon[MON_WINDOW])
             if kind == COND_LIFTOFF:
                 lift_off(t, aux, P, I, M, S, ev_state, ev_t)
@@ -439,7 +445,8 @@ def work_arrays(P, I, capacity, log_capacity):
     #                                               B_*, RY_*), then the extra states' final values
     S[Y_WARN] = 0.0
     W = np.zeros(NW)                              # the window tracker (layout W_*)
-    n = NSTATE + I[I_N_XSTATE] + I[I_N_STAGES]    # the extra states, then the propellant states
+    n = NSTATE + I[I_N_XSTATE] + I[I_N_STAGES] + I[I_N_ABQ]   # the extra states, the propellant
+    # states, the air-breathing quadratures
     states = np.zeros((5, n))                     # state, step end, event trial, f(t), f(t + h)
     K = np.zeros((K_N, n))                        # stages of a step (layout K_*)
     auxes = np.zeros((3, NX))                     # aux values at t, at the step's end, at a root
@@ -590,6 +597,8 @@ def new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev
     if guidance_settle(t, y, aux, P, I, T, M, ev_state, gprev):   # the mode changed: again
         nrhs += begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
         guidance_settle(t, y, aux, P, I, T, M, ev_state, gprev)
+    if I[I_N_ABQ] > 0 and ab_settle(t, aux, P, I, M):   # an engine ignited outside its limits
+        nrhs += begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
     if I[I_N_DEVICES] > 0:
         record_deployments(t, y, aux, P, I, M, S, row)
     monitors(y, k1, aux, P, I, T, M, K, mon[MV_AT_T])

@@ -37,6 +37,10 @@ from lhvts.core.layout import (
     X_RHO, X_SOUND_MPS, X_TEMP_K, X_THRUST_N, X_USER_ELEV_RATE, X_VA_MPS, X_VA_X, X_VA_Y, X_VA_Z,
     X_VR_MPS, Y_DEPLOY_T, Y_WARN, burnout_y, device_m, device_y, stage_m, stage_p,
 )
+from lhvts.core.layout import (    # the air-breathing motors' columns
+    I_N_ABQ, O_AB_AIR_FLOW, O_AB_FUEL_FLOW, O_AB_PHI, O_AB_STATE, O_NET_ACC, X_AB_AIR_FLOW,
+    X_AB_FUEL_FLOW, X_AB_PHI, X_AB_STATE, X_NET_ACC,
+)
 
 from lhvts.core.tables import first_x1, first_x2, last_x1, last_x2
 
@@ -169,8 +173,21 @@ def fill_row(t, y, aux, P, I, M, row):
     row[O_WIND_EAST] = w_x * e_x + w_y * e_y
     row[O_WIND_NORTH] = w_x * n_x + w_y * n_y + w_z * n_z
     rigid_columns(y, aux, M, row)
+    airbreathing_columns(aux, I, row)
     for k in range(NSTATE, NSTATE + I[I_N_XSTATE]):   # a routine's extra states, after the
         row[NCOL + k - NSTATE] = y[k]                 # columns (the propellant states: no column)
+
+
+@jit.inline
+def airbreathing_columns(aux, I, row):
+    """The air-breathing motors' columns (fuel and captured air flow, phi and state of the
+    lowest ignited one, the net acceleration along v_A); NaN without such a motor."""
+    ab = I[I_N_ABQ] > 0
+    row[O_AB_FUEL_FLOW] = aux[X_AB_FUEL_FLOW] if ab else NAN
+    row[O_AB_AIR_FLOW] = aux[X_AB_AIR_FLOW] if ab else NAN
+    row[O_AB_PHI] = aux[X_AB_PHI] if ab else NAN
+    row[O_AB_STATE] = aux[X_AB_STATE] if ab else NAN
+    row[O_NET_ACC] = aux[X_NET_ACC] if ab else NAN
 
 
 @jit.inline

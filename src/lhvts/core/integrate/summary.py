@@ -10,6 +10,7 @@ import math
 
 from lhvts.core import jit
 from lhvts.core.earth import earth_relative_velocity
+from lhvts.core.airbreathing import summarize as ab_summarize
 from lhvts.core.heating import has_nose, nose_wall_temperature_K
 from lhvts.core.integrate.design import design_finish
 from lhvts.core.integrate.events import RAIL_SPEED_MIN_MPS
@@ -30,6 +31,7 @@ from lhvts.core.layout import (
 from lhvts.core.position import lat_lon, range_of
 
 RAD = math.pi / 180.0
+
 
 
 @jit.kernel
@@ -92,6 +94,7 @@ def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
             S[Y_TW_ALT] = S[Y_QH_ALT]
     design_finish(P, M, S)
     stability_finish(S)
+    ab_summarize(y, P, I, M, S)              # the air-breathing motors' blocks
     final_state(t, y, aux, P, I, M, S, row)
     S[Y_STEPS] = nsteps
     S[Y_RHS] = nrhs

@@ -1,0 +1,115 @@
+"""The air-breathing motors' summary blocks (``airbreathing.<stage>``) and the engine-off twin
+flight that gives the window's duration without the engine (core/airbreathing.py flies them)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from lhvts.core import layout as L
+
+NEVER_IGNITED = "the engine never ignited in this flight"
+NEVER_STARTED = "the engine never ran inside its limits (no thrust)"
+NO_WINDOW = "the mission has no [window]"
+NO_TWIN = "a study flies each flight with its engine only (no engine-off twin)"
+LIMIT_REASONS = ("below q_min_Pa", "above q_max_Pa", "below mach_min", "above alpha_max_deg")
+
+
+def _num(x) -> float | None:
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def airbreathing_names(mission) -> tuple[str, ...]:
+    return tuple(s.name for s in mission.stages if s.airbreathing is not None)
+
+
+def _unstarts(name: str, ignition_limit: int, t_ign, events) -> list[dict]:
+    """The unstarts of stage ``name``'s engine: at ignition (outside a limit there), then the
+    logged crossings of its limits (their label says which)."""
+    out = []
+    if ignition_limit > 0 and t_ign is not None:
+        out.append({"time_s": t_ign, "reason": f"{LIMIT_REASONS[ignition_limit - 1]} at ignition"})
+    head = f"unstart: {name}'s engine "
+    for e in events:
+        if str(e.get("event", "")).startswith(head):
+            out.append({"time_s": e["time_s"], "reason": e["event"][len(head):]})
+    return out
+
+
+# the flat summary quantities of a motor (studies): key -> its slot in the stage's block
+FLAT = {"ignition_time_s": "B_AB_IGN_T", "burn_end_time_s": "B_AB_END_T", "burn_time_s": "B_AB_ON_S",
+        "fuel_used_kg": "B_AB_FUEL_USED", "fuel_left_kg": "B_AB_FUEL_LEFT", "delta_v_mps": "B_AB_DV",
+        "mean_net_acceleration_mps2": "B_AB_MEAN_NET", "unstarts": "B_AB_UNSTARTS"}
+
+
+def flat_keys(c) -> dict[str, int]:
+    """``airbreathing.<stage>.<key>`` -> index in the summary vector, per air-breathing motor."""
+    out = {}
+    for nm in airbreathing_names(c.mission):
+        b = L.NY_G + c.stage_names.index(nm) * L.B_N
+        out.update({f"airbreathing.{nm}.{k}": b + getattr(L, slot) for k, slot in FLAT.items()})
+    return out
+
+
+def block(c, S, name: str, events) -> dict:
+    """The summary block of stage ``name``'s air-breathing motor from the summary vector S and
+    the flight's event log (the unstarts' times and reasons)."""
+    k = c.stage_names.index(name)
+    b = L.NY_G + k * L.B_N
+    out = {key: _num(S[b + getattr(L, slot)]) for key, slot in FLAT.items()}
+    out["fuel_mass_kg"] = c.mission.stages[k].airbreathing.fuel_mass_kg
+    t_ign = out["ignition_time_s"]
+    if t_ign is None:
+        for key in ("burn_time_s", "delta_v_mps", "unstarts", "fuel_used_kg"):
+            out[key] = None
+        out["reason"] = NEVER_IGNITED
+    else:
+        out["unstarts"] = int(out["unstarts"])
+        if not out["burn_time_s"]:
+            out["reason"] = NEVER_STARTED
+    lim = S[b + L.B_AB_IGN_LIMIT]
+    out["unstart_events"] = _unstarts(name, int(lim) if math.isfinite(lim) else 0, t_ign, events)
+    return out
+
+
+def attach(summ: dict, c, S, events) -> None:
+    """``airbreathing``: one block per air-breathing motor; its stage's ``stages`` entry (the
+    rocket motors' impulses) points there."""
+    names = airbreathing_names(c.mission)
+    summ["airbreathing"] = {nm: block(c, S, nm, events) for nm in names}
+    for nm in names:
+        k = c.stage_names.index(nm)
+        summ["stages"][nm] = {"fuel_mass_kg": c.mission.stages[k].airbreathing.fuel_mass_kg,
+                              "reason": f"an air-breathing motor: see airbreathing.{nm}"}
+
+
+def engine_off_P(c, P) -> np.ndarray:
+    """P of the engine-off twin: every air-breathing motor disabled (no thrust, no flow), all
+    else equal (the same events fire, so the two flights differ only by the engine)."""
+    P = np.array(P, dtype=float, copy=True)
+    for k, s in enumerate(c.mission.stages):
+        if s.airbreathing is not None:
+            P[L.stage_p.py_func(k) + L.PS_AB_ON] = 0.0
+    return P
+
+
+TWIN_NOTE = ("the same mission flown with the engine off (no thrust, no fuel flow; the same "
+             "events), in the same run")
+
+
+def add_engine_off(summ: dict, c, S, S_off) -> None:
+    """Each block's window durations: with the engine (the summary's window) and without it
+    (the engine-off twin's summary vector S_off), or null with the reason."""
+    if c.mission.window is None:
+        for d in summ["airbreathing"].values():
+            d["window_duration_s"] = d["window_duration_engine_off_s"] = None
+            d["window_note"] = NO_WINDOW
+        return
+    on = _num(S[L.Y_W_T1] - S[L.Y_W_T0])
+    off = _num(S_off[L.Y_W_T1] - S_off[L.Y_W_T0])
+    for d in summ["airbreathing"].values():
+        d["window_duration_s"] = on
+        d["window_duration_engine_off_s"] = off
+        d["window_note"] = TWIN_NOTE
