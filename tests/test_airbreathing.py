@@ -38,13 +38,13 @@ def _uniform_env(**kw):
 
 def _cruise(engine: AirBreathing, *, cd=None, sref=0.125, method="rk4", tmax=30.0, events=None,
             inert=400.0, env=None, state=None, step=0.01, out=0.05):
-    """A vehicle flying horizontally at V0 from 20 km; its engine ignites at t = 1 s. With
+    """A vehicle flying horizontally at V0 from 20 km; its engine ignites at t = 0. With
     cd = C_T A_c / S_ref the thrust cancels the drag: speed, q and the flow stay constant."""
     cd_val = 0.0 if cd is None else cd
     aero = Aero(reference_area_m2=sref, cd=table({"mach": [0.0]}, [cd_val]))
     st = Stage("vehicle", inert, aero=aero, airbreathing=engine)
     if events is None:
-        events = (Event(Condition("time", 1.0), (Action("ignite", stage="vehicle"),)),)
+        events = (Event(Condition("time", 0.0), (Action("ignite", stage="vehicle"),)),)
     if state is None:
         state = InitialState(altitude_m=20000.0, speed_mps=V0, flight_path_angle_deg=0.0,
                              dynamics="free", pitch_rate_dps=0.0)
@@ -77,11 +77,11 @@ def test_constant_thrust_coefficient_in_level_flight_closed_form(method):
     tr = simulate(_cruise(ab, cd=0.5 * A_C / 0.125, method=method))
     q = 0.5 * RHO * V0 ** 2
     flow = 0.8 * F_ST * RHO * V0 * A_C * 0.9
-    t_exh = 1.0 + ab.fuel_mass_kg / flow
+    t_exh = ab.fuel_mass_kg / flow
     b = _block(tr)
-    assert b["ignition_time_s"] == 1.0
+    assert b["ignition_time_s"] == 0.0
     assert b["burn_end_time_s"] == pytest.approx(t_exh, abs=1e-7)
-    assert b["burn_time_s"] == pytest.approx(t_exh - 1.0, abs=1e-7)
+    assert b["burn_time_s"] == pytest.approx(t_exh, abs=1e-7)
     assert b["fuel_used_kg"] == pytest.approx(ab.fuel_mass_kg, rel=1e-9)
     assert b["fuel_left_kg"] == pytest.approx(0.0, abs=1e-9)
     f = 0.5 * q * A_C
@@ -89,7 +89,7 @@ def test_constant_thrust_coefficient_in_level_flight_closed_form(method):
     assert b["delta_v_mps"] == pytest.approx(f / flow * math.log(m0 / 400.0), rel=1e-8)
     assert b["mean_net_acceleration_mps2"] == pytest.approx(0.0, abs=1e-9)
     assert b["unstarts"] == 0
-    on = (tr["time_s"] > 1.0 + 1e-9) & (tr["time_s"] < t_exh - 1e-6)
+    on = tr["time_s"] < t_exh - 1e-6
     assert on.sum() > 50
     np.testing.assert_allclose(tr["thrust_N"][on], 0.5 * tr["dynamic_pressure_Pa"][on] * A_C, rtol=1e-12)
     np.testing.assert_allclose(tr["thrust_N"][on], f, rtol=1e-9)
@@ -99,7 +99,7 @@ def test_constant_thrust_coefficient_in_level_flight_closed_form(method):
     np.testing.assert_allclose(tr["equivalence_ratio"][on], 0.8)
     after = tr["time_s"] > t_exh + 1e-6
     assert np.all(tr["thrust_N"][after] == 0.0) and np.all(tr["engine_state"][after] == 0.0)
-    np.testing.assert_allclose(tr["speed_air_mps"], V0, rtol=1e-9)     # held
+    np.testing.assert_allclose(tr["speed_air_mps"][on], V0, rtol=1e-9)     # held
     ev = [e for e in tr.summary()["events"] if e["event"] == "event[0]"]
     assert len(ev) == 1
 
@@ -107,7 +107,8 @@ def test_constant_thrust_coefficient_in_level_flight_closed_form(method):
 @pytest.mark.parametrize("method", ["rk4", "adaptive"])
 def test_isp_form_thrust_over_flow_is_the_table_and_fuel_is_conserved(method):
     """Oracles: thrust / (fuel flow g0) equals the Isp table at every sample, interpolated
-    independently (numpy, bilinear on (Mach, phi) from the sample's Mach and phi); fuel used +
+    independently (scipy's RegularGridInterpolator, bilinear at the sample's Mach and phi; the
+    exponential atmosphere's isothermal speed of sound gives the Mach); fuel used +
     fuel left = the load; the fuel left equals the load minus the trapezoid integral of the
     history's fuel-flow column (fine output step)."""
     isp = table({"mach": [0.0, 4.0, 8.0], "equivalence_ratio": [0.0, 1.0]},
@@ -122,17 +123,21 @@ def test_isp_form_thrust_over_flow_is_the_table_and_fuel_is_conserved(method):
     b = _block(tr)
     on = tr["engine_state"] == 1.0
     assert on.sum() > 500
-    # exponential atmosphere: no speed of sound, Mach 0 -> the table's first row at that phi
+    from scipy.interpolate import RegularGridInterpolator
     phi = tr["equivalence_ratio"][on]
-    expect = np.interp(phi, [0.0, 1.0], [3500.0, 3000.0])
+    grid = RegularGridInterpolator((isp.grid[0], isp.grid[1]), isp.values)
+    expect = grid(np.column_stack([tr["mach"][on], phi]))
     got = tr["thrust_N"][on] / (tr["fuel_flow_kgps"][on] * G0)
     np.testing.assert_allclose(got, expect, rtol=1e-12)
-    np.testing.assert_allclose(phi, np.interp(tr["time_s"][on] - 1.0, [0, 4, 8], [0.3, 1.0, 0.6]),
+    np.testing.assert_allclose(phi, np.interp(tr["time_s"][on], [0, 4, 8], [0.3, 1.0, 0.6]),
                                rtol=1e-12)
     assert b["fuel_used_kg"] + b["fuel_left_kg"] == pytest.approx(50.0, rel=1e-14)
     t, w = tr["time_s"], np.nan_to_num(tr["fuel_flow_kgps"])
     used = float(np.sum(0.5 * (w[1:] + w[:-1]) * np.diff(t)))
     assert b["fuel_used_kg"] == pytest.approx(used, rel=2e-5)
+
+
+Q_MIN = 500.0         # Pa; q is 1292 Pa at the ignition of the climb below
 
 
 def _unstart_flight(restart: bool, method="rk4"):
@@ -141,7 +146,7 @@ def _unstart_flight(restart: bool, method="rk4"):
     env = _uniform_env(g0=9.8, scale_height_m=7000.0)
     state = InitialState(altitude_m=20000.0, speed_mps=1500.0, flight_path_angle_deg=60.0,
                          dynamics="turning")
-    ab = _engine(fuel_mass_kg=500.0, q_min_Pa=10000.0, restart=restart)
+    ab = _engine(fuel_mass_kg=500.0, q_min_Pa=Q_MIN, restart=restart)
     events = (Event(Condition("time", 0.5), (Action("ignite", stage="vehicle"),)),)
     return simulate(_cruise(ab, cd=0.1, method=method, env=env, state=state, tmax=400.0,
                             events=events, out=0.5))
@@ -159,8 +164,8 @@ def test_below_q_min_the_engine_unstarts_and_restarts_when_allowed(restart):
     rows = {round(float(t), 9): i for i, t in enumerate(tr["time_s"])}
     for e in ev:
         i = rows[round(e["time_s"], 9)]
-        assert tr["dynamic_pressure_Pa"][i] == pytest.approx(10000.0, rel=1e-6)
-    low = tr["dynamic_pressure_Pa"] < 10000.0 * (1 - 1e-6)
+        assert tr["dynamic_pressure_Pa"][i] == pytest.approx(Q_MIN, rel=1e-6)
+    low = tr["dynamic_pressure_Pa"] < Q_MIN * (1 - 1e-6)
     assert np.all(tr["thrust_N"][low] == 0.0) and np.all(tr["fuel_flow_kgps"][low] == 0.0)
     assert np.all(tr["engine_state"][low & (tr["time_s"] > 1.0)] == 2.0)
     late = (tr["time_s"] > ev[0]["time_s"] + 1.0) & ~low
@@ -184,7 +189,7 @@ def test_ignition_outside_the_limits_is_an_unstart_at_ignition():
     tr = simulate(_cruise(ab, cd=0.0, tmax=5.0))
     b = _block(tr)
     assert b["unstarts"] == 1 and b["burn_time_s"] == 0.0
-    assert b["unstart_events"] == [{"time_s": 1.0, "reason": "above q_max_Pa at ignition"}]
+    assert b["unstart_events"] == [{"time_s": 0.0, "reason": "above q_max_Pa at ignition"}]
     assert np.all(tr["thrust_N"] == 0.0)
     assert b["reason"] == "the engine never ran inside its limits (no thrust)"
 
@@ -204,7 +209,7 @@ def test_engine_off_equals_the_mission_without_the_engine_bit_for_bit(method):
     on = simulate(_cruise(ab, cd=0.3, method=method, env=env, state=state, inert=399.5,
                           tmax=60.0))
     plain = _cruise(ab, cd=0.3, method=method, env=env, state=state, inert=400.0, tmax=60.0,
-                    events=(Event(Condition("time", 1.0),
+                    events=(Event(Condition("time", 0.0),
                                   (Action("aero_config", stage="vehicle", target="default"),)),))
     plain = replace(plain, stages=(replace(plain.stages[0], airbreathing=None),))
     off = simulate(plain)
@@ -215,25 +220,28 @@ def test_engine_off_equals_the_mission_without_the_engine_bit_for_bit(method):
 
 
 def test_shutdown_ends_the_burn_at_its_event():
-    """Oracle: shutdown:vehicle at t = 3 s ends the burn there (burn end, burnout: event, no
+    """Oracle: shutdown:vehicle at t = 2 s ends the burn there (burn end, burnout: event, no
     thrust after it); fuel used = m_dot * 2 s (constant flow, closed form)."""
     ab = _engine()
-    events = (Event(Condition("time", 1.0), (Action("ignite", stage="vehicle"),)),
-              Event(Condition("time", 3.0), (Action("shutdown", stage="vehicle"),)),
+    events = (Event(Condition("time", 0.0), (Action("ignite", stage="vehicle"),)),
+              Event(Condition("time", 2.0), (Action("shutdown", stage="vehicle"),)),
               Event(Condition("burnout", stage="vehicle"), (Action("stop"),)))
     tr = simulate(_cruise(ab, cd=0.5 * A_C / 0.125, events=events))
     b = _block(tr)
     flow = 0.8 * F_ST * RHO * V0 * A_C * 0.9
-    assert b["burn_end_time_s"] == 3.0
+    assert b["burn_end_time_s"] == 2.0
     assert b["fuel_used_kg"] == pytest.approx(2.0 * flow, rel=1e-9)
-    assert tr["time_s"][-1] == pytest.approx(3.0)
+    assert tr["time_s"][-1] == pytest.approx(2.0)
 
 
 def test_engine_off_twin_gives_the_window_without_the_engine():
     """Oracle: the engine-off twin is the mission flown with the engine disabled, so its window
-    equals that of the same mission with phi = 0 flown on its own."""
+    equals that of the same mission with phi = 0 (an Isp engine: no flow, no thrust) flown on
+    its own; the engine (thrust above drag here) lengthens the window."""
     from lhvts.spec import Window
-    ab = _engine(fuel_mass_kg=3.0)
+    isp = table({"mach": [0.0, 8.0], "equivalence_ratio": [0.0, 1.0]}, [[3000.0, 3000.0],
+                                                                         [3000.0, 3000.0]])
+    ab = _engine(fuel_mass_kg=3.0, thrust_coefficient=None, isp_s=isp, capture_area_m2=0.05)
     env = Environment(earth="sphere", radius_m=R, gravity="constant", g0_mps2=9.8,
                       rotation=False, atmosphere="us1976")
     state = InitialState(altitude_m=30000.0, speed_mps=V0, flight_path_angle_deg=-20.0,

@@ -39,7 +39,7 @@ def _one_message(r, *needles):
      "stage.payload.airbreathing.fuel"),
     ('  fuel = "hydrogen"              # stoichiometric fuel-air ratio 0.0292\n',
      '  fuel = "kerosene"\n', "stage.payload.airbreathing.fuel"),
-    ("  q_max_Pa = 250000.0            # E\n", "  q_max_Pa = 10000.0\n",
+    ("  q_max_Pa = 500000.0            # E\n", "  q_max_Pa = 10000.0\n",
      "stage.payload.airbreathing.q_max_Pa"),
     ("  equivalence_ratio = 0.8        # E\n", "  equivalence_ratio = -0.1\n",
      "stage.payload.airbreathing.equivalence_ratio"),
