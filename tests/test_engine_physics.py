@@ -109,9 +109,10 @@ def test_tsiolkovsky_constant_thrust(method):
     tr = simulate(_burn_mission(motor, method))
     dv = tr["speed_inertial_mps"][-1]
     assert dv == pytest.approx(250.0 * 9.80665 * math.log(400.0 / 100.0), rel=1e-9)
-    # burnout lands exactly on its time: m_dot = F/(Isp g0), t_b = m_p / m_dot
+    # burnout at the located exhaustion of the propellant state (to the event search's
+    # tolerance, 1e-10 s): m_dot = F/(Isp g0), t_b = m_p / m_dot
     t_b = 300.0 / (20e3 / (250.0 * 9.80665))
-    assert tr.summary()["burnouts"]["stage"]["time_s"] == pytest.approx(t_b, abs=1e-12)
+    assert tr.summary()["burnouts"]["stage"]["time_s"] == pytest.approx(t_b, abs=2e-10)
 
 
 def test_tsiolkovsky_table_thrust_burned_in_proportion_to_impulse():

@@ -184,7 +184,7 @@ def test_choice_lists_are_the_registrys_codes():
     assert set(S._TURNING_FRAMES) == set(CODES["FRAME_"])
     assert set(S._SCHEMA["dynamics"]["turning_frame"].choices) == set(CODES["FRAME_"])
     assert set(S._SCHEMA["integrator"]["method"].choices) == set(CODES["METHOD_"])
-    assert set(S._ACTION_NAMES) | {"after_rail"} == set(CODES["ACT_"])
+    assert set(S._ACTION_NAMES) | set(S._INTERNAL_ACTIONS) == set(CODES["ACT_"])
     assert [f.split(":")[0] for f in S._ACTION_FORMS] == list(S._ACTION_NAMES)
 
 

@@ -268,6 +268,21 @@ def burn_end(k, P, I, T):
     return last_x1(T, off) if off >= 0 else math.inf
 
 
+@jit.kernel
+def exhaustion_fraction(y, ynew, I, M):
+    """The earliest fraction of a step (0, 1] at which an attached motor's propellant state,
+    linear over the step, reaches 0 (1 if none does): where a stack of no inert mass runs out
+    of mass (exact for a constant flow)."""
+    frac = 1.0
+    p0 = I[I_PROP_Y]
+    for k in range(int(M[M_BOTTOM]), I[I_N_STAGES]):
+        a = y[p0 + k]
+        b = ynew[p0 + k]
+        if a > 0.0 and b <= 0.0:
+            frac = min(frac, a / (a - b))
+    return frac
+
+
 @jit.inline
 def exhaustion_g(k, s, P, I):
     """Event function of stage k's exhaustion: its propellant state as a fraction of the load,

@@ -40,6 +40,7 @@ from lhvts.core.dynamics import evaluate
 from lhvts.core.guidance import switch as guidance_switch
 from lhvts.core.aerodynamics import recovery_breakpoint
 from lhvts.core.earth import ground_altitude_m, track_angle, turns_now
+from lhvts.core.propulsion import exhaustion_fraction
 from lhvts.core.integrate.actions import do_actions
 from lhvts.core.userfn import alpha_at, elevation_start
 from lhvts.core.integrate.design import burn_impulse, design_start
@@ -325,8 +326,8 @@ def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P,
     else:
         copy_into(f_end, K[K_F7])
         h = next_step_size(hs, err)
-    if aux_end[X_MASS_KG] <= 0.0:
-        return hs, h, landing, False, nrhs, ST_MASS
+    if aux_end[X_MASS_KG] <= 0.0:        # at the propellant's exhaustion inside the step
+        return hs * exhaustion_fraction(y, ynew, I, M), h, landing, False, nrhs, ST_MASS
     if not finite_state(ynew):
         return hs, h, landing, False, nrhs, ST_NONFINITE
     r2 = ynew[R_X] * ynew[R_X] + ynew[R_Y] * ynew[R_Y] + ynew[R_Z] * ynew[R_Z]
