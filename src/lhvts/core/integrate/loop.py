@@ -40,6 +40,7 @@ from lhvts.core.dynamics import evaluate
 from lhvts.core.guidance import switch as guidance_switch
 from lhvts.core.aerodynamics import recovery_breakpoint
 from lhvts.core.earth import ground_altitude_m, track_angle, turns_now
+from lhvts.core.propulsion import exhaustion_fraction
 from lhvts.core.integrate.actions import do_actions
 from lhvts.core.airbreathing import settle as ab_settle, switch as ab_switch
 from lhvts.core.layout import COND_AB_INSIDE, COND_AB_LIMIT, I_N_ABQ
@@ -331,8 +332,8 @@ def take_step(t, h, tb, y, ynew, yev, k1, f_end, K, aux, aux_end, aux_c, mon, P,
     else:
         copy_into(f_end, K[K_F7])
         h = next_step_size(hs, err)
-    if aux_end[X_MASS_KG] <= 0.0:
-        return hs, h, landing, False, nrhs, ST_MASS
+    if aux_end[X_MASS_KG] <= 0.0:        # at the propellant's exhaustion inside the step
+        return hs * exhaustion_fraction(y, ynew, I, M), h, landing, False, nrhs, ST_MASS
     if not finite_state(ynew):
         return hs, h, landing, False, nrhs, ST_NONFINITE
     r2 = ynew[R_X] * ynew[R_X] + ynew[R_Y] * ynew[R_Y] + ynew[R_Z] * ynew[R_Z]
