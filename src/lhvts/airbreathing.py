@@ -79,6 +79,7 @@ def attach(summ: dict, c, S, events) -> None:
     rocket motors' impulses) points there."""
     names = airbreathing_names(c.mission)
     summ["airbreathing"] = {nm: block(c, S, nm, events) for nm in names}
+    window_values(summ, c, S)
     for nm in names:
         k = c.stage_names.index(nm)
         summ["stages"][nm] = {"fuel_mass_kg": c.mission.stages[k].airbreathing.fuel_mass_kg,
@@ -97,6 +98,32 @@ def engine_off_P(c, P) -> np.ndarray:
 
 TWIN_NOTE = ("the same mission flown with the engine off (no thrust, no fuel flow; the same "
              "events), in the same run")
+
+
+WINDOW_MISMATCH = ("the window part the engine's quadratures were taken over is not the summary's "
+                   "window (a flight with several apogees: the engine's is the longest part "
+                   "while descending)")
+NOT_IN_WINDOW = "the engine was not started inside the window"
+
+
+def window_values(summ: dict, c, S) -> None:
+    """Each block's values inside the summary's window: the time the engine was started there
+    and its mean net acceleration along the velocity, or null with the reason."""
+    for nm, d in summ["airbreathing"].items():
+        b = L.NY_G + c.stage_names.index(nm) * L.B_N
+        d["window_burn_time_s"] = d["window_net_acceleration_mps2"] = None
+        if c.mission.window is None:
+            d["window_reason"] = NO_WINDOW
+            continue
+        t0, t1 = S[L.Y_W_T0], S[L.Y_W_T1]
+        if not (math.isfinite(t0) and abs(S[b + L.B_AB_WIN_T0] - t0) <= 1e-6
+                and abs(S[b + L.B_AB_WIN_T1] - t1) <= 1e-6):
+            d["window_reason"] = "the flight has no window" if not math.isfinite(t0) else WINDOW_MISMATCH
+            continue
+        d["window_burn_time_s"] = _num(S[b + L.B_AB_WIN_ON_S])
+        d["window_net_acceleration_mps2"] = _num(S[b + L.B_AB_WIN_NET])
+        if d["window_net_acceleration_mps2"] is None:
+            d["window_reason"] = NOT_IN_WINDOW
 
 
 def add_engine_off(summ: dict, c, S, S_off) -> None:

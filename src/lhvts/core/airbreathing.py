@@ -23,7 +23,8 @@ from lhvts.core import jit
 from lhvts.core.layout import (
     ABQ_DV, ABQ_NET, ABQ_ON_S, AB_CT_ALPHA, AB_ISP, AB_LIM_ALPHA_MAX, AB_LIM_MACH_MIN,
     AB_LIM_Q_MAX, AB_LIM_Q_MIN, B_AB_DV, B_AB_FUEL_LEFT, B_AB_IGN_LIMIT, B_AB_NET, B_AB_ON_S,
-    B_AB_END_T, B_AB_FUEL_USED, B_AB_IGN_T, B_AB_MEAN_NET, B_AB_UNSTARTS, B_N, PS_PROP_KG, COND_AB_INSIDE, IS_AB_ETA_TAB, IS_AB_PERF_KIND, IS_AB_PERF_TAB,
+    B_AB_WIN_NET, B_AB_WIN_ON_S, B_AB_WIN_T0, B_AB_WIN_T1, COND_AB_LIMIT, MS_AB_W_BEST, MS_AB_W_NET0,
+    MS_AB_W_ON0, MS_AB_W_T0, B_AB_END_T, B_AB_FUEL_USED, B_AB_IGN_T, B_AB_MEAN_NET, B_AB_UNSTARTS, B_N, PS_PROP_KG, COND_AB_INSIDE, IS_AB_ETA_TAB, IS_AB_PERF_KIND, IS_AB_PERF_TAB,
     IS_AB_PHI_TAB, IS_AB_Q, IS_AB_RESTART, IS_MASS_MODE, I_N_ABQ, I_N_STAGES, I_PROP_Y, MASS_AIR,
     MS_AB_IGN_LIMIT, MS_AB_STARTED, MS_AB_UNSTARTS, MS_BURNING, MS_BURN_END_T, MS_IGNITION_T,
     M_BOTTOM, NY_G, PS_AB_ALPHA_MAX, PS_AB_CAPTURE_M2, PS_AB_ETA, PS_AB_ETA_SCALE, PS_AB_FST,
@@ -162,6 +163,8 @@ def switch(kind, value, t, P, I, M):
     """An operability event fired at t: a limit crossed unstarts a started engine, the return
     inside every limit restarts an unstarted one when restarts are allowed. Returns whether the
     engine's state changed (the event is logged only then)."""
+    if kind != COND_AB_LIMIT and kind != COND_AB_INSIDE:
+        return False
     k = int(value) // N_LIMITS
     mb = stage_m(k)
     if not burning_now(k, t, M):
@@ -176,6 +179,40 @@ def switch(kind, value, t, P, I, M):
         M[mb + MS_AB_UNSTARTS] += 1.0
         return True
     return False
+
+
+@jit.kernel
+def window_edge(opening, t, y, I, M, S):
+    """The descent window opens (``opening``) or closes at t: each air-breathing motor's
+    quadratures are taken there; a closing part longer than any before it gives the motors'
+    window values (B_AB_WIN_*)."""
+    for k in range(I[I_N_STAGES]):
+        q0 = I[stage_i(k) + IS_AB_Q]
+        if q0 < 0:
+            continue
+        mb = stage_m(k)
+        if opening:
+            M[mb + MS_AB_W_T0] = t
+            M[mb + MS_AB_W_ON0] = y[q0 + ABQ_ON_S]
+            M[mb + MS_AB_W_NET0] = y[q0 + ABQ_NET]
+        elif M[mb + MS_AB_W_T0] == M[mb + MS_AB_W_T0]:
+            close_window_part(k, t, y, q0, M, S)
+
+
+@jit.inline
+def close_window_part(k, t, y, q0, M, S):
+    """The open window part of stage k's motor closes at t: kept if the longest so far."""
+    mb = stage_m(k)
+    dur = t - M[mb + MS_AB_W_T0]
+    if not (dur <= M[mb + MS_AB_W_BEST]):             # the longest (NaN: the first)
+        bb = NY_G + k * B_N
+        on = y[q0 + ABQ_ON_S] - M[mb + MS_AB_W_ON0]
+        M[mb + MS_AB_W_BEST] = dur
+        S[bb + B_AB_WIN_T0] = M[mb + MS_AB_W_T0]
+        S[bb + B_AB_WIN_T1] = t
+        S[bb + B_AB_WIN_ON_S] = on
+        S[bb + B_AB_WIN_NET] = (y[q0 + ABQ_NET] - M[mb + MS_AB_W_NET0]) / on if on > 0.0 else math.nan
+    M[mb + MS_AB_W_T0] = math.nan
 
 
 @jit.inline
@@ -250,8 +287,9 @@ def rates(t, rho, mach, v_a, alpha, mass, f_x, f_y, f_z, va_x, va_y, va_z, P, I,
 
 
 @jit.kernel
-def summarize(y, P, I, M, S):
-    """Each air-breathing motor's summary slots (B_AB_*) from its quadratures at the end."""
+def summarize(t, y, P, I, M, S):
+    """Each air-breathing motor's summary slots (B_AB_*) from its quadratures at the end (a
+    window part still open closes here)."""
     if I[I_N_ABQ] == 0:
         return
     for k in range(I[I_N_STAGES]):
@@ -260,6 +298,8 @@ def summarize(y, P, I, M, S):
             continue
         bb = NY_G + k * B_N
         mb = stage_m(k)
+        if M[mb + MS_AB_W_T0] == M[mb + MS_AB_W_T0]:
+            close_window_part(k, t, y, q0, M, S)
         S[bb + B_AB_ON_S] = y[q0 + ABQ_ON_S]
         S[bb + B_AB_DV] = y[q0 + ABQ_DV]
         S[bb + B_AB_NET] = y[q0 + ABQ_NET]

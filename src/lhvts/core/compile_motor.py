@@ -12,7 +12,8 @@ from lhvts.core.tables import pack_1d, pack_1d_cum, pack_nd
 from lhvts.errors import InputError
 from lhvts.spec import Condition, Event, Mission
 
-OPERABILITY = ("ab_limit", "ab_inside")      # the air-breathing motors' implied events
+# the air-breathing motors' implied events (repeating, logged only when they change an engine)
+OPERABILITY = ("ab_limit", "ab_inside", "ab_window_open", "ab_window_close")
 LIMITS = (("q_min_Pa", "below q_min_Pa"), ("q_max_Pa", "above q_max_Pa"),
           ("mach_min", "below mach_min"), ("alpha_max_deg", "above alpha_max_deg"))
 N_LIMITS = 4                                 # core.airbreathing.N_LIMITS
@@ -129,6 +130,10 @@ def operability_events(m: Mission) -> list[tuple[str, Event]]:
         if given and ab.restart:
             out.append((f"restart: {s.name}'s engine back inside its limits",
                         Event(Condition("ab_inside", float(k * N_LIMITS), stage=s.name), ())))
+    if m.window is not None and any(s.airbreathing is not None for s in m.stages):
+        # the window's edges: the engines' window quadratures
+        out += [("window opens (air-breathing quadratures)", Event(Condition("ab_window_open"), ())),
+                ("window closes (air-breathing quadratures)", Event(Condition("ab_window_close"), ()))]
     return out
 
 

@@ -475,6 +475,10 @@ M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
      "unstarted or off)"),
     ("MS_AB_UNSTARTS", "-", "", "number of unstarts while burning"),
     ("MS_AB_IGN_LIMIT", "code", "", "the limit violated at ignition (AB_LIM_* + 1; 0: none)"),
+    ("MS_AB_W_T0", "s", "", "start of the open part of the descent window (NaN: none open)"),
+    ("MS_AB_W_ON0", "s", "", "its started-time quadrature there"),
+    ("MS_AB_W_NET0", "m/s", "A", "its net-acceleration quadrature there"),
+    ("MS_AB_W_BEST", "s", "", "duration of the longest closed part so far (NaN: none)"),
 ])
 
 # recovery
@@ -595,6 +599,9 @@ CODES: dict[str, dict[str, int]] = {
               # internal: an air-breathing motor's operability (value: stage * 4 + AB_LIM_*):
               # a limit crossed (an unstart), or every limit holding again (a restart)
               "ab_limit": 30, "ab_inside": 31,
+              # internal: the descent window's edges, for the air-breathing motors' window
+              # quadratures (up: it opens, down: it closes)
+              "ab_window_open": 32, "ab_window_close": 33,
               "quantity": 64},
     "ACT_": {"ignite": 0, "jettison": 1, "dynamics": 2, "pitch_rate_dps": 3, "elevation_deg": 4,
              "stop": 5, "turning_frame": 6,

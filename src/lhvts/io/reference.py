@@ -459,6 +459,8 @@ def _summary_page() -> list[str]:
     from lhvts.airbreathing import FLAT as ENGINE_FLAT
     engine = [(k, "number") for k in ENGINE_FLAT] + [
         ("fuel_mass_kg", "number"), ("unstart_events", "list of objects"),
+        ("window_burn_time_s", "number"), ("window_net_acceleration_mps2", "number"),
+        ("window_reason", "string"),
         ("window_duration_s", "number"), ("window_duration_engine_off_s", "number"),
         ("window_note", "string"), ("reason", "string")]
     for i, (k, kind) in enumerate(engine):

@@ -544,7 +544,9 @@ SUMMARY: dict[str, str] = {
                     "limits), the fuel used and left, `delta_v_mps` (the integral of F / m), the "
                     "mean net acceleration along the velocity while started, `unstarts` (the "
                     "count) with `unstart_events` (time and reason each, an unstart at ignition "
-                    "included), and the window's duration with the engine and without it "
+                    "included), inside the summary's window the time it was started and its mean "
+                    "net acceleration (`window_net_acceleration_mps2`), and the window's "
+                    "duration with the engine and without it "
                     "(`window_duration_engine_off_s`: the same mission flown with the engine "
                     "off in the same run; null in studies, with `window_note`). Null values "
                     "carry a `reason`.",

@@ -24,7 +24,8 @@ from lhvts.core.earth import ground_altitude_m
 from lhvts.core.integrate.design import record_lift_off   # the summary's lift-off state
 from lhvts.core.propulsion import exhaustion_g
 from lhvts.core.airbreathing import limit_g
-from lhvts.core.layout import COND_AB_INSIDE, COND_AB_LIMIT
+from lhvts.core.layout import COND_AB_INSIDE, COND_AB_LIMIT, COND_AB_WINDOW_CLOSE, COND_AB_WINDOW_OPEN
+from lhvts.core.integrate.extrema import window_margin
 from lhvts.core.layout import NSTATE, NX
 from lhvts.core.layout import (
     COND_ALL, COND_ALTITUDE_ABOVE, COND_ALTITUDE_BELOW, COND_APOGEE, COND_BURNOUT,
@@ -102,6 +103,8 @@ def level_g(kind, value, t, y, aux, P, I):
         return exhaustion_g(int(value), y, P, I)
     if kind == COND_AB_LIMIT or kind == COND_AB_INSIDE:   # an air-breathing motor's limits
         return limit_g(kind, value, aux, P)
+    if kind == COND_AB_WINDOW_OPEN or kind == COND_AB_WINDOW_CLOSE:   # inside the window while
+        return min(window_margin(aux[X_ALT_M], aux[X_MACH], P), -aux[X_VR_MPS])   # descending
     if kind >= COND_QUANTITY:        # above:/below:<quantity>: aux slot (kind - Q) // 2
         q = (kind - COND_QUANTITY) // 2
         if q >= NX:                  # an extra state: slot NX + k is y[NSTATE + k]
@@ -132,6 +135,7 @@ def downward(kind):
             or kind == COND_HEIGHT_BELOW
             or kind == COND_MACH_BELOW or kind == COND_DYNAMIC_PRESSURE_BELOW
             or kind == COND_GUIDANCE or kind == COND_EXHAUSTED or kind == COND_AB_LIMIT
+            or kind == COND_AB_WINDOW_CLOSE
             or (kind >= COND_QUANTITY and (kind - COND_QUANTITY) % 2 == 0))
 
 

@@ -27,6 +27,7 @@ from lhvts.core.layout import (
 from lhvts.core.layout import I_GRAVITY, M_SPEED_REACH, P_G0_MPS2    # the speed guard
 from lhvts.core.layout import I_PROP_Y, PS_PROP_KG, stage_p      # the propellant states
 from lhvts.core.layout import I_ABQ_Y, I_N_ABQ, MS_AB_IGN_LIMIT, MS_AB_STARTED, MS_AB_UNSTARTS
+from lhvts.core.layout import MS_AB_W_BEST, MS_AB_W_T0
 from lhvts.core.propulsion import ideal_delta_v
 
 RAD = math.pi / 180.0
@@ -51,6 +52,8 @@ def start(P, I, T, M, y):
         M[stage_m(k) + MS_AB_STARTED] = 0.0       # an air-breathing motor: off, no unstart
         M[stage_m(k) + MS_AB_UNSTARTS] = 0.0
         M[stage_m(k) + MS_AB_IGN_LIMIT] = 0.0
+        M[stage_m(k) + MS_AB_W_T0] = NAN              # no window part open, none closed
+        M[stage_m(k) + MS_AB_W_BEST] = NAN
     for k in range(I[I_N_ABQ]):                   # its quadratures
         y[I[I_ABQ_Y] + k] = 0.0
     for d in range(I[I_N_DEVICES]):

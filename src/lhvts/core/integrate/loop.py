@@ -42,8 +42,8 @@ from lhvts.core.aerodynamics import recovery_breakpoint
 from lhvts.core.earth import ground_altitude_m, track_angle, turns_now
 from lhvts.core.propulsion import exhaustion_fraction
 from lhvts.core.integrate.actions import do_actions
-from lhvts.core.airbreathing import settle as ab_settle, switch as ab_switch
-from lhvts.core.layout import COND_AB_INSIDE, COND_AB_LIMIT, I_N_ABQ
+from lhvts.core.airbreathing import settle as ab_settle, switch as ab_switch, window_edge as ab_window_edge
+from lhvts.core.layout import COND_AB_INSIDE, COND_AB_LIMIT, COND_AB_WINDOW_CLOSE, COND_AB_WINDOW_OPEN, I_N_ABQ
 from lhvts.core.userfn import alpha_at, elevation_start
 from lhvts.core.integrate.design import burn_impulse, design_start
 from lhvts.core.integrate.events import (
@@ -285,7 +285,10 @@ def fire_located(t, hs, truncated, y, aux, P, I, T, M, S, W, ev_state, ev_t, gpr
             gprev[e] = event_g(kind, g_value(P, I, e), t, y, aux, P, I)   # reference once armed
             continue
         if hloc[e] == hloc[e] and hloc[e] <= hs + ROOT_TOL:
-            if ((kind == COND_AB_LIMIT or kind == COND_AB_INSIDE)
+            if kind == COND_AB_WINDOW_OPEN or kind == COND_AB_WINDOW_CLOSE:
+                ab_window_edge(kind == COND_AB_WINDOW_OPEN, t, y, I, M, S)   # not logged
+            if ((kind == COND_AB_LIMIT or kind == COND_AB_INSIDE or kind == COND_AB_WINDOW_OPEN
+                 or kind == COND_AB_WINDOW_CLOSE)
                     and not ab_switch(kind, g_value(P, I, e), t, P, I, M)):
                 gprev[e] = event_g(kind, g_value(P, I, e), t, y, aux, P, I)   # no change: not
                 continue                                                     # logged

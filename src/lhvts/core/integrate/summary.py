@@ -94,7 +94,7 @@ def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
             S[Y_TW_ALT] = S[Y_QH_ALT]
     design_finish(P, M, S)
     stability_finish(S)
-    ab_summarize(y, P, I, M, S)              # the air-breathing motors' blocks
+    ab_summarize(t, y, P, I, M, S)              # the air-breathing motors' blocks
     final_state(t, y, aux, P, I, M, S, row)
     S[Y_STEPS] = nsteps
     S[Y_RHS] = nrhs
