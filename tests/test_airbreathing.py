@@ -237,7 +237,7 @@ def test_shutdown_ends_the_burn_at_its_event():
 def test_engine_off_twin_gives_the_window_without_the_engine():
     """Oracle: the engine-off twin is the mission flown with the engine disabled, so its window
     equals that of the same mission with phi = 0 (an Isp engine: no flow, no thrust) flown on
-    its own; the engine (thrust above drag here) lengthens the window."""
+    its own; here the engine lengthens the window."""
     from lhvts.spec import Window
     isp = table({"mach": [0.0, 8.0], "equivalence_ratio": [0.0, 1.0]}, [[3000.0, 3000.0],
                                                                          [3000.0, 3000.0]])
@@ -248,8 +248,18 @@ def test_engine_off_twin_gives_the_window_without_the_engine():
                          dynamics="turning")
     m = replace(_cruise(ab, cd=0.4, env=env, state=state, tmax=40.0),
                 window=Window(mach_min=2.0, altitude_max_m=29000.0, altitude_min_m=22000.0))
-    b = _block(simulate(m))
+    tr = simulate(m)
+    b = _block(tr)
     m0 = replace(m, stages=(replace(m.stages[0], airbreathing=replace(ab, equivalence_ratio=0.0)),))
     d0 = simulate(m0).summary()["window"]["descent"]["duration_s"]
     assert b["window_duration_engine_off_s"] == pytest.approx(d0, abs=1e-9)
-    assert b["window_duration_s"] != b["window_duration_engine_off_s"]
+    assert b["window_duration_s"] > b["window_duration_engine_off_s"]
+    # inside the window (the engine burns throughout it): its started time is the window's,
+    # its mean net acceleration the history's (trapezoid over the window's samples)
+    w = tr.summary()["window"]["descent"]
+    assert b["window_burn_time_s"] == pytest.approx(w["duration_s"], abs=1e-9)
+    t, a = tr["time_s"], tr["net_acceleration_mps2"]
+    inside = (t >= w["time_start_s"]) & (t <= w["time_end_s"])
+    ti, ai = t[inside], a[inside]
+    mean = float(np.sum(0.5 * (ai[1:] + ai[:-1]) * np.diff(ti))) / (ti[-1] - ti[0])
+    assert b["window_net_acceleration_mps2"] == pytest.approx(mean, rel=1e-3)
