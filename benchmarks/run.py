@@ -565,6 +565,9 @@ def target_rows(res: dict, quick: bool) -> list[dict]:
     if res.get("attitude"):
         import bench_attitude
         bench_attitude.rows(res["attitude"], add)
+    if res.get("airbreathing"):
+        import bench_engine
+        bench_engine.rows(res["airbreathing"], add)
     if f:
         add("`lhvts size-payload` engine time", f["engine_s"], "s", "< 1 s", f["engine_s"] < 1.0,
             "one RK4 flight [s]", a["engine_s"] if a else None,
@@ -656,7 +659,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", default=str(HERE / "results.json"), help="where to write the results")
     ap.add_argument("--skip", default="", help="comma-separated sections to skip: "
                     "rk4,adaptive,heating,three_d,process,cold,first_study,montecarlo,size,scaling,geodesy,"
-                    "attitude,routines,anatomy")
+                    "attitude,airbreathing,routines,anatomy")
     args = ap.parse_args(argv)
     R = REPEATS["quick" if args.quick else "full"]
     skip = {s.strip() for s in args.skip.split(",") if s.strip()}
@@ -710,6 +713,9 @@ def main(argv=None) -> int:
     if "attitude" not in skip:
         import bench_attitude
         section("attitude", bench_attitude.bench, R)
+    if "airbreathing" not in skip:
+        import bench_engine
+        section("airbreathing", bench_engine.bench, R)
     if "routines" not in skip:
         import bench_routines
         section("routines", bench_routines.bench_routines, R)

@@ -290,7 +290,9 @@ def figures(trajs: Sequence, out_dir, window=None, labels: Sequence[str] | None 
     (Figs. 4c, 5d), mach_time.png (Figs. 4d, 5c), alpha_ascent.png and alpha_reentry.png (Fig. 6;
     only when a stage has lift), mach_altitude.png (with the activation window; Fig. 7),
     heating_time.png (heat flux and load, the window shaded; only with a nose radius),
-    stability_time.png (lhvts.stabilityplots; only with a rigid-body phase); ``window`` (the mission's [window]: spec.Window or a mapping)
+    stability_time.png (lhvts.stabilityplots; only with a rigid-body phase), airbreathing_time.png
+    and airbreathing_mach_altitude.png (lhvts.engineplots; only with an air-breathing motor);
+    ``window`` (the mission's [window]: spec.Window or a mapping)
     shades the activation window; ``labels`` name the curves (default: the mission names);
     ``missions`` (the Mission of each trajectory) name the events on the time plots and tell
     whether alpha can act (a CL table or slope).
@@ -336,6 +338,8 @@ def figures(trajs: Sequence, out_dir, window=None, labels: Sequence[str] | None 
     made.append(("heating_time.png", _heating_time(trajs, names, marks)))
     from lhvts.stabilityplots import STABILITY_FIGURE, stability_figure
     made.append((STABILITY_FIGURE, stability_figure(trajs, names, marks)))
+    from lhvts.engineplots import engine_figures        # only with an air-breathing motor
+    made += engine_figures(trajs, names)
     paths = []
     for name, f in made:
         if f is None:

@@ -303,6 +303,27 @@ def _heating_window_rows(s: dict, sec, km) -> list[tuple[str, ...]]:
     return rows
 
 
+def _airbreathing_rows(s: Mapping, sec) -> list[tuple[str, ...]]:
+    """Rows of each air-breathing motor: its burn (started time, ignition), the fuel and the
+    delta-v, the net acceleration, the unstarts, the window with and without the engine."""
+    rows = []
+    for name, b in (s.get("airbreathing") or {}).items():
+        if not isinstance(b, Mapping):
+            continue
+        rows.append((f"scramjet {name}", f"burn {_f(b.get('burn_time_s'), 1.0, 2, 's')}",
+                     sec(b.get("ignition_time_s")), "", "",
+                     f"fuel {_f(b.get('fuel_used_kg'), 1.0, 3, 'kg')} of "
+                     f"{_f(b.get('fuel_mass_kg'), 1.0, 3, 'kg')}, delta-v "
+                     f"{_f(b.get('delta_v_mps'), 1.0, 1, 'm/s')}, unstarts {b.get('unstarts', DASH)}"))
+        rows.append(("  net acceleration", _f(b.get("mean_net_acceleration_mps2"), 1.0, 2, "m/s2"),
+                     "", "", "", "mean while burning; in the window "
+                     + _f(b.get("window_net_acceleration_mps2"), 1.0, 2, "m/s2")))
+        if b.get("window_duration_s") is not None or b.get("window_duration_engine_off_s") is not None:
+            rows.append(("  window duration", _f(b.get("window_duration_s"), 1.0, 2, "s"), "", "",
+                         "", f"engine off {_f(b.get('window_duration_engine_off_s'), 1.0, 2, 's')}"))
+    return rows
+
+
 def summary_table(summary: dict) -> str:
     """The summary as a small aligned text table. A value that does not occur (None) prints as
     the dash, never 0; a blank cell means the quantity does not apply to that row."""
@@ -339,6 +360,7 @@ def summary_table(summary: dict) -> str:
                      f"Mach {_f(_get(b, 'mach'), 1.0, 2)}, mass {_f(_get(b, 'mass_kg'), 1.0, 1, 'kg')}"))
     if "recovery" in s:
         rows += _recovery_rows(s, sec, km)
+    rows += _airbreathing_rows(s, sec)
     if "rail_exit" in s:
         r = s.get("rail_exit")
         rows.append(("rail exit", _f(_get(r, "speed_mps"), 1.0, 2, "m/s"), sec(_get(r, "time_s")),
