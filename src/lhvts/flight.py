@@ -194,7 +194,7 @@ def run_compiled(c: Compiled, record: bool = True, P=None, *, routines: bool = T
     engine_s = time.perf_counter() - t0
     check_status(c, status, S)
     summ = summary_dict(m.name, S, c.stage_names, m.window is not None, engine_s, m.integrator.method,
-                        devices=c.devices)
+                        devices=c.devices, window=m.window, P=P)
     summ["launch_site"] = launch_site(m)     # where the flight starts
     why = bad_routine(c, S)
     summ["warnings"] = (list(m.warnings) + implied_isp_warnings(c, P) + wind_response_warnings(m)

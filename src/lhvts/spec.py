@@ -307,9 +307,19 @@ class Event:
 
 @dataclass(frozen=True)
 class Window:
+    """The activation (test) window: Mach at least mach_min between altitude_min_m and
+    altitude_max_m; optionally requirements on it (None: not required) and the phase they
+    apply to ("descent", "ascent" or "any")."""
+
     mach_min: float
     altitude_max_m: float
     altitude_min_m: float = 0.0
+    q_min_Pa: float | None = None
+    q_max_Pa: float | None = None
+    mach_max: float | None = None
+    min_duration_s: float | None = None
+    phase: str = "descent"
+    powered_allowed: bool | None = None
 
 
 @dataclass(frozen=True)

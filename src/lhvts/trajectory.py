@@ -38,10 +38,13 @@ def _nested(S, keys: dict[str, int], base: int = 0) -> dict:
 
 
 def summary_dict(name: str, S: np.ndarray, stage_names, has_window: bool, engine_s: float | None,
-                 method: str, devices=()) -> dict:
+                 method: str, devices=(), window=None, P=None) -> dict:
     """The JSON summary from the engine's summary vector, laid out by the registry's summary
     keys (``lhvts.core.registry.SUMMARY``). Absent: None. ``devices``: (stage name, Recovery)
-    of the mission's recovery devices (``Compiled.devices``); without any, no ``recovery``."""
+    of the mission's recovery devices (``Compiled.devices``); without any, no ``recovery``.
+    ``window``: the mission's spec.Window (its phase and requirements, judged with the flown
+    parameters P: ``lhvts.windowreq``)."""
+    win_spec = window
     body = _nested(S, L.SUMMARY_KEYS)
     window = body.pop("window")
     body.pop("cost")                  # rebuilt below with the run's own fields
@@ -54,12 +57,8 @@ def summary_dict(name: str, S: np.ndarray, stage_names, has_window: bool, engine
     if devices:
         out["recovery"] = recovery_summary(S, len(stage_names), devices, recovery)
     if has_window:
-        descent = None
-        if math.isfinite(S[L.Y_W_T0]):
-            descent = dict(window["descent"])
-            descent["duration_s"] = _num(S[L.Y_W_T1] - S[L.Y_W_T0])
-        out["window"] = {"descent": descent,
-                         "mach_at_altitude_max": window["mach_at_altitude_max"]}
+        from lhvts.windowreq import window_summary
+        out["window"] = window_summary(S, stage_names, window, win_spec, P)
     design_summary(out, S, stage_names)
     stability_summary(out, S)
     out["warnings"] = warnings_of(S)

@@ -158,6 +158,7 @@ def report(stats: dict) -> str:
             s = w["duration_s"]
             lines.append(f"  {'duration [s]':<22}" + "".join(f"{_fmt(s[k]):>11}" for k in
                                                             ("mean", "std", "p05", "p50", "p95")))
+        lines += requirement_lines(w.get("requirements"))
     q = stats.get("quantities") or {}
     if (q.get("recovery.descent_time_s") or {}).get("count"):
         lines.append("")
@@ -183,6 +184,27 @@ def report(stats: dict) -> str:
         f"{_signed(stats['sensitivity'][o]['r_squared'], sign=False):>20}" for o in outs))
     lines += _share_lines(stats, outs, width)
     return "\n".join(lines)
+
+
+def requirement_lines(req: dict | None) -> list[str]:
+    """The window's requirements: P(all met) with its interval, then each requirement's counts."""
+    if req is None:
+        return []
+    if req["value"] is None:
+        return [f"  requirements ({req['phase']} window): not evaluated, {req.get('reason')}"]
+    lo, hi = req["interval"]
+    lines = [f"  requirements ({req['phase']} window): all met in {req['met']} of "
+             f"{req['flights']} flights, P = {req['value']:.4f} "
+             f"[{lo:.4f}, {hi:.4f}] ({100 * req['confidence_level']:g} % "
+             f"{req['method']})" + ("" if req["nominal_met"] is None else
+                                    f"; nominal: {'met' if req['nominal_met'] else 'not met'}")]
+    for key, c in req["per_requirement"].items():
+        lines.append(f"    {key:<20} met {c['met']}, violated {c['violated']}, not evaluated "
+                     f"{c['not_evaluated']}")
+    if req["not_evaluated"]:
+        lines.append(f"    ({req['not_evaluated']} flights without a verdict, the window absent "
+                     "or a requirement not evaluable, count as not met)")
+    return lines
 
 
 def _share_lines(stats: dict, outs: list, width: int) -> list[str]:

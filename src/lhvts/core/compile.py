@@ -325,6 +325,7 @@ def _integrator_window(m: Mission, P, I):
     I[L.I_MAX_STEPS] = int(it.max_steps)
     # the window is always tracked (studies may set it); the summary shows it if the file has one
     I[L.I_HAS_WINDOW] = 1 if m.window is not None else 0
+    I[L.I_WINDOW_PHASE] = L.WPHASE_CODES[m.window.phase if m.window is not None else "descent"]
     # no during-routine bound (lhvts.routines.bind sets them in the flying process)
     I[L.I_RT_FORCE_ADDR] = 0
     I[L.I_RT_FORCE_FRAME] = 0

@@ -25,6 +25,7 @@ FRAME_CODES = dict(_R.CODES["FRAME_"])
 RT_CODES = dict(_R.CODES["RT_"])         # during-routine hooks (a non-finite output)
 SCHEME_CODES = dict(_R.CODES["SCHEME_"])
 METHOD_CODES = dict(_R.CODES["METHOD_"])
+WPHASE_CODES = dict(_R.CODES["WPHASE_"])    # the window's phase (window.phase)
 STATUS_TEXT = {i: text for i, (_, text) in enumerate(_R.STATUS) if i != 0}
 WARNING_TEXT = tuple((1 << i, text) for i, (_, text) in enumerate(_R.WARNINGS))
 # summary keys (dotted paths into the JSON summary) -> index in the summary vector

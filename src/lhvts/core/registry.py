@@ -152,6 +152,15 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
     ("P_TEMPERATURE_OFFSET_K", "K", "", "the flown temperature is the model's plus this, at the "
      "model's pressure (the density then rho T / (T + offset))",
      "environment.temperature_offset_K"),
+    # the window's requirements (read by the summary, not by the flight; NaN: not required)
+    ("P_WINDOW_Q_MIN_PA", "Pa", "A", "window requirement: dynamic pressure at least this inside "
+     "the window", "window.q_min_Pa"),
+    ("P_WINDOW_Q_MAX_PA", "Pa", "A", "window requirement: dynamic pressure at most this inside "
+     "the window", "window.q_max_Pa"),
+    ("P_WINDOW_MACH_MAX", "-", "A", "window requirement: Mach at most this inside the window",
+     "window.mach_max"),
+    ("P_WINDOW_MIN_DURATION_S", "s", "", "window requirement: the window lasts at least this",
+     "window.min_duration_s"),
 ], extra=1)
 
 P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
@@ -280,6 +289,9 @@ I_GLOBAL = _b("I_", "I_NG", "I, global", [
     # a sounding's temperature and pressure blended into the standard model (core.soundatm)
     ("I_ATM_DT_TAB", "T offset", "", "temperature correction dT (K) vs altitude, -1 if none"),
     ("I_ATM_LNR_TAB", "T offset", "", "log pressure ratio ln(p / p_standard) vs altitude"),
+    # the window's phase: the descent's window is always tracked, this one besides it
+    ("I_WINDOW_PHASE", "code", "", "window.phase (WPHASE_*): WPHASE_ASCENT or WPHASE_ANY also "
+     "track that phase's window (WPHASE_DESCENT: the descent's only)"),
 ], extra=1)
 
 I_STAGE = _b("IS_", "IS_N", "I, per stage (base I_NG + k IS_N)", [
@@ -507,6 +519,8 @@ CODES: dict[str, dict[str, int]] = {
               # above environment.ground_altitude_m (altitude_* are above the ellipsoid)
               "height_below": 16, "height_above": 17,
               "all": 18,       # internal: a compound condition (every level of its parts holds)
+              # the mission's [window] opens / closes (in the window's phase)
+              "window_enter": 19, "window_exit": 20,
               "quantity": 64},
     "ACT_": {"ignite": 0, "jettison": 1, "dynamics": 2, "pitch_rate_dps": 3, "elevation_deg": 4,
              "stop": 5, "turning_frame": 6,
@@ -540,6 +554,8 @@ CODES: dict[str, dict[str, int]] = {
     "RT_": {"none": 0, "force": 1, "pitch_rate": 2, "elevation": 3, "alpha": 4, "states": 5},
     # how the locator finds a located quantity (registry_outputs.LOCATED)
     "LOC_": {"peak": 0, "trials": 1, "edge": 2},
+    # the phase of the window the requirements apply to (I_WINDOW_PHASE)
+    "WPHASE_": {"descent": 0, "ascent": 1, "any": 2},
 }
 
 STATUS = (   # engine status codes: (name, text); ST_OK first

@@ -231,6 +231,33 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
     ("Y_ATM_T", "s", "", "its time", "stability.max_alpha_total_after_rail_exit_time_s"),
     ("Y_ATM_ALT", "m", "", "its altitude", "stability.max_alpha_total_after_rail_exit_altitude_m"),
     ("Y_SM_RAIL_Q", "Pa", "A", "dynamic pressure at rail exit (the frequency's q)", None),
+    # the descent window's dynamic pressure and Mach extremes (located where inside it)
+    ("Y_WQ_MIN", "Pa", "A", "activation window: min dynamic pressure",
+     "window.descent.dynamic_pressure_min_Pa"),
+    ("Y_WQ_MAX", "Pa", "A", "activation window: max dynamic pressure",
+     "window.descent.dynamic_pressure_max_Pa"),
+    ("Y_WM_MAX", "-", "A", "activation window: max Mach", "window.descent.mach_max"),
+    # the window of window.phase (ascent: before the first apogee; any: the whole flight),
+    # beside the descent's; NaN with phase = "descent" (the summary names it by its phase)
+    ("Y_WP_TOP", "m", "", "phase window: top altitude", "window.phase_window.altitude_top_m"),
+    ("Y_WP_BOT", "m", "", "phase window: bottom altitude", "window.phase_window.altitude_bottom_m"),
+    ("Y_WP_T0", "s", "", "phase window: start", "window.phase_window.time_start_s"),
+    ("Y_WP_T1", "s", "", "phase window: end", "window.phase_window.time_end_s"),
+    ("Y_WPQH_MIN", "W/m^2", "A", "phase window: min heat flux",
+     "window.phase_window.heat_flux_min_Wpm2"),
+    ("Y_WPQH_MAX", "W/m^2", "A", "phase window: max heat flux",
+     "window.phase_window.heat_flux_max_Wpm2"),
+    ("Y_WPQA_MIN", "Pa deg", "A", "phase window: min q alpha", "window.phase_window.q_alpha_min_Pa_deg"),
+    ("Y_WPQA_MAX", "Pa deg", "A", "phase window: max q alpha", "window.phase_window.q_alpha_max_Pa_deg"),
+    ("Y_WPRE_MIN", "1/m", "A", "phase window: min unit Reynolds number",
+     "window.phase_window.unit_reynolds_min_per_m"),
+    ("Y_WPRE_MAX", "1/m", "A", "phase window: max unit Reynolds number",
+     "window.phase_window.unit_reynolds_max_per_m"),
+    ("Y_WPQ_MIN", "Pa", "A", "phase window: min dynamic pressure",
+     "window.phase_window.dynamic_pressure_min_Pa"),
+    ("Y_WPQ_MAX", "Pa", "A", "phase window: max dynamic pressure",
+     "window.phase_window.dynamic_pressure_max_Pa"),
+    ("Y_WPM_MAX", "-", "A", "phase window: max Mach", "window.phase_window.mach_max"),
 ])
 
 BURNOUT = _y("B_", "B_N", "summary, per stage burnout (base NY_G + k B_N)", [
@@ -244,6 +271,9 @@ BURNOUT = _y("B_", "B_N", "summary, per stage burnout (base NY_G + k B_N)", [
     ("B_IMPULSE_NS", "N s", "", "total impulse of the motor's curve as given (scaled)", None),
     ("B_PROP_KG", "kg", "", "propellant mass", None),
     ("B_DELIVERED_NS", "N s", "", "impulse delivered in flight (NaN: never burned)", None),
+    # the burn's interval (the window's powered_allowed requirement)
+    ("B_IGN_T", "s", "", "ignition time (NaN: never ignited)", None),
+    ("B_BURN_END_T", "s", "", "end of the burn (NaN: never ignited)", None),
 ])
 
 # recovery
@@ -267,6 +297,22 @@ WINDOW_TRACKER = _b("W_", "NW", "window tracker", [
     ("W_QA_MAX", "Pa deg", "A", "max q alpha in the open part"),
     ("W_RE_MIN", "1/m", "A", "min unit Reynolds number in the open part"),
     ("W_RE_MAX", "1/m", "A", "max unit Reynolds number in the open part"),
+    ("W_Q_MIN", "Pa", "A", "min dynamic pressure in the open part"),
+    ("W_Q_MAX", "Pa", "A", "max dynamic pressure in the open part"),
+    ("W_M_MAX", "-", "A", "max Mach in the open part"),
+    # the window of window.phase (I_WINDOW_PHASE), the same quantities in the same order
+    ("WP_IN_RUN", "0/1", "", "phase window: inside a contiguous part"),
+    ("WP_T0", "s", "", "phase window: start of the open part"),
+    ("WP_ALT0", "m", "", "phase window: altitude at its start"),
+    ("WP_QH_MIN", "W/m^2", "A", "phase window: min heat flux in the open part"),
+    ("WP_QH_MAX", "W/m^2", "A", "phase window: max heat flux in the open part"),
+    ("WP_QA_MIN", "Pa deg", "A", "phase window: min q alpha in the open part"),
+    ("WP_QA_MAX", "Pa deg", "A", "phase window: max q alpha in the open part"),
+    ("WP_RE_MIN", "1/m", "A", "phase window: min unit Reynolds number in the open part"),
+    ("WP_RE_MAX", "1/m", "A", "phase window: max unit Reynolds number in the open part"),
+    ("WP_Q_MIN", "Pa", "A", "phase window: min dynamic pressure in the open part"),
+    ("WP_Q_MAX", "Pa", "A", "phase window: max dynamic pressure in the open part"),
+    ("WP_M_MAX", "-", "A", "phase window: max Mach in the open part"),
 ])
 
 # ---- monitors: functions of the state watched at every step, their zeros located on the

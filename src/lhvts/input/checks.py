@@ -148,6 +148,19 @@ def _check_window(w: spec.Window, ctx) -> None:
     if not w.altitude_min_m < w.altitude_max_m:
         raise ctx.err(f"must be < altitude_max_m = {_fmt(w.altitude_max_m)} "
                       f"(got {_fmt(w.altitude_min_m)})", "window.altitude_min_m")
+    if w.q_min_Pa is not None and w.q_max_Pa is not None and not w.q_min_Pa < w.q_max_Pa:
+        raise ctx.err(f"must be > q_min_Pa = {_fmt(w.q_min_Pa)} (got {_fmt(w.q_max_Pa)}): no "
+                      "dynamic pressure would meet both", "window.q_max_Pa")
+    if w.mach_max is not None and not w.mach_max > w.mach_min:
+        raise ctx.err(f"must be > mach_min = {_fmt(w.mach_min)} (got {_fmt(w.mach_max)}): the "
+                      "window is Mach >= mach_min, no Mach inside it would meet mach_max",
+                      "window.mach_max")
+    if w.phase not in ("descent", "ascent", "any"):
+        raise ctx.err(f"must be \"descent\", \"ascent\" or \"any\" (got {w.phase!r})",
+                      "window.phase")
+    if w.powered_allowed is not None and not isinstance(w.powered_allowed, bool):
+        raise ctx.err(f"must be true or false (got {w.powered_allowed!r})",
+                      "window.powered_allowed")
 
 
 def _check_atmosphere(env: spec.Environment, ctx) -> None:

@@ -178,7 +178,21 @@ def check_events(m: spec.Mission, stages: dict[str, spec.Stage], ctx) -> None:
             _check_condition(ev.after, stages, has_rail, f"{prefix}.after", ctx)
         for a in ev.actions:
             _check_action(a, m, stages, f"{prefix}.do", ctx)
+        _check_window_conditions(ev, m.window, prefix, ctx)
     _check_guidance(m.events, m.guidance, ctx)
+
+
+def _check_window_conditions(ev: spec.Event, window, prefix: str, ctx) -> None:
+    """window_enter / window_exit need the mission's [window] (the window they enter or
+    leave)."""
+    if window is not None:
+        return
+    given = [("when", c) for c in ev.conditions] + ([("after", ev.after)] if ev.after else [])
+    for where, c in given:
+        if c.kind in ("window_enter", "window_exit"):
+            raise ctx.err(f"'{c.kind}' needs a [window] section (the test window it "
+                          f"{'enters' if c.kind == 'window_enter' else 'leaves'}): add one "
+                          "with mach_min and altitude_max_m", f"{prefix}.{where}")
 
 
 def _check_guidance(events, guidance: spec.Guidance, ctx) -> None:

@@ -244,6 +244,13 @@ _SCHEMA: dict[str, dict[str, _Key]] = {
         "mach_min": _Key("number", _REQ, (">0",)),
         "altitude_max_m": _Key("number", _REQ),
         "altitude_min_m": _Key("number", _dflt(spec.Window, "altitude_min_m")),
+        # requirements on the window (the summary's window.requirements)
+        "q_min_Pa": _Key("number", None, (">=0",)),
+        "q_max_Pa": _Key("number", None, (">0",)),
+        "mach_max": _Key("number", None, (">0",)),
+        "min_duration_s": _Key("number", None, (">0",)),
+        "phase": _Key("string", _dflt(spec.Window, "phase"), choices=("descent", "ascent", "any")),
+        "powered_allowed": _Key("boolean"),
     },
     # the range-safety area (no effect on the flight; Monte Carlo and exports)
     "range_safety": {
@@ -338,7 +345,7 @@ _TABLES = {
                                  "mach = [...], alpha_deg = [...]"),
 }
 
-_COND_PLAIN = ("rail_exit", "apogee", "impact")
+_COND_PLAIN = ("rail_exit", "apogee", "impact", "window_enter", "window_exit")
 _COND_STAGE = ("burnout", "ignition")
 _COND_NUMBER = {"time": (">=0",), "altitude_below": (), "altitude_above": (),
                 "height_below": (), "height_above": (),        # above environment.ground_altitude_m
@@ -348,7 +355,8 @@ _COND_QUANTITY = ("above", "below")    # above:/below:<quantity>:<value> (a name
 # the conditions that are states (a level above or below a value): the elements of a compound
 # condition; the others are instants (time:, burnout:, apogee ...) and go into `after`
 _COND_LEVEL = tuple(k for k in _COND_NUMBER if k != "time") + _COND_QUANTITY
-_COND_FORMS = (["time:<s>", "rail_exit", "burnout:<stage>", "ignition:<stage>", "apogee", "impact"]
+_COND_FORMS = (["time:<s>", "rail_exit", "burnout:<stage>", "ignition:<stage>", "apogee", "impact",
+                "window_enter", "window_exit"]
                + [f"{k}:<value>" for k in _COND_NUMBER if k != "time"]
                + [f"{k}:<quantity>:<value>" for k in _COND_QUANTITY])
 _ALPHA_RANGE = (">-90", "<90")

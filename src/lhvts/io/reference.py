@@ -153,12 +153,14 @@ def _summary_leaves() -> list[tuple[str, str]]:
     a motor, a recovery device and a window, from lhvts.trajectory.summary_dict on a zero
     summary vector."""
     from lhvts.core import layout as L
-    from lhvts.spec import Recovery
+    from lhvts.spec import Recovery, Window
     from lhvts.trajectory import summary_dict
 
     S = np.zeros(L.summary_size(1, 1))
+    window = Window(mach_min=1.0, altitude_max_m=2.0, q_min_Pa=1.0, q_max_Pa=2.0, mach_max=2.0,
+                    min_duration_s=1.0, phase="ascent", powered_allowed=False)
     d = summary_dict("<mission>", S, ("<stage>",), True, 0.0, "rk4",
-                     devices=(("<stage>", Recovery("<device>", 1.0)),))
+                     devices=(("<stage>", Recovery("<device>", 1.0)),), window=window)
     out: list[tuple[str, str]] = []
 
     def walk(prefix, v):

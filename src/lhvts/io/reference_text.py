@@ -366,6 +366,23 @@ KEYS: dict[tuple[str, str], str] = {
     ("window", "mach_min"): "Mach number the window requires (Mach >= mach_min).",
     ("window", "altitude_max_m"): "Top of the altitude band.",
     ("window", "altitude_min_m"): "Bottom of the altitude band (below `altitude_max_m`).",
+    ("window", "q_min_Pa"): "Requirement: the dynamic pressure stays at or above this inside the "
+                            "window (its located minimum there; below `q_max_Pa`).",
+    ("window", "q_max_Pa"): "Requirement: the dynamic pressure stays at or below this inside the "
+                            "window (its located maximum there).",
+    ("window", "mach_max"): "Requirement: the Mach number stays at or below this inside the "
+                            "window (its located maximum there; above `mach_min`).",
+    ("window", "min_duration_s"): "Requirement: the window (its longest contiguous part) lasts at "
+                                  "least this.",
+    ("window", "phase"): "The part of the flight the window and its requirements belong to: "
+                         "`descent` (after the highest apogee: `window.descent`), `ascent` "
+                         "(before the first apogee: `window.ascent`, beside `window.descent`) or "
+                         "`any` (the whole flight: `window.any`). `window_enter` / `window_exit` "
+                         "fire in this phase only.",
+    ("window", "powered_allowed"): "`false`: a motor burning inside the window violates the "
+                                   "requirements (the burn's overlap with the window in "
+                                   "`window.requirements.powered_allowed`); `true` or absent: no "
+                                   "such requirement.",
     ("range_safety", "name"): "Name of the area (the exports' label; default "
                               "\"range-safety area\").",
     ("range_safety", "latitude_deg"): "Latitudes of the vertices, in order, either way round (3 "
@@ -434,6 +451,12 @@ CONDITIONS: dict[str, str] = {
              "quantities: the engine's aux values (the [routines page](routines.md#event-"
              "conditions-on-named-quantities) lists them)",
     "below": "the named quantity falls through the value",
+    "window_enter": "the vehicle enters the `[window]` in its `phase` (the window margin rises "
+                    "through 0; on descent while descending, on ascent while climbing; located "
+                    "like the summary's window start: at the apogee when the vehicle is inside "
+                    "the window there; none when the flight starts inside it); needs a `[window]`",
+    "window_exit": "the vehicle leaves the `[window]` in its `phase` (on ascent also at the "
+                   "apogee when it is still inside); needs a `[window]`",
 }
 
 CONDITION_UNITS = {"time": "s", "altitude_below": "m", "altitude_above": "m", "height_below": "m",
@@ -514,10 +537,24 @@ SUMMARY: dict[str, str] = {
     "burnouts": "Per stage with a motor (by stage name): the state at its burnout.",
     "window": "Only with a `[window]`: the activation window on descent (its longest "
               "contiguous part: start, end, `duration_s`, top and bottom altitudes; `descent` is "
-              "null when it does not occur) and the Mach number when descending through "
-              "`altitude_max_m`. Inside the window: min and max of the heat flux (null without "
-              "`nose_radius_m`), of q alpha and of the unit Reynolds number, taken at the "
-              "integrator's step ends, the located window edges and the located heat-flux maxima.",
+              "null when it does not occur, with `descent_note`) and the Mach number when "
+              "descending through `altitude_max_m`. Inside the window: min and max of the heat "
+              "flux (null without `nose_radius_m`), of q alpha and of the unit Reynolds number, "
+              "taken at the integrator's step ends, the located window edges and the located "
+              "heat-flux maxima; min and max of the dynamic pressure and max Mach, located where "
+              "an extremum of q or Mach lies inside the window (else at the step ends and the "
+              "edges). With `phase = \"ascent\"` or `\"any\"` the same keys for that phase's "
+              "window in `window.ascent` / `window.any` (shown here for ascent), beside "
+              "`window.descent`; `phase` names it. `requirements`: per requirement given in "
+              "`[window]` (`q_min_Pa`, `q_max_Pa`, `mach_max`, `min_duration_s`, "
+              "`powered_allowed` when false) its `status` (`met`, `violated` or "
+              "`not_evaluated`), the flown `value` (the window's extreme, its duration, or the "
+              "seconds of motor burn inside it), the `limit`, the signed `margin` (>= 0: met), "
+              "the summary `quantity` it judges and, when not evaluated, the `reason`; "
+              "`powered_allowed` also lists the `motors` that burned in the window. "
+              "`requirements_met`: true when all are met, false when one is violated, null with "
+              "`requirements_note` when none is given, the window does not occur or one cannot "
+              "be evaluated.",
     # stagnation-point heating
     "max_heat_flux": "Largest stagnation-point heat flux of the whole flight (cold wall, "
                      "Sutton-Graves), located on the integrator's step where q >= 1 Pa; null "
@@ -598,7 +635,9 @@ RULES: tuple[str, ...] = (
     "or `alpha_deg`, not both.",
     "Thrust times start at >= 0 and the thrust is not zero everywhere; `propellant_remaining` "
     "does not increase and starts at or below `propellant_mass_kg`.",
-    "`window.altitude_min_m` < `window.altitude_max_m`.",
+    "`window.altitude_min_m` < `window.altitude_max_m`; `window.q_min_Pa` < `window.q_max_Pa`; "
+    "`window.mach_max` > `window.mach_min`; `window.min_duration_s` > 0. `window_enter` and "
+    "`window_exit` need a `[window]`.",
     "`[range_safety]` has as many `longitude_deg` as `latitude_deg`, at least 3 distinct "
     "vertices, spans at most 360 deg of longitude, has no lone vertex at a pole, does not "
     "intersect itself (no bow-tie) and is not all on one line (it has an area).",

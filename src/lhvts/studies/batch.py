@@ -66,7 +66,8 @@ class BatchResult:
     def summary(self, i: int) -> dict:
         m = self.compiled.mission
         out = summary_dict(m.name, self.S[i], self.compiled.stage_names, m.window is not None,
-                           None, m.integrator.method, devices=self.compiled.devices)
+                           None, m.integrator.method, devices=self.compiled.devices,
+                           window=m.window)
         user = {k[len("user."):]: (float(self.S[i, j]) if math.isfinite(self.S[i, j]) else None)
                 for k, j in flat_keys(self.compiled).items() if k.startswith("user.")}
         if user:
@@ -84,11 +85,13 @@ def summary_width(c: Compiled) -> int:
 def flat_keys(c: Compiled) -> dict[str, int]:
     """Flat summary key -> column of a study's summary rows: ``FLAT``, then ``user.<name>``."""
     from lhvts.routines import user_keys
+    from lhvts.studies.mcwindow import flat_keys as window_keys
+    flat = window_keys(FLAT, c.mission.window)           # the phase window named by its phase
     users = user_keys(c.mission)
     if not users:
-        return FLAT
+        return flat
     base = L.summary_size(len(c.stage_names), len(c.devices))
-    return {**FLAT, **{k: base + j for j, k in enumerate(users)}}
+    return {**flat, **{k: base + j for j, k in enumerate(users)}}
 
 
 def status_text(status: int) -> str:

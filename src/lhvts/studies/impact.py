@@ -145,15 +145,21 @@ def impact_dispersion(lat_deg, lon_deg, nominal_lat_deg: float, nominal_lon_deg:
     elif n == 0:
         reasons["probability_outside_polygon"] = "no impact point"
     else:
-        from scipy.stats import binomtest
         outside = int((~inside_polygon(lat, lon, poly[0], poly[1])).sum())
-        ci = binomtest(outside, n).proportion_ci(confidence_level=confidence, method="exact")
         out["probability_outside_polygon"] = {
             "value": outside / n, "outside": outside, "impacts": n,
-            "confidence_level": confidence, "interval": [float(ci.low), float(ci.high)],
-            "method": "Clopper-Pearson (exact binomial)",
+            **clopper_pearson(outside, n, confidence),
             "polygon": {"latitude_deg": poly[0].tolist(), "longitude_deg": poly[1].tolist()}}
     return out
+
+
+def clopper_pearson(k: int, n: int, confidence: float = CONFIDENCE) -> dict:
+    """The Clopper-Pearson ("exact") binomial confidence interval of a proportion k / n (n > 0):
+    {"confidence_level", "interval": [low, high], "method"}."""
+    from scipy.stats import binomtest
+    ci = binomtest(int(k), int(n)).proportion_ci(confidence_level=confidence, method="exact")
+    return {"confidence_level": confidence, "interval": [float(ci.low), float(ci.high)],
+            "method": "Clopper-Pearson (exact binomial)"}
 
 
 # the geometry lives in lhvts.geography; its names stay importable here for the studies' users

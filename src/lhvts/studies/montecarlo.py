@@ -229,6 +229,7 @@ class MonteCarloResult:
     stage_names: tuple
     has_window: bool
     window: tuple | None = None  # (mach_min, altitude_min_m, altitude_max_m) of the criteria
+    window_spec: object = None   # the mission's spec.Window (its phase and requirements)
     execution: dict = field(default_factory=dict, compare=False)  # workers, scheduler, timing
     invalid: dict = field(default_factory=dict)  # flight -> why its sample breaks the mission's rules
     user_keys: tuple = ()        # after-routines' quantities (user.<name>), after the engine's in S
@@ -239,10 +240,12 @@ class MonteCarloResult:
 
     def _keys(self) -> dict:
         from lhvts.studies.batch import FLAT
+        from lhvts.studies.mcwindow import flat_keys
+        flat = flat_keys(FLAT, self.window_spec)           # the phase window named by its phase
         if not self.user_keys:
-            return FLAT
+            return flat
         base = self.S.shape[1] - len(self.user_keys)      # after the engine's (and devices') slots
-        return {**FLAT, **{k: base + j for j, k in enumerate(self.user_keys)}}
+        return {**flat, **{k: base + j for j, k in enumerate(self.user_keys)}}
 
     @property
     def n(self) -> int:
@@ -283,6 +286,19 @@ class MonteCarloResult:
         if not self.has_window or not self.ok.any():
             return None
         return float(self.window_occurs().mean())
+
+    def requirement_summaries(self) -> list[dict | None]:
+        """Per flight: the summary's ``window`` section (``lhvts.windowreq``), its requirements
+        judged with that flight's limits (a dispersed ``window.<key>`` is its own); None for a
+        failed flight or without a [window]."""
+        from lhvts.studies.mcwindow import requirement_summaries
+        return requirement_summaries(self)
+
+    def requirements_probability(self) -> dict | None:
+        """P(every requirement of [window] met) over the successful flights, with its
+        Clopper-Pearson interval (``lhvts.studies.mcwindow``); None without requirements."""
+        from lhvts.studies.mcwindow import requirements_probability
+        return requirements_probability(self)
 
     def sensitivity(self) -> dict:
         """Per output of SENSITIVITY_OUTPUTS, ``sensitivity`` over the successful flights; a
@@ -362,6 +378,8 @@ class MonteCarloResult:
         for key in self._keys():
             cols[key] = self.column(key)
         cols["window.descent.occurs"] = np.isfinite(cols["window.descent.time_start_s"])
+        from lhvts.studies.mcwindow import requirement_columns
+        cols.update(requirement_columns(self))
         for k, nm in enumerate(self.stage_names):
             b = L.NY_G + k * L.B_N
             t = np.array(self.S[:, b + L.B_T], dtype=float)
@@ -400,6 +418,7 @@ class MonteCarloResult:
                 "duration_s": stats(dur),
                 "mach_at_altitude_max": stats(self.column("window.mach_at_altitude_max")[ok]),
                 "nominal_occurs": bool(math.isfinite(self.nominal("window.descent.time_start_s"))),
+                "requirements": self.requirements_probability(),
             }
         else:
             out["window_probability"] = None
@@ -533,6 +552,7 @@ def _result(c, seed: int, flights: tuple, nominal_S: np.ndarray, execution: dict
         X=X, status=status, S=S, nominal_S=nominal_S, stage_names=c.stage_names,
         has_window=m.window is not None,
         window=(m.window.mach_min, m.window.altitude_min_m, m.window.altitude_max_m) if m.window else None,
+        window_spec=m.window,
         execution=execution, user_keys=tuple(user_keys(m)), **_wind_fields(m, seed, len(status)))
 
 

@@ -33,6 +33,10 @@ from lhvts.core.layout import (
     X_MACH, X_Q_PA, X_RAIL_ACC, X_RAIL_S_M, X_SPEED_E_MPS, X_VA_MPS, X_VR_MPS, Y_RAIL_T,
     Y_RAIL_V, Y_WARN, event_i, event_p, stage_m,
 )
+from lhvts.core.integrate.extrema import window_margin
+from lhvts.core.layout import (
+    COND_WINDOW_ENTER, COND_WINDOW_EXIT, I_WINDOW_PHASE, WPHASE_ANY, WPHASE_ASCENT,
+)
 
 ROOT_TOL = 1e-10         # state-event location tolerance (s)
 EVENT_ARM = 1e-9         # an event function must be this far from 0 before a crossing counts
@@ -98,7 +102,21 @@ def level_g(kind, value, t, y, aux, P, I):
         if q >= NX:                  # an extra state: slot NX + k is y[NSTATE + k]
             return y[NSTATE + q - NX] - value
         return aux[q] - value
+    if kind == COND_WINDOW_ENTER or kind == COND_WINDOW_EXIT:
+        return window_g(aux, P, I)
     return 0.0
+
+
+@jit.inline
+def window_g(aux, P, I):
+    """>= 0 inside the [window] in its phase: the window margin (``extrema.window_margin``),
+    on descent also -(vertical speed), on ascent +(vertical speed); "any": the margin alone.
+    Continuous, so an edge at the apogee (inside the window there) is located like any other."""
+    g = window_margin(aux[X_ALT_M], aux[X_MACH], P)
+    ph = I[I_WINDOW_PHASE]
+    if ph == WPHASE_ANY:
+        return g
+    return min(g, aux[X_VR_MPS] if ph == WPHASE_ASCENT else -aux[X_VR_MPS])
 
 
 @jit.inline
@@ -122,7 +140,7 @@ def downward(kind):
     return (kind == COND_APOGEE or kind == COND_IMPACT or kind == COND_ALTITUDE_BELOW
             or kind == COND_HEIGHT_BELOW
             or kind == COND_MACH_BELOW or kind == COND_DYNAMIC_PRESSURE_BELOW
-            or kind == COND_GUIDANCE
+            or kind == COND_GUIDANCE or kind == COND_WINDOW_EXIT
             or (kind >= COND_QUANTITY and (kind - COND_QUANTITY) % 2 == 0))
 
 

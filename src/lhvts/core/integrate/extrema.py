@@ -39,6 +39,13 @@ from lhvts.core.layout import MON_Q_CUT, Y_MA_CUT, Y_MD_CUT
 from lhvts.core.layout import K_F2, K_SCRATCH, NMON, PLAIN_MAXIMA
 from lhvts.core.layout import MON_ALPHA_T_RATE, MON_LOAD_NORMAL_RATE, MON_MARGIN_FALL
 from lhvts.core.integrate.stability import stability_rates
+from lhvts.core.layout import (
+    I_WINDOW_PHASE, WPHASE_ASCENT, WPHASE_DESCENT, WP_ALT0, WP_IN_RUN, WP_M_MAX, WP_QA_MAX,
+    WP_QA_MIN, WP_QH_MAX, WP_QH_MIN, WP_Q_MAX, WP_Q_MIN, WP_RE_MAX, WP_RE_MIN, WP_T0, W_M_MAX,
+    W_Q_MAX, W_Q_MIN, Y_WM_MAX, Y_WPM_MAX, Y_WPQA_MAX, Y_WPQA_MIN, Y_WPQH_MAX,
+    Y_WPQH_MIN, Y_WPQ_MAX, Y_WPQ_MIN, Y_WPRE_MAX, Y_WPRE_MIN, Y_WP_BOT, Y_WP_T0, Y_WP_T1,
+    Y_WP_TOP, Y_WQ_MAX, Y_WQ_MIN,
+)
 
 NAN = float("nan")
 FLOW_EPS_S = 1e-5        # forward-difference step of the rates along the flow (s)
@@ -171,6 +178,7 @@ def track_point(W, y, aux, P, I):
     """track_window at the trajectory point (y, aux)."""
     qh, qa, re = flow_values(y, aux, P, I)
     track_window(W, qh, qa, re)
+    keep_flow(W, W_Q_MIN, aux[X_Q_PA], aux[X_MACH])
 
 
 @jit.kernel
@@ -189,6 +197,9 @@ def close_window(S, W, te, ae):
         S[Y_WQA_MAX] = W[W_QA_MAX]
         S[Y_WRE_MIN] = W[W_RE_MIN]
         S[Y_WRE_MAX] = W[W_RE_MAX]
+        S[Y_WQ_MIN] = W[W_Q_MIN]
+        S[Y_WQ_MAX] = W[W_Q_MAX]
+        S[Y_WM_MAX] = W[W_M_MAX]
     W[W_IN_RUN] = 0.0
 
 
@@ -197,7 +208,8 @@ def open_window(S, W, t, alt_m):
     W[W_IN_RUN] = 1.0
     W[W_T0] = t
     W[W_ALT0] = alt_m
-    for i in (W_QH_MIN, W_QH_MAX, W_QA_MIN, W_QA_MAX, W_RE_MIN, W_RE_MAX):
+    for i in (W_QH_MIN, W_QH_MAX, W_QA_MIN, W_QA_MAX, W_RE_MIN, W_RE_MAX, W_Q_MIN, W_Q_MAX,
+              W_M_MAX):
         W[i] = NAN                   # the caller tracks the opening point where it has it
 
 
@@ -212,7 +224,7 @@ def restart_descent(t, aux, S, W, margin):
         S[Y_MA_CUT] = S[Y_MD_CUT]
     for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT, Y_MD_CUT, Y_W_TOP, Y_W_BOT,
               Y_W_T0, Y_W_T1, Y_W_MACH_AT, Y_WQH_MIN, Y_WQH_MAX, Y_WQA_MIN, Y_WQA_MAX, Y_WRE_MIN,
-              Y_WRE_MAX):
+              Y_WRE_MAX, Y_WQ_MIN, Y_WQ_MAX, Y_WM_MAX):
         S[i] = NAN
     design_restart(S)                              # the load factors' ascent and descent
     W[W_IN_RUN] = 0.0
@@ -226,7 +238,94 @@ def finish_extrema(t, aux, M, S, W):
     """The end of the flight: the open window part closes; without any apogee the whole flight
     was an ascent."""
     close_window(S, W, t, aux[X_ALT_M])
+    close_phase(S, W, t, aux[X_ALT_M])
     if M[M_APOGEES] == 0.0:
         restart_descent(t, aux, S, W, -1.0)
         for i in (Y_QD_V, Y_QD_T, Y_QD_ALT, Y_MD_V, Y_MD_T, Y_MD_ALT, Y_MD_CUT):
             S[i] = NAN
+
+
+# ---- the dynamic pressure and Mach extremes in the window, and the window of window.phase
+# (I_WINDOW_PHASE: "ascent", before the first apogee, or "any", the whole flight) tracked
+# beside the descent's with the same edges; "descent" tracks none (the descent's is the one)
+
+@jit.inline
+def keep_flow(W, o, q, mach):
+    """W[o], W[o + 1]: the running min and max of q; W[o + 2]: the running max Mach (NaN
+    values are skipped)."""
+    keep_range(W, o, o + 1, q)
+    if mach == mach and not (mach <= W[o + 2]):
+        W[o + 2] = mach
+
+
+@jit.inline
+def phase_allowed(I, M):
+    """The phase window may be open now: phase "any", or "ascent" before the first apogee."""
+    ph = I[I_WINDOW_PHASE]
+    return ph != WPHASE_DESCENT and (ph != WPHASE_ASCENT or M[M_APOGEES] == 0.0)
+
+
+@jit.kernel
+def open_phase(W, t, alt_m, I, M):
+    """The phase window opens at (t, alt_m) where its phase allows it."""
+    if not phase_allowed(I, M):
+        return
+    W[WP_IN_RUN] = 1.0
+    W[WP_T0] = t
+    W[WP_ALT0] = alt_m
+    for i in range(WP_QH_MIN, WP_M_MAX + 1):
+        W[i] = NAN
+
+
+@jit.kernel
+def close_phase(S, W, te, ae):
+    """The phase window's open part closes at (te, ae); kept if it is the longest so far."""
+    if W[WP_IN_RUN] == 0.0:
+        return
+    if not (te - W[WP_T0] <= S[Y_WP_T1] - S[Y_WP_T0]):
+        S[Y_WP_T0] = W[WP_T0]
+        S[Y_WP_T1] = te
+        S[Y_WP_TOP] = max(W[WP_ALT0], ae)
+        S[Y_WP_BOT] = min(W[WP_ALT0], ae)
+        for k in range(WP_M_MAX - WP_QH_MIN + 1):      # the same order in W and S
+            S[Y_WPQH_MIN + k] = W[WP_QH_MIN + k]
+    W[WP_IN_RUN] = 0.0
+
+
+@jit.kernel
+def track_phase(W, y, aux, P, I):
+    """A point inside the phase window's open part joins its running extremes."""
+    if W[WP_IN_RUN] == 0.0:
+        return
+    qh, qa, re = flow_values(y, aux, P, I)
+    keep_range(W, WP_QH_MIN, WP_QH_MAX, qh)
+    keep_range(W, WP_QA_MIN, WP_QA_MAX, qa)
+    keep_range(W, WP_RE_MIN, WP_RE_MAX, re)
+    keep_flow(W, WP_Q_MIN, aux[X_Q_PA], aux[X_MACH])
+
+
+@jit.kernel
+def track_phase_values(W, qh, qa, re):
+    """A located heat-flux maximum inside the phase window's open part (as track_window)."""
+    keep_range(W, WP_QH_MIN, WP_QH_MAX, qh)
+    keep_range(W, WP_QA_MIN, WP_QA_MAX, qa)
+    keep_range(W, WP_RE_MIN, WP_RE_MAX, re)
+
+
+@jit.kernel
+def track_flow_point(W, in_descent, in_phase, q, mach):
+    """A located extremum of q or Mach inside the window, (q, mach) there (NaN: none): they
+    join the open parts' extremes (the descent's if ``in_descent``, the phase window's if
+    ``in_phase``)."""
+    if in_descent and W[W_IN_RUN] != 0.0:
+        keep_flow(W, W_Q_MIN, q, mach)
+    if in_phase and W[WP_IN_RUN] != 0.0:
+        keep_flow(W, WP_Q_MIN, q, mach)
+
+
+@jit.kernel
+def phase_apogee(t, y, aux, P, I, M, S, W):
+    """The first apogee at t: an "ascent" window's open part closes here for good."""
+    if I[I_WINDOW_PHASE] == WPHASE_ASCENT and M[M_APOGEES] == 1.0:
+        track_phase(W, y, aux, P, I)
+        close_phase(S, W, t, aux[X_ALT_M])

@@ -20,6 +20,10 @@ from lhvts.core.integrate.extrema import (
 )
 from lhvts.core.integrate.locator import G_EVENT, G_MONITOR, G_TRIALS, MAX_ROOT_ITER
 from lhvts.core.integrate.locator import locate, locate_state
+from lhvts.core.integrate.extrema import (
+    close_phase, open_phase, track_flow_point, track_phase, track_phase_values,
+)
+from lhvts.core.layout import MON_Q_RATE, MON_MACH_RATE, WP_IN_RUN, X_Q_PA
 from lhvts.core.integrate.stability import (
     margin_between, may_beat, point_values, stability_candidate, stability_located,
 )
@@ -109,6 +113,13 @@ def watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev
     ph_qa = NAN
     ph_re = NAN
     in_window = False                    # it lies in the window, not yet tracked
+    open0 = W[W_IN_RUN] != 0.0           # the window's parts open at the step's start
+    popen0 = W[WP_IN_RUN] != 0.0
+    p_in = False                         # the heat-flux maximum: in the window, phase not open
+    fq = NAN                             # q and Mach at the located maxima of q (f) and Mach
+    fm = NAN                             # (g) inside the window, for a part opening in the step
+    gq = NAN
+    gm = NAN
     for kind in WATCHED_PEAKS:
         c, n = peak(kind, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c)
         nrhs += n
@@ -118,46 +129,87 @@ def watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev
                 ch = c
                 ph_qh, ph_qa, ph_re = flow_values(yev, aux_c, P, I)
                 in_window = window_margin(aux_c[X_ALT_M], aux_c[X_MACH], P) >= 0.0
+                if in_window and popen0:
+                    track_phase_values(W, ph_qh, ph_qa, ph_re)
+                p_in = in_window and not popen0
                 if in_window and W[W_IN_RUN] != 0.0:
                     track_window(W, ph_qh, ph_qa, ph_re)
                     in_window = False
+            elif ((kind == MON_Q_RATE or kind == MON_MACH_RATE)
+                  and window_margin(aux_c[X_ALT_M], aux_c[X_MACH], P) >= 0.0):
+                track_flow_point(W, open0, popen0, aux_c[X_Q_PA], aux_c[X_MACH])
+                if kind == MON_Q_RATE:
+                    fq, fm = aux_c[X_Q_PA], aux_c[X_MACH]
+                else:
+                    gq, gm = aux_c[X_Q_PA], aux_c[X_MACH]
+    hq, hm, n = q_minimum(t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c, open0 or popen0)
+    nrhs += n
+    track_flow_point(W, open0, popen0, hq, hm)
     for kind in (MON_SPEED_RATE, MON_LOAD_AXIAL_RATE, MON_LOAD_NORMAL_RATE):
         if may_exceed(kind, hs, aux, aux_end, mon, S):
             nrhs += design_peak(kind, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c)
     nrhs += window_edges(t, y, hs, k1, aux, mon, P, I, T, M, S, W, K, yev, aux_c, in_window, ch,
-                         ph_qh, ph_qa, ph_re)
+                         ph_qh, ph_qa, ph_re, p_in)
+    track_flow_point(W, not open0, not popen0, fq, fm)     # inside a part opened in the step
+    track_flow_point(W, not open0, not popen0, gq, gm)
+    track_flow_point(W, not open0, not popen0, hq, hm)
     nrhs += cutoff_mach(t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c)
     nrhs += stability_peaks(t, hs, y, ynew, k1, aux, aux_end, mon, P, I, T, M, S, K, yev, aux_c)
     candidate(t + hs, aux_end, S)
     if W[W_IN_RUN] != 0.0:
         track_point(W, ynew, aux_end, P, I)
+    track_phase(W, ynew, aux_end, P, I)
     return nrhs
 
 
 @jit.inline
+def q_minimum(t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c, open0):
+    """A local minimum of q inside the step (the rate of q from < 0 to >= 0), located where a
+    window part is open at the step's start or its end lies in the window: (q, Mach) there if
+    the point lies in the window, else NaN; and RHS calls."""
+    g0 = mon[MV_AT_T, MON_Q_RATE]
+    g1 = mon[MV_AT_END, MON_Q_RATE]
+    if not (g0 < 0.0 <= g1) or not (open0 or mon[MV_AT_END, MON_WINDOW] >= 0.0):
+        return NAN, NAN, 0
+    c, n = edge(MON_Q_RATE, False, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c)
+    if window_margin(aux_c[X_ALT_M], aux_c[X_MACH], P) >= 0.0:
+        return aux_c[X_Q_PA], aux_c[X_MACH], n
+    return NAN, NAN, n
+
+
+@jit.inline
 def window_edges(t, y, hs, k1, aux, mon, P, I, T, M, S, W, K, yev, aux_c, in_window, ch, ph_qh,
-                 ph_qa, ph_re):
+                 ph_qa, ph_re, p_in):
     """The activation window over the step: an edge (the margin's zero) located, the window
     opened or closed there; a heat-flux maximum at ch after an opening edge joins the window's
     extremes; the Mach number where the altitude first descends through the window's top,
-    located. Returns RHS calls."""
+    located. The window of window.phase opens and closes at the same edges (``p_in``: the
+    heat-flux maximum lies in the window, that window not open at the step's start). Returns
+    RHS calls."""
     nrhs = 0
     g0 = mon[MV_AT_T, MON_WINDOW]
     g1 = mon[MV_AT_END, MON_WINDOW]
-    if (g0 < 0.0 <= g1) or (g0 > 0.0 > g1 and W[W_IN_RUN] != 0.0):
+    if (g0 < 0.0 <= g1) or (g0 > 0.0 > g1 and (W[W_IN_RUN] != 0.0 or W[WP_IN_RUN] != 0.0)):
         down = g0 > 0.0
         c, n = edge(MON_WINDOW, down, t, y, hs, k1, mon, P, I, T, M, S, K, yev, aux_c)
         nrhs += n
         if down:
             track_point(W, yev, aux_c, P, I)
             close_window(S, W, t + c, aux_c[X_ALT_M])
+            track_phase(W, yev, aux_c, P, I)
+            close_phase(S, W, t + c, aux_c[X_ALT_M])
         else:
             open_window(S, W, t + c, aux_c[X_ALT_M])
             track_point(W, yev, aux_c, P, I)
             if in_window and ch > c:          # the heat-flux max after the window opened
                 track_window(W, ph_qh, ph_qa, ph_re)
+            open_phase(W, t + c, aux_c[X_ALT_M], I, M)
+            track_phase(W, yev, aux_c, P, I)
+            if p_in and ch > c and W[WP_IN_RUN] != 0.0:
+                track_phase_values(W, ph_qh, ph_qa, ph_re)
     elif g0 == 0.0 and g1 < 0.0:
         close_window(S, W, t, aux[X_ALT_M])
+        close_phase(S, W, t, aux[X_ALT_M])
     g0 = mon[MV_AT_T, MON_WINDOW_TOP]
     g1 = mon[MV_AT_END, MON_WINDOW_TOP]
     if g0 > 0.0 >= g1 and not (S[Y_W_MACH_AT] == S[Y_W_MACH_AT]):

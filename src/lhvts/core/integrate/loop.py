@@ -58,6 +58,7 @@ from lhvts.core.integrate.observer import (
 from lhvts.core.integrate.steppers import project_attitude, step, step_rhs, trial_rhs
 from lhvts.core.integrate.steppers import turning_split
 from lhvts.core.integrate.summary import finish, record_impact, record_located
+from lhvts.core.integrate.extrema import open_phase, track_phase
 from lhvts.core.layout import (
     B_N, COND_DYNAMIC_PRESSURE_ABOVE, COND_GUIDANCE, COND_IMPACT, COND_LIFTOFF,
     COND_MACH_ABOVE, DYN_PROGRAM, DYN_RAMP, EV_ARMED, EV_DONE, EV_PENDING, EV_WAITING,
@@ -601,6 +602,8 @@ def new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev
         if mon[MV_AT_T, MON_WINDOW] >= 0.0:
             open_window(S, W, t, aux[X_ALT_M])
             track_point(W, y, aux, P, I)
+            open_phase(W, t, aux[X_ALT_M], I, M)
+            track_phase(W, y, aux, P, I)
     return tb, nrhs
 
 

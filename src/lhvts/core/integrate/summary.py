@@ -28,6 +28,10 @@ from lhvts.core.layout import (
     Y_RT_BAD_T, Y_STEPS, Y_TW_ALT, Y_TW_T, Y_TW_V, Y_WARN,
 )
 from lhvts.core.position import lat_lon, range_of
+from lhvts.core.integrate.extrema import phase_apogee, track_phase
+from lhvts.core.layout import (
+    B_BURN_END_T, B_IGN_T, B_N, I_N_STAGES, MS_BURN_END_T, MS_IGNITION_T, NY_G, stage_m,
+)
 
 RAD = math.pi / 180.0
 
@@ -70,6 +74,8 @@ def record_located(kind, t, y, aux, P, I, M, S, W, margin):
         restart_descent(t, aux, S, W, margin)
         if W[W_IN_RUN] != 0.0:            # the window opened again here
             track_point(W, y, aux, P, I)
+        track_phase(W, y, aux, P, I)
+        phase_apogee(t, y, aux, P, I, M, S, W)
     if kind == COND_IMPACT:
         record_impact(t, y, P, I, M, S)
     if kind == COND_RAIL_EXIT and not (S[Y_RAIL_T] == S[Y_RAIL_T]):
@@ -92,6 +98,9 @@ def finish(t, status, y, aux, P, I, M, S, W, row, nsteps, nrhs):
             S[Y_TW_ALT] = S[Y_QH_ALT]
     design_finish(P, M, S)
     stability_finish(S)
+    for k in range(I[I_N_STAGES]):        # each motor's burn (the window's powered_allowed)
+        S[NY_G + k * B_N + B_IGN_T] = M[stage_m(k) + MS_IGNITION_T]
+        S[NY_G + k * B_N + B_BURN_END_T] = M[stage_m(k) + MS_BURN_END_T]
     final_state(t, y, aux, P, I, M, S, row)
     S[Y_STEPS] = nsteps
     S[Y_RHS] = nrhs
