@@ -99,7 +99,7 @@ def test_window_enter_at_the_apogee_when_inside_there():
     """Oracle: the summary's descent window starts at the located apogee when the vehicle is
     inside the window there (the kernel restarts the descent there); window_enter fires at that
     instant too, and an ascent window ends there with window_exit."""
-    win = {"mach_min": 0.5, "altitude_max_m": 400e3, "altitude_min_m": 100e3}
+    win = {"mach_min": 0.2, "altitude_max_m": 400e3, "altitude_min_m": 100e3}   # apogee: M 0.39
     events = [{"when": "window_enter", "do": ["pitch_rate_dps:0"]}]
     traj = _fly(_v07(win, events))
     s = traj.summary()
@@ -159,7 +159,7 @@ def test_q_and_mach_requirements_against_the_sampled_history():
         assert r["margin"] == pytest.approx(sign * (w[q] - ok[key]), rel=1e-12)
         assert r["margin"] > 0
     bad = {"q_min_Pa": 1.02 * scan["q_min"], "q_max_Pa": 0.98 * scan["q_max"],
-           "mach_max": 0.98 * scan["mach_max"]}
+           "mach_max": 0.5 * (V07_WINDOW["mach_min"] + scan["mach_max"])}
     s = _fly(_v07(bad)).summary()["window"]
     assert s["requirements_met"] is False
     assert all(s["requirements"][k]["status"] == "violated" and s["requirements"][k]["margin"] < 0

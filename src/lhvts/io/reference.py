@@ -438,7 +438,8 @@ def _rules_page() -> list[str]:
 
 def _summary_page() -> list[str]:
     from lhvts.core.layout import SUMMARY_KEYS      # the flat summary quantities (studies.batch.FLAT)
-    FLAT = dict(SUMMARY_KEYS)
+    from lhvts.windowreq import summary_window_keys
+    FLAT = {**dict(SUMMARY_KEYS), **summary_window_keys(SUMMARY_KEYS, "ascent")}  # as studies name them
 
     lines = [
         "## The JSON summary",
