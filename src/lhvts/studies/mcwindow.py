@@ -97,6 +97,11 @@ def requirement_columns(r) -> dict[str, np.ndarray]:
 
 
 def flat_keys(keys: dict, window) -> dict:
-    """A study's flat summary keys with the window of window.phase named by its phase (absent
-    with phase = "descent": its slots are not filled)."""
-    return summary_window_keys(keys, window.phase if window is not None else "descent")
+    """A study's flat summary keys (``keys``, without the phase window's) and, with phase
+    "ascent" or "any", that window's as ``window.<phase>.*``."""
+    phase = window.phase if window is not None else "descent"
+    if phase == "descent":
+        return keys
+    head = f"window.{phase}."
+    return {**keys, **{k: i for k, i in summary_window_keys(L.SUMMARY_KEYS, phase).items()
+                       if k.startswith(head)}}
