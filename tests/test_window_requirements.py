@@ -296,3 +296,44 @@ def test_montecarlo_probability_is_the_count_of_the_flights_verdicts():
     assert np.array_equal(per == 1.0, col == 1.0)
     margin = r.table()["window.requirements.q_max_Pa.margin"].to_numpy()
     assert np.array_equal(margin[r.ok] >= 0.0, per[r.ok] == 1.0)
+
+
+def test_interior_q_minimum_inside_the_window_is_located():
+    """Oracle: the sampled history. An ascent window from 2 to 7 km spans the coast between the
+    S31 burnout (13.5 s) and the S30 ignition (15 s), where q has a local minimum well inside
+    the window (30 kPa below q at either edge); the located minimum is at or below every
+    sample there and above the sampled minimum minus one step's change of q."""
+    win = {"mach_min": 1.0, "altitude_max_m": 7000.0, "altitude_min_m": 2000.0,
+           "phase": "ascent"}
+    traj = _fly(_v07(win, output_step_s=DT), record=True)
+    w = traj.summary()["window"]["ascent"]
+    scan = _scan(traj, win, "ascent")
+    _check_against_scan(w, scan)
+    t = np.asarray(traj.columns["time_s"])
+    q = np.asarray(traj.columns["dynamic_pressure_Pa"])
+    inside = (t >= w["time_start_s"]) & (t <= w["time_end_s"])
+    assert 13.5 < t[inside][np.argmin(q[inside])] < 17.0
+    assert w["dynamic_pressure_min_Pa"] < min(q[inside][0], q[inside][-1]) - 10e3
+    assert w["dynamic_pressure_min_Pa"] <= q[inside].min()
+
+
+def test_montecarlo_judges_each_flight_by_its_own_dispersed_limit():
+    """Oracle: the definition of the requirement, applied by hand to each flight's columns: a
+    dispersed window.q_max_Pa is that flight's limit, so a flight meets it exactly when its
+    located max q in the window is at most its own sampled limit (and the margin is their
+    difference)."""
+    from lhvts.studies.montecarlo import run_montecarlo
+    raw = _v07({"q_max_Pa": 302000.0})
+    raw["dispersion"] = {"window.q_max_Pa": {"sigma": 20000.0},
+                         "launch.elevation_deg": {"sigma": 0.3}}
+    r = run_montecarlo(mission_from_dict(raw), 30, seed=5, progress=False)
+    tab = r.table()
+    limit = tab["window.q_max_Pa"].to_numpy()
+    qmax = tab["window.descent.dynamic_pressure_max_Pa"].to_numpy()
+    margin = tab["window.requirements.q_max_Pa.margin"].to_numpy()
+    met = tab["window.requirements.q_max_Pa.met"].to_numpy()
+    has = np.isfinite(qmax)
+    assert np.ptp(limit) > 0 and has.sum() > 20
+    assert np.allclose(margin[has], limit[has] - qmax[has], rtol=0, atol=1e-6)
+    assert np.array_equal(met[has] == 1.0, qmax[has] <= limit[has])
+    assert np.isnan(met[~has]).all()
