@@ -12,6 +12,7 @@ the count of the per-flight verdicts (and scipy's binomial test for the interval
 
 from __future__ import annotations
 
+import json
 import tomllib
 
 import numpy as np
@@ -337,3 +338,19 @@ def test_montecarlo_judges_each_flight_by_its_own_dispersed_limit():
     assert np.allclose(margin[has], limit[has] - qmax[has], rtol=0, atol=1e-6)
     assert np.array_equal(met[has] == 1.0, qmax[has] <= limit[has])
     assert np.isnan(met[~has]).all()
+
+
+def test_run_prints_each_requirement_with_its_status(tmp_path):
+    """Oracle: the JSON summary of the same run: the printed table names each requirement with
+    the status the summary gives it, and the verdict."""
+    sets = ("--set", "window.q_max_Pa=3e5", "--set", "window.min_duration_s=6")
+    js = cli("run", "vsb30-v07", *sets, "--json", "--no-plots", "--out", tmp_path / "a")
+    req = json.loads(js.stdout)["window"]["requirements"]
+    r = cli("run", "vsb30-v07", *sets, "--no-plots", "--out", tmp_path / "b")
+    assert r.returncode == 0, r.stderr[-2000:]
+    for key, v in req.items():
+        line = next(ln for ln in r.stdout.splitlines() if f"requirement {key}" in ln)
+        assert v["status"] in line
+    verdict = next(ln for ln in r.stdout.splitlines() if "requirements met" in ln)
+    assert verdict.split()[-1] == ("yes" if json.loads(js.stdout)["window"]["requirements_met"]
+                                   else "no")

@@ -300,6 +300,43 @@ def _heating_window_rows(s: dict, sec, km) -> list[tuple[str, ...]]:
             rows.append(("", "end / bottom", sec(_get(w, "time_end_s")),
                          km(_get(w, "altitude_bottom_m")), "",
                          f"duration {_f(_get(w, 'duration_s'), 1.0, 2, 's')}"))
+        rows += _window_requirement_rows(win, sec, km)
+    return rows
+
+
+# how the requirements' values print: (scale, digits, unit)
+_REQUIREMENT_FORMAT = {"q_min_Pa": (1e3, 2, "kPa"), "q_max_Pa": (1e3, 2, "kPa"),
+                       "mach_max": (1.0, 3, ""), "min_duration_s": (1.0, 2, "s"),
+                       "powered_allowed": (1.0, 2, "s")}
+
+
+def _window_requirement_rows(win: Mapping, sec, km) -> list[tuple[str, ...]]:
+    """The window of an ascent / any phase, each requirement (status, value against limit,
+    margin) and the verdict (only when [window] gives requirements)."""
+    rows: list[tuple[str, ...]] = []
+    phase = win.get("phase", "descent")
+    if phase != "descent":
+        w = win.get(phase)
+        if w is None:
+            rows.append((f"window ({phase})", "does not occur", "", "", "", ""))
+        else:
+            rows.append((f"window ({phase})", "start / top", sec(_get(w, "time_start_s")),
+                         km(_get(w, "altitude_top_m")), "",
+                         f"duration {_f(_get(w, 'duration_s'), 1.0, 2, 's')}"))
+            rows.append(("", "end / bottom", sec(_get(w, "time_end_s")),
+                         km(_get(w, "altitude_bottom_m")), "", ""))
+    for key, r in (win.get("requirements") or {}).items():
+        scale, digits, unit = _REQUIREMENT_FORMAT.get(key, (1.0, 3, ""))
+        limit = ("none allowed" if key == "powered_allowed"
+                 else _f(r.get("limit"), scale, digits, unit))
+        note = (r.get("reason") or "" if r.get("status") == "not_evaluated" else
+                f"{_f(r.get('value'), scale, digits, unit)} vs {limit}, margin "
+                f"{_f(r.get('margin'), scale, digits, unit)}")
+        rows.append((f"requirement {key}", str(r.get("status")), "", "", "", note))
+    if win.get("requirements"):
+        met = win.get("requirements_met")
+        rows.append(("requirements met", DASH if met is None else ("yes" if met else "no"), "",
+                     "", "", win.get("requirements_note") or ""))
     return rows
 
 
