@@ -31,8 +31,15 @@ NUMERIC = {   # requirement key: (P slot, the window's summary quantity, upper b
     "mach_max": ("P_WINDOW_MACH_MAX", "mach_max", True),
     "min_duration_s": ("P_WINDOW_MIN_DURATION_S", "duration_s", False),
 }
-# the phase window's summary keys in the registry ("window.phase_window.*") name their phase
-PHASE_KEY = "phase_window"
+# the phase window's summary slots (``window.<phase>.<key>``), in the descent window's order
+PHASE_SLOTS = (("altitude_top_m", "Y_WP_TOP"), ("altitude_bottom_m", "Y_WP_BOT"),
+               ("time_start_s", "Y_WP_T0"), ("time_end_s", "Y_WP_T1"),
+               ("heat_flux_min_Wpm2", "Y_WPQH_MIN"), ("heat_flux_max_Wpm2", "Y_WPQH_MAX"),
+               ("q_alpha_min_Pa_deg", "Y_WPQA_MIN"), ("q_alpha_max_Pa_deg", "Y_WPQA_MAX"),
+               ("unit_reynolds_min_per_m", "Y_WPRE_MIN"),
+               ("unit_reynolds_max_per_m", "Y_WPRE_MAX"),
+               ("dynamic_pressure_min_Pa", "Y_WPQ_MIN"),
+               ("dynamic_pressure_max_Pa", "Y_WPQ_MAX"), ("mach_max", "Y_WPM_MAX"))
 NO_REQUIREMENT = "no requirement given in [window]"
 
 
@@ -151,7 +158,8 @@ def window_summary(S, stage_names, nested: dict, window=None, P=None) -> dict:
     if out["descent"] is None:
         out["descent_note"] = f"the window does not occur {PHASE_TEXT['descent']}"
     if phase != "descent":
-        out[phase] = phase_window(S, phase, nested[PHASE_KEY])
+        block = {k: _num(S[getattr(L, slot)]) for k, slot in PHASE_SLOTS}
+        out[phase] = phase_window(S, phase, block)
         if out[phase] is None:
             out[f"{phase}_note"] = f"the window does not occur {PHASE_TEXT[phase]}"
     out["phase"] = phase
@@ -181,15 +189,9 @@ def window_nested(S) -> dict:
     return out
 
 
-def summary_window_keys(keys: dict, phase: str) -> dict:
-    """Flat summary keys (key -> column) with the phase window's ``window.phase_window.*`` named
-    ``window.<phase>.*``, or left out for phase "descent" (the descent's window is the one)."""
-    head = f"window.{PHASE_KEY}."
-    out = {}
-    for key, i in keys.items():
-        if key.startswith(head):
-            if phase == "descent":
-                continue
-            key = f"window.{phase}." + key[len(head):]
-        out[key] = i
-    return out
+def phase_keys(phase: str) -> dict:
+    """The phase window's flat summary keys ``window.<phase>.<key>`` -> summary slot (none for
+    phase "descent": the descent's window is the one)."""
+    if phase == "descent":
+        return {}
+    return {f"window.{phase}.{k}": getattr(L, slot) for k, slot in PHASE_SLOTS}

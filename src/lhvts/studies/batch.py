@@ -19,12 +19,10 @@ from lhvts.core import layout as L
 from lhvts.core.compile import Compiled, compile_mission
 from lhvts.errors import InputError
 from lhvts.trajectory import summary_dict
-from lhvts.windowreq import summary_window_keys
 
 # Flat summary quantities (dotted paths into the JSON summary) and their index in the engine's
 # summary vector.
-# the phase window's slots are named by the mission's phase (``flat_keys``), not here
-FLAT = summary_window_keys(L.SUMMARY_KEYS, "descent")
+FLAT = dict(L.SUMMARY_KEYS)
 
 
 # Not an engine status: the flight's parameters break the mission file's rules (a negative

@@ -13,7 +13,7 @@ import numpy as np
 
 from lhvts.core import layout as L
 from lhvts.studies.impact import clopper_pearson
-from lhvts.windowreq import NUMERIC, limits, summary_window_keys, window_nested, window_summary
+from lhvts.windowreq import NUMERIC, limits, phase_keys, window_nested, window_summary
 
 
 def _dispersed_limits(r) -> dict[str, int]:
@@ -97,11 +97,6 @@ def requirement_columns(r) -> dict[str, np.ndarray]:
 
 
 def flat_keys(keys: dict, window) -> dict:
-    """A study's flat summary keys (``keys``, without the phase window's) and, with phase
-    "ascent" or "any", that window's as ``window.<phase>.*``."""
-    phase = window.phase if window is not None else "descent"
-    if phase == "descent":
-        return keys
-    head = f"window.{phase}."
-    return {**keys, **{k: i for k, i in summary_window_keys(L.SUMMARY_KEYS, phase).items()
-                       if k.startswith(head)}}
+    """A study's flat summary keys (``keys``) and, with phase "ascent" or "any", that window's
+    as ``window.<phase>.*``."""
+    return {**keys, **phase_keys(window.phase if window is not None else "descent")}
