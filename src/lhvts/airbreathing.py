@@ -39,7 +39,7 @@ def _unstarts(name: str, ignition_limit: int, t_ign, events) -> list[dict]:
 
 
 # the flat summary quantities of a motor (studies): key -> its slot in the stage's block
-FLAT = {"ignition_time_s": "B_AB_IGN_T", "burn_end_time_s": "B_AB_END_T", "burn_time_s": "B_AB_ON_S",
+FLAT = {"ignition_time_s": "B_IGN_T", "burn_end_time_s": "B_BURN_END_T", "burn_time_s": "B_AB_ON_S",
         "fuel_used_kg": "B_AB_FUEL_USED", "fuel_left_kg": "B_AB_FUEL_LEFT", "delta_v_mps": "B_AB_DV",
         "mean_net_acceleration_mps2": "B_AB_MEAN_NET", "unstarts": "B_AB_UNSTARTS"}
 
@@ -101,9 +101,16 @@ TWIN_NOTE = ("the same mission flown with the engine off (no thrust, no fuel flo
 
 
 WINDOW_MISMATCH = ("the window part the engine's quadratures were taken over is not the summary's "
-                   "window (a flight with several apogees: the engine's is the longest part "
-                   "while descending)")
+                   "window (a flight with several apogees: the engine's is the longest part in "
+                   "the window's phase)")
 NOT_IN_WINDOW = "the engine was not started inside the window"
+
+
+def window_edges(c, S) -> tuple[float, float]:
+    """(start, end) of the summary's window in the [window]'s phase (NaN: none)."""
+    if getattr(c.mission.window, "phase", "descent") == "descent":
+        return S[L.Y_W_T0], S[L.Y_W_T1]
+    return S[L.Y_WP_T0], S[L.Y_WP_T1]
 
 
 def window_values(summ: dict, c, S) -> None:
@@ -115,7 +122,7 @@ def window_values(summ: dict, c, S) -> None:
         if c.mission.window is None:
             d["window_reason"] = NO_WINDOW
             continue
-        t0, t1 = S[L.Y_W_T0], S[L.Y_W_T1]
+        t0, t1 = window_edges(c, S)
         if not (math.isfinite(t0) and abs(S[b + L.B_AB_WIN_T0] - t0) <= 1e-6
                 and abs(S[b + L.B_AB_WIN_T1] - t1) <= 1e-6):
             d["window_reason"] = "the flight has no window" if not math.isfinite(t0) else WINDOW_MISMATCH
@@ -134,8 +141,8 @@ def add_engine_off(summ: dict, c, S, S_off) -> None:
             d["window_duration_s"] = d["window_duration_engine_off_s"] = None
             d["window_note"] = NO_WINDOW
         return
-    on = _num(S[L.Y_W_T1] - S[L.Y_W_T0])
-    off = _num(S_off[L.Y_W_T1] - S_off[L.Y_W_T0])
+    on = _num(np.subtract(*window_edges(c, S)[::-1]))
+    off = _num(np.subtract(*window_edges(c, S_off)[::-1]))
     for d in summ["airbreathing"].values():
         d["window_duration_s"] = on
         d["window_duration_engine_off_s"] = off

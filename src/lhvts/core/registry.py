@@ -174,6 +174,15 @@ P_GLOBAL = _b("P_", "P_NG", "P, global", [
     ("P_TEMPERATURE_OFFSET_K", "K", "", "the flown temperature is the model's plus this, at the "
      "model's pressure (the density then rho T / (T + offset))",
      "environment.temperature_offset_K"),
+    # the window's requirements (read by the summary, not by the flight; NaN: not required)
+    ("P_WINDOW_Q_MIN_PA", "Pa", "A", "window requirement: dynamic pressure at least this inside "
+     "the window", "window.q_min_Pa"),
+    ("P_WINDOW_Q_MAX_PA", "Pa", "A", "window requirement: dynamic pressure at most this inside "
+     "the window", "window.q_max_Pa"),
+    ("P_WINDOW_MACH_MAX", "-", "A", "window requirement: Mach at most this inside the window",
+     "window.mach_max"),
+    ("P_WINDOW_MIN_DURATION_S", "s", "", "window requirement: the window lasts at least this",
+     "window.min_duration_s"),
 ], extra=1)
 
 P_STAGE = _b("PS_", "PS_N", "P, per stage (base P_NG + k PS_N)", [
@@ -332,6 +341,9 @@ I_GLOBAL = _b("I_", "I_NG", "I, global", [
     ("I_N_ABQ", "-", "", "number of air-breathing quadrature slots (AB_NQ per air-breathing "
      "motor; 0 without one); they follow the propellant states"),
     ("I_ABQ_Y", "y index", "", "first of them (I_PROP_Y + I_N_STAGES)"),
+    # the window's phase: the descent's window is always tracked, this one besides it
+    ("I_WINDOW_PHASE", "code", "", "window.phase (WPHASE_*): WPHASE_ASCENT or WPHASE_ANY also "
+     "track that phase's window (WPHASE_DESCENT: the descent's only)"),
 ], extra=1)
 
 I_STAGE = _b("IS_", "IS_N", "I, per stage (base I_NG + k IS_N)", [
@@ -602,6 +614,8 @@ CODES: dict[str, dict[str, int]] = {
               # internal: the descent window's edges, for the air-breathing motors' window
               # quadratures (up: it opens, down: it closes)
               "ab_window_open": 32, "ab_window_close": 33,
+              # the mission's [window] opens / closes (in the window's phase)
+              "window_enter": 21, "window_exit": 22,
               "quantity": 64},
     "ACT_": {"ignite": 0, "jettison": 1, "dynamics": 2, "pitch_rate_dps": 3, "elevation_deg": 4,
              "stop": 5, "turning_frame": 6,
@@ -642,6 +656,8 @@ CODES: dict[str, dict[str, int]] = {
     "RT_": {"none": 0, "force": 1, "pitch_rate": 2, "elevation": 3, "alpha": 4, "states": 5},
     # how the locator finds a located quantity (registry_outputs.LOCATED)
     "LOC_": {"peak": 0, "trials": 1, "edge": 2},
+    # the phase of the window the requirements apply to (I_WINDOW_PHASE)
+    "WPHASE_": {"descent": 0, "ascent": 1, "any": 2},
 }
 
 STATUS = (   # engine status codes: (name, text); ST_OK first
