@@ -237,7 +237,7 @@ def test_shutdown_ends_the_burn_at_its_event():
 def test_engine_off_twin_gives_the_window_without_the_engine():
     """Oracle: the engine-off twin is the mission flown with the engine disabled, so its window
     equals that of the same mission with phi = 0 (an Isp engine: no flow, no thrust) flown on
-    its own; here the engine lengthens the window."""
+    its own."""
     from lhvts.spec import Window
     isp = table({"mach": [0.0, 8.0], "equivalence_ratio": [0.0, 1.0]}, [[3000.0, 3000.0],
                                                                          [3000.0, 3000.0]])
@@ -246,20 +246,25 @@ def test_engine_off_twin_gives_the_window_without_the_engine():
                       rotation=False, atmosphere="us1976")
     state = InitialState(altitude_m=30000.0, speed_mps=V0, flight_path_angle_deg=-20.0,
                          dynamics="turning")
-    m = replace(_cruise(ab, cd=0.4, env=env, state=state, tmax=40.0),
+    m = replace(_cruise(ab, cd=0.4, env=env, state=state, tmax=40.0, out=0.002),
                 window=Window(mach_min=2.0, altitude_max_m=29000.0, altitude_min_m=22000.0))
     tr = simulate(m)
     b = _block(tr)
     m0 = replace(m, stages=(replace(m.stages[0], airbreathing=replace(ab, equivalence_ratio=0.0)),))
     d0 = simulate(m0).summary()["window"]["descent"]["duration_s"]
     assert b["window_duration_engine_off_s"] == pytest.approx(d0, abs=1e-9)
-    assert b["window_duration_s"] > b["window_duration_engine_off_s"]
+    # the thrust (1.2 kN at the window's top) is below the drag (2 kN): the vehicle loses less
+    # speed and crosses the altitude band sooner, so the engine shortens this window
+    assert b["window_duration_s"] < b["window_duration_engine_off_s"]
     # inside the window (the engine burns throughout it): its started time is the window's,
-    # its mean net acceleration the history's (trapezoid over the window's samples)
+    # its mean net acceleration the history's (trapezoid over the window's samples, 2 ms apart,
+    # the edges interpolated)
     w = tr.summary()["window"]["descent"]
     assert b["window_burn_time_s"] == pytest.approx(w["duration_s"], abs=1e-9)
     t, a = tr["time_s"], tr["net_acceleration_mps2"]
-    inside = (t >= w["time_start_s"]) & (t <= w["time_end_s"])
-    ti, ai = t[inside], a[inside]
-    mean = float(np.sum(0.5 * (ai[1:] + ai[:-1]) * np.diff(ti))) / (ti[-1] - ti[0])
-    assert b["window_net_acceleration_mps2"] == pytest.approx(mean, rel=1e-3)
+    t0, t1 = w["time_start_s"], w["time_end_s"]
+    inside = (t > t0) & (t < t1)
+    ti = np.concatenate(([t0], t[inside], [t1]))
+    ai = np.concatenate(([np.interp(t0, t, a)], a[inside], [np.interp(t1, t, a)]))
+    mean = float(np.sum(0.5 * (ai[1:] + ai[:-1]) * np.diff(ti))) / (t1 - t0)
+    assert b["window_net_acceleration_mps2"] == pytest.approx(mean, rel=1e-5)
