@@ -239,7 +239,7 @@ SUMMARY = _y("Y_", "NY_G", "summary vector", [
     ("Y_WM_MAX", "-", "A", "activation window: max Mach", "window.descent.mach_max"),
     # the window of window.phase (ascent: before the first apogee; any: the whole flight),
     # beside the descent's; NaN with phase = "descent". The summary names it by its phase,
-    # window.<phase>.<key> (lhvts.windowreq.PHASE_SLOTS), so these slots have no fixed key
+    # window.<phase>.<key> (lhvts.trajectory.PHASE_SLOTS), so these slots have no fixed key
     ("Y_WP_TOP", "m", "", "phase window: top altitude (altitude_top_m)", None),
     ("Y_WP_BOT", "m", "", "phase window: bottom altitude (altitude_bottom_m)", None),
     ("Y_WP_T0", "s", "", "phase window: start (time_start_s)", None),

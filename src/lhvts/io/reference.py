@@ -438,7 +438,7 @@ def _rules_page() -> list[str]:
 
 def _summary_page() -> list[str]:
     from lhvts.core.layout import SUMMARY_KEYS      # the flat summary quantities (studies.batch.FLAT)
-    from lhvts.windowreq import phase_keys
+    from lhvts.trajectory import phase_keys
     FLAT = {**dict(SUMMARY_KEYS), **phase_keys("ascent")}  # window.ascent.*: as studies name it
 
     lines = [

@@ -1,4 +1,4 @@
-"""The Monte Carlo's test-window requirements (``lhvts.windowreq``): each flight's window
+"""The Monte Carlo's test-window requirements (``lhvts.trajectory.window_summary``): each flight's window
 section judged with its own limits, the per-flight met / violated columns of the flights table,
 and P(every requirement met) with its Clopper-Pearson interval.
 
@@ -13,7 +13,7 @@ import numpy as np
 
 from lhvts.core import layout as L
 from lhvts.studies.impact import clopper_pearson
-from lhvts.windowreq import NUMERIC, limits, phase_keys, window_nested, window_summary
+from lhvts.trajectory import NUMERIC, limits, phase_keys, window_nested, window_summary
 
 
 def _dispersed_limits(r) -> dict[str, int]:

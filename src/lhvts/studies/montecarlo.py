@@ -288,7 +288,7 @@ class MonteCarloResult:
         return float(self.window_occurs().mean())
 
     def requirement_summaries(self) -> list[dict | None]:
-        """Per flight: the summary's ``window`` section (``lhvts.windowreq``), its requirements
+        """Per flight: the summary's ``window`` section (``lhvts.trajectory.window_summary``), its requirements
         judged with that flight's limits (a dispersed ``window.<key>`` is its own); None for a
         failed flight or without a [window]."""
         from lhvts.studies.mcwindow import requirement_summaries
