@@ -354,3 +354,18 @@ def test_run_prints_each_requirement_with_its_status(tmp_path):
     verdict = next(ln for ln in r.stdout.splitlines() if "requirements met" in ln)
     assert verdict.split()[-1] == ("yes" if json.loads(js.stdout)["window"]["requirements_met"]
                                    else "no")
+
+
+def test_sweep_of_a_limit_judges_each_row_by_its_value():
+    """Oracle: the requirement's definition: sweeping window.q_max_Pa over the same flight, a
+    row meets it exactly when the located max q in the window is at most the row's value, with
+    margin value - max q."""
+    from lhvts.studies.sweep import sweep
+    m = mission_from_dict(_v07({"q_max_Pa": 3e5}))
+    d = sweep(m, "window.q_max_Pa", [2.9e5, 3.0e5, 3.1e5, 3.2e5])
+    for row in d["results"]:
+        qmax = row["window.descent.dynamic_pressure_max_Pa"]
+        assert row["window.requirements_met"] is (qmax <= row["value"])
+        assert row["window.requirements.q_max_Pa.margin"] == pytest.approx(row["value"] - qmax,
+                                                                          abs=1e-6)
+    assert {r["window.requirements_met"] for r in d["results"]} == {True, False}

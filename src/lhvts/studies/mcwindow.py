@@ -100,3 +100,24 @@ def flat_keys(keys: dict, window) -> dict:
     """A study's flat summary keys (``keys``) and, with phase "ascent" or "any", that window's
     as ``window.<phase>.*``."""
     return {**keys, **phase_keys(window.phase if window is not None else "descent")}
+
+
+def requirement_entries(c, S, ok: bool, path: str | None = None, value: float = np.nan) -> dict:
+    """A study row's requirement entries (a sweep's): ``window.requirements_met`` (True, False
+    or None) and per requirement ``window.requirements.<key>.margin``, judged with the row's own
+    limit when the swept ``path`` is one (``window.<key>``); {} without requirements."""
+    w = c.mission.window
+    if w is None or not limits(w):
+        return {}
+    if not ok:
+        return {"window.requirements_met": None,
+                **{f"window.requirements.{k}.margin": None for k in limits(w)}}
+    P = None
+    key = path[len("window."):] if path and path.startswith("window.") else None
+    if key in NUMERIC:
+        P = np.full(L.P_NG, np.nan)
+        P[getattr(L, NUMERIC[key][0])] = value
+    win = window_summary(S, c.stage_names, window_nested(S), w, P)
+    return {"window.requirements_met": win["requirements_met"],
+            **{f"window.requirements.{k}.margin": r["margin"]
+               for k, r in win["requirements"].items()}}

@@ -86,7 +86,9 @@ def sweep(mission, path: str, values, threads: int | None = None) -> dict:
     (``method``: the integrator flown, the mission's own); each
     result has ``value``, ``ok``, ``failure`` (the reason, or None) and every flat summary
     quantity (``studies.batch.FLAT``, None where it does not occur; the window's quantities only
-    when the mission has a [window])."""
+    when the mission has a [window]; with requirements in it, each row's verdict and margins,
+    ``studies.mcwindow.requirement_entries``)."""
+    from lhvts.studies.mcwindow import requirement_entries
     c = resolve_compiled(mission)
     path = str(path).strip()
     _check_path(c, path)        # a path its selector ignores (names the selector)
@@ -108,6 +110,7 @@ def sweep(mission, path: str, values, threads: int | None = None) -> dict:
         for k in keys:
             x = float(cols[k][i])
             row[k] = x if math.isfinite(x) else None
+        row.update(requirement_entries(c, r.S[i], bool(r.ok[i]), path, float(v)))
         results.append(row)
     return {"param": path, "mission": c.mission.name, "values": [float(v) for v in vals],
             "results": results, "evaluations": int(vals.size), "engine_s": engine_s,
