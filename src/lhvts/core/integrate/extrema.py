@@ -12,6 +12,10 @@ Every headline figure is located on the integrator's own step, never read from o
 - the activation window: each edge is a zero of the window margin min(Mach - mach_min,
   alt_max - alt, alt - alt_min), located; the Mach number descending through alt_max is taken at
   the located crossing.
+- inside the window also the min and max of q and the max Mach (at the step ends, the edges and
+  the located extrema of q and Mach that lie inside it); the window of ``window.phase``
+  (I_WINDOW_PHASE: "ascent" before the first apogee, "any" the whole flight) is tracked beside
+  the descent's, with the same edges, in the WP_ slots of the tracker (``open_phase`` ...).
 - ascent and descent: everything after the highest apogee is the descent, before it the ascent
   (a flight starting downwards starts with an apogee; one that never has one is all ascent). The
   running maxima since the highest apogee so far sit in the descent slots; a higher apogee moves

@@ -3,8 +3,8 @@ the one locator (``locator.locate``) as the registry declares it (``registry_out
 the maxima of the monitored quantities (``peak``, every one the registry marks ``watch`` in the
 generic loop of ``watch``; the design figures' maxima, ``design_peak``), an event hidden under a
 peak of q or Mach (``hidden_crossing``), the monitors' zeros over a taken step (the window edges
-and the Mach number at the window top, ``window_edges``; the cut-off Mach, ``cutoff_mach``), and
-the stability extrema (``stability_peaks``). The flight loop (``loop.take_step``, ``loop.run``)
+and the Mach number at the window top, ``window_edges``; the cut-off Mach, ``cutoff_mach``), a
+minimum of q inside the window (``q_minimum``), and the stability extrema (``stability_peaks``). The flight loop (``loop.take_step``, ``loop.run``)
 calls them."""
 
 from __future__ import annotations
@@ -106,7 +106,10 @@ def watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev
     """The monitors over an accepted step (t, t + hs]: the maxima the registry marks ``watch``
     (q, Mach, heat flux) and the design maxima inside it, each located point and the step's end
     candidates of the running maxima; the window's edges, the Mach number at its top, the cut-off
-    Mach and the stability extrema, each located. Returns RHS calls."""
+    Mach and the stability extrema, each located. A located maximum of q or Mach, and a located
+    minimum of q (``q_minimum``), that lies in the window joins its q and Mach extremes (the
+    parts open at the step's start before the edges, a part opening in the step after them).
+    Returns RHS calls."""
     nrhs = 0
     ch = -1.0                            # the heat-flux maximum inside the step (-1: none)
     ph_qh = NAN
