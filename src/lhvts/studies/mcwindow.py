@@ -1,4 +1,4 @@
-"""The Monte Carlo's test-window requirements (``lhvts.windowreq``): each flight's window
+"""The Monte Carlo's test-window requirements (``lhvts.trajectory.window_summary``): each flight's window
 section judged with its own limits, the per-flight met / violated columns of the flights table,
 and P(every requirement met) with its Clopper-Pearson interval.
 
@@ -13,7 +13,7 @@ import numpy as np
 
 from lhvts.core import layout as L
 from lhvts.studies.impact import clopper_pearson
-from lhvts.windowreq import NUMERIC, limits, phase_keys, window_nested, window_summary
+from lhvts.trajectory import NUMERIC, limits, phase_keys, window_nested, window_summary
 
 
 def _dispersed_limits(r) -> dict[str, int]:
@@ -100,3 +100,24 @@ def flat_keys(keys: dict, window) -> dict:
     """A study's flat summary keys (``keys``) and, with phase "ascent" or "any", that window's
     as ``window.<phase>.*``."""
     return {**keys, **phase_keys(window.phase if window is not None else "descent")}
+
+
+def requirement_entries(c, S, ok: bool, path: str | None = None, value: float = np.nan) -> dict:
+    """A study row's requirement entries (a sweep's): ``window.requirements_met`` (True, False
+    or None) and per requirement ``window.requirements.<key>.margin``, judged with the row's own
+    limit when the swept ``path`` is one (``window.<key>``); {} without requirements."""
+    w = c.mission.window
+    if w is None or not limits(w):
+        return {}
+    if not ok:
+        return {"window.requirements_met": None,
+                **{f"window.requirements.{k}.margin": None for k in limits(w)}}
+    P = None
+    key = path[len("window."):] if path and path.startswith("window.") else None
+    if key in NUMERIC:
+        P = np.full(L.P_NG, np.nan)
+        P[getattr(L, NUMERIC[key][0])] = value
+    win = window_summary(S, c.stage_names, window_nested(S), w, P)
+    return {"window.requirements_met": win["requirements_met"],
+            **{f"window.requirements.{k}.margin": r["margin"]
+               for k, r in win["requirements"].items()}}
