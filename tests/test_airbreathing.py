@@ -88,6 +88,7 @@ def test_constant_thrust_coefficient_in_level_flight_closed_form(method):
     m0 = 400.0 + ab.fuel_mass_kg
     assert b["delta_v_mps"] == pytest.approx(f / flow * math.log(m0 / 400.0), rel=1e-8)
     assert b["mean_net_acceleration_mps2"] == pytest.approx(0.0, abs=1e-9)
+    assert b["min_net_acceleration_mps2"] == pytest.approx(0.0, abs=1e-9)
     assert b["unstarts"] == 0
     on = tr["time_s"] < t_exh - 1e-6
     assert on.sum() > 50
@@ -132,6 +133,12 @@ def test_isp_form_thrust_over_flow_is_the_table_and_fuel_is_conserved(method):
     np.testing.assert_allclose(phi, np.interp(tr["time_s"][on], [0, 4, 8], [0.3, 1.0, 0.6]),
                                rtol=1e-12)
     assert b["fuel_used_kg"] + b["fuel_left_kg"] == pytest.approx(50.0, rel=1e-14)
+    # the smallest net acceleration while started: taken at the step ends, which the 0.01 s
+    # samples of this RK4 flight are; the mean (integral over the started time) lies above it
+    a = tr["net_acceleration_mps2"][on]
+    if method == "rk4":
+        assert b["min_net_acceleration_mps2"] == pytest.approx(float(a.min()), rel=1e-9)
+    assert b["min_net_acceleration_mps2"] <= b["mean_net_acceleration_mps2"]
     t, w = tr["time_s"], np.nan_to_num(tr["fuel_flow_kgps"])
     used = float(np.sum(0.5 * (w[1:] + w[:-1]) * np.diff(t)))
     assert b["fuel_used_kg"] == pytest.approx(used, rel=2e-5)

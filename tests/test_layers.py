@@ -15,7 +15,7 @@ The layers, lowest first (a module may import its own layer and the layers below
    registry's codes, validates tables with ``core.tablepack``, and ``raw_is_current`` compares
    compiled arrays) and below everything that flies: no flight results, studies, output or CLI.
 5. flight (``lhvts.flight``, ``lhvts.trajectory``, ``lhvts.stacklog``, ``lhvts.routines``,
-   ``lhvts._aot``, ``lhvts.airbreathing``, ``lhvts.windowreq``): one flight and its results.
+   ``lhvts._aot``, ``lhvts.airbreathing``): one flight and its results.
 6. output (``lhvts.io``, ``lhvts.plots`` and the other figure modules): files and figures of
    results. No studies, no CLI.
 7. studies (``lhvts.studies``, ``lhvts.validation``, ``lhvts.reproduction``): batches of
@@ -37,7 +37,7 @@ CORE = ("lhvts.core",)
 GEOGRAPHY = ("lhvts.geography",)
 INPUT = ("lhvts.input", "lhvts.io.mission")
 FLIGHT = ("lhvts.flight", "lhvts.trajectory", "lhvts.stacklog", "lhvts.routines", "lhvts._aot",
-          "lhvts.airbreathing", "lhvts.windowreq")
+          "lhvts.airbreathing")
 OUTPUT = ("lhvts.io", "lhvts.plots", "lhvts.geoplots", "lhvts.windplots", "lhvts.stabilityplots",
           "lhvts.engineplots")
 STUDIES = ("lhvts.studies", "lhvts.validation", "lhvts.reproduction")

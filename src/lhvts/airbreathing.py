@@ -41,7 +41,8 @@ def _unstarts(name: str, ignition_limit: int, t_ign, events) -> list[dict]:
 # the flat summary quantities of a motor (studies): key -> its slot in the stage's block
 FLAT = {"ignition_time_s": "B_IGN_T", "burn_end_time_s": "B_BURN_END_T", "burn_time_s": "B_AB_ON_S",
         "fuel_used_kg": "B_AB_FUEL_USED", "fuel_left_kg": "B_AB_FUEL_LEFT", "delta_v_mps": "B_AB_DV",
-        "mean_net_acceleration_mps2": "B_AB_MEAN_NET", "unstarts": "B_AB_UNSTARTS"}
+        "mean_net_acceleration_mps2": "B_AB_MEAN_NET", "min_net_acceleration_mps2": "B_AB_NET_MIN",
+        "unstarts": "B_AB_UNSTARTS"}
 
 
 def flat_keys(c) -> dict[str, int]:

@@ -24,7 +24,7 @@ from lhvts.core.layout import (
     ABQ_DV, ABQ_NET, ABQ_ON_S, AB_CT_ALPHA, AB_ISP, AB_LIM_ALPHA_MAX, AB_LIM_MACH_MIN,
     AB_LIM_Q_MAX, AB_LIM_Q_MIN, B_AB_DV, B_AB_FUEL_LEFT, B_AB_IGN_LIMIT, B_AB_NET, B_AB_ON_S,
     B_AB_WIN_NET, B_AB_WIN_ON_S, B_AB_WIN_T0, B_AB_WIN_T1, COND_AB_LIMIT, MS_AB_W_BEST, MS_AB_W_NET0,
-    MS_AB_W_ON0, MS_AB_W_T0, B_AB_FUEL_USED, B_AB_MEAN_NET, B_AB_UNSTARTS, B_N, PS_PROP_KG, COND_AB_INSIDE, IS_AB_ETA_TAB, IS_AB_PERF_KIND, IS_AB_PERF_TAB,
+    MS_AB_W_ON0, MS_AB_W_T0, B_AB_FUEL_USED, B_AB_MEAN_NET, B_AB_NET_MIN, MS_AB_NET_MIN, B_AB_UNSTARTS, B_N, PS_PROP_KG, COND_AB_INSIDE, IS_AB_ETA_TAB, IS_AB_PERF_KIND, IS_AB_PERF_TAB,
     IS_AB_PHI_TAB, IS_AB_Q, IS_AB_RESTART, IS_MASS_MODE, I_N_ABQ, I_N_STAGES, I_PROP_Y, MASS_AIR,
     MS_AB_IGN_LIMIT, MS_AB_STARTED, MS_AB_UNSTARTS, MS_BURNING, MS_BURN_END_T, MS_IGNITION_T,
     M_BOTTOM, NY_G, PS_AB_ALPHA_MAX, PS_AB_CAPTURE_M2, PS_AB_ETA, PS_AB_ETA_SCALE, PS_AB_FST,
@@ -215,6 +215,19 @@ def close_window_part(k, t, y, q0, M, S):
     M[mb + MS_AB_W_T0] = math.nan
 
 
+@jit.kernel
+def track(aux, P, I, M):
+    """At a step's end or an interval's start: each started air-breathing motor's smallest net
+    acceleration along v_A so far (MS_AB_NET_MIN)."""
+    for k in range(int(M[M_BOTTOM]), I[I_N_STAGES]):
+        mb = stage_m(k)
+        if (I[stage_i(k) + IS_AB_Q] >= 0 and M[mb + MS_BURNING] != 0.0
+                and M[mb + MS_AB_STARTED] != 0.0 and P[stage_p(k) + PS_AB_ON] != 0.0):
+            a = aux[X_NET_ACC]
+            if not (a >= M[mb + MS_AB_NET_MIN]):          # NaN: the first
+                M[mb + MS_AB_NET_MIN] = a
+
+
 @jit.inline
 def ignite_engine(k, M):
     """Stage k's air-breathing motor ignites: started until the flight loop has checked its
@@ -307,5 +320,6 @@ def summarize(t, y, P, I, M, S):
         S[bb + B_AB_FUEL_USED] = P[stage_p(k) + PS_PROP_KG] - S[bb + B_AB_FUEL_LEFT]
         on = y[q0 + ABQ_ON_S]
         S[bb + B_AB_MEAN_NET] = y[q0 + ABQ_NET] / on if on > 0.0 else math.nan
+        S[bb + B_AB_NET_MIN] = M[mb + MS_AB_NET_MIN]
         S[bb + B_AB_UNSTARTS] = M[mb + MS_AB_UNSTARTS]
         S[bb + B_AB_IGN_LIMIT] = M[mb + MS_AB_IGN_LIMIT]

@@ -491,6 +491,8 @@ M_STAGE = _b("MS_", "MS_N", "M, per stage (base M_NG + k MS_N)", [
     ("MS_AB_W_ON0", "s", "", "its started-time quadrature there"),
     ("MS_AB_W_NET0", "m/s", "A", "its net-acceleration quadrature there"),
     ("MS_AB_W_BEST", "s", "", "duration of the longest closed part so far (NaN: none)"),
+    ("MS_AB_NET_MIN", "m/s^2", "A", "the smallest net acceleration along v_A while started, at the "
+     "integrator's step ends and interval starts (NaN: never started)"),
 ])
 
 # recovery

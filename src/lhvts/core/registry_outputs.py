@@ -288,6 +288,8 @@ BURNOUT = _y("B_", "B_N", "summary, per stage burnout (base NY_G + k B_N)", [
     ("B_AB_FUEL_USED", "kg", "", "fuel used", None),
     ("B_AB_MEAN_NET", "m/s^2", "A", "mean net acceleration along v_A while started (NaN: never "
      "started)", None),
+    ("B_AB_NET_MIN", "m/s^2", "A", "the smallest net acceleration along v_A while started (at the "
+     "step ends; NaN: never started)", None),
     # inside the longest part of the descent window (its edges located as events)
     ("B_AB_WIN_T0", "s", "", "the window part's start", None),
     ("B_AB_WIN_T1", "s", "", "its end", None),

@@ -27,7 +27,7 @@ from lhvts.core.layout import (
 from lhvts.core.layout import I_GRAVITY, M_SPEED_REACH, P_G0_MPS2    # the speed guard
 from lhvts.core.layout import I_PROP_Y, PS_PROP_KG, stage_p      # the propellant states
 from lhvts.core.layout import I_ABQ_Y, I_N_ABQ, MS_AB_IGN_LIMIT, MS_AB_STARTED, MS_AB_UNSTARTS
-from lhvts.core.layout import MS_AB_W_BEST, MS_AB_W_T0
+from lhvts.core.layout import MS_AB_NET_MIN, MS_AB_W_BEST, MS_AB_W_T0
 from lhvts.core.propulsion import ideal_delta_v
 
 RAD = math.pi / 180.0
@@ -54,6 +54,7 @@ def start(P, I, T, M, y):
         M[stage_m(k) + MS_AB_IGN_LIMIT] = 0.0
         M[stage_m(k) + MS_AB_W_T0] = NAN              # no window part open, none closed
         M[stage_m(k) + MS_AB_W_BEST] = NAN
+        M[stage_m(k) + MS_AB_NET_MIN] = NAN           # (the smallest net acceleration)
     for k in range(I[I_N_ABQ]):                   # its quadratures
         y[I[I_ABQ_Y] + k] = 0.0
     for d in range(I[I_N_DEVICES]):

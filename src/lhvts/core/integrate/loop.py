@@ -42,7 +42,8 @@ from lhvts.core.aerodynamics import recovery_breakpoint
 from lhvts.core.earth import ground_altitude_m, track_angle, turns_now
 from lhvts.core.propulsion import exhaustion_fraction
 from lhvts.core.integrate.actions import do_actions
-from lhvts.core.airbreathing import settle as ab_settle, switch as ab_switch, window_edge as ab_window_edge
+from lhvts.core.airbreathing import settle as ab_settle, switch as ab_switch, track as ab_track
+from lhvts.core.airbreathing import window_edge as ab_window_edge
 from lhvts.core.layout import COND_AB_INSIDE, COND_AB_LIMIT, COND_AB_WINDOW_CLOSE, COND_AB_WINDOW_OPEN, I_N_ABQ
 from lhvts.core.userfn import alpha_at, elevation_start
 from lhvts.core.integrate.design import burn_impulse, design_start
@@ -538,6 +539,8 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
             t = t + hs if status == ST_MASS else t
             break
         nrhs += watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev, aux_c)
+        if I[I_N_ABQ] > 0:               # the air-breathing motors' smallest net acceleration
+            ab_track(aux_end, P, I, M)
         burn_impulse(t, hs, aux, aux_end, P, I, T, M, S)        # the delivered impulse
         plausibility(ynew, aux_end, P, I, T, M, S)
         if record:
@@ -604,6 +607,8 @@ def new_interval(t, first, h, y, k1, aux, P, I, T, M, S, W, K, mon, ev_state, ev
         guidance_settle(t, y, aux, P, I, T, M, ev_state, gprev)
     if I[I_N_ABQ] > 0 and ab_settle(t, aux, P, I, M):   # an engine ignited outside its limits
         nrhs += begin_interval(t, tb, h, y, k1, aux, P, I, T, M, S, ev_state, ev_t)
+    if I[I_N_ABQ] > 0:
+        ab_track(aux, P, I, M)
     if I[I_N_DEVICES] > 0:
         record_deployments(t, y, aux, P, I, M, S, row)
     monitors(y, k1, aux, P, I, T, M, K, mon[MV_AT_T])
