@@ -291,7 +291,8 @@ def test_tutorial_commands_run(tmp_path, monkeypatch):
             monkeypatch.chdir(tmp_path)
             exec(compile(body, "tutorial.md", "exec"), {})
     names = [c.split()[1] for c, _ in commands]
-    assert names == ["run", "run", "sweep", "montecarlo", "run"], names   # the last: vsb30-alcantara
+    assert names == ["run", "run", "sweep", "montecarlo", "run", "run"], names
+    # (the fifth: vsb30-alcantara; the sixth: vsb30-scramjet)
 
     # the first run: the summary table the tutorial shows
     run_out = commands[0][1].stdout
@@ -328,6 +329,14 @@ def test_tutorial_commands_run(tmp_path, monkeypatch):
     assert apo_run == pytest.approx(apo_shown, rel=0.01), (apo_run, apo_shown)
     for name in ("track.geojson", "track.kml", "ground_track.png"):
         assert (tmp_path / "lhvts-out/vsb30-alcantara" / name).is_file(), name
+    # section 6: vsb30-scramjet, the scramjet rows shown
+    shown = re.search(r"```text\n(mission: vsb30-scramjet.*?)```", text, re.S).group(1)
+    burn = r"scramjet payload\s+burn ([\d.]+) s\s+([\d.]+)"
+    assert ([float(x) for x in re.search(burn, commands[5][1].stdout).groups()]
+            == pytest.approx([float(x) for x in re.search(burn, shown).groups()], rel=0.01))
+    dur = r"window duration\s+([\d.]+) s\s+engine off ([\d.]+) s"
+    assert ([float(x) for x in re.search(dur, commands[5][1].stdout).groups()]
+            == pytest.approx([float(x) for x in re.search(dur, shown).groups()], rel=0.01))
 
 
 # ---------------------------------------------------------------------------------------------

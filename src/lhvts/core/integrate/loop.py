@@ -539,10 +539,7 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
             t = t + hs if status == ST_MASS else t
             break
         nrhs += watch(t, hs, y, ynew, k1, f_end, aux, aux_end, mon, P, I, T, M, S, W, K, yev, aux_c)
-        if I[I_N_ABQ] > 0:               # the air-breathing motors' smallest net acceleration
-            ab_track(aux_end, P, I, M)
-        burn_impulse(t, hs, aux, aux_end, P, I, T, M, S)        # the delivered impulse
-        plausibility(ynew, aux_end, P, I, T, M, S)
+        after_step(t, hs, ynew, aux, aux_end, P, I, T, M, S)
         if record:
             nrows, jout, n = dense_samples(t, hs, jout, y, ynew, k1, f_end, rows, nrows, row, P,
                                            I, T, M, K, aux_c)
@@ -565,6 +562,16 @@ def run(P, I, T, record, M, S, W, states, K, auxes, mon, row, rows, log_t, log_e
         if nrows < 0:
             return ST_HISTORY_FULL, 0, 0
     return status, nrows, nlog
+
+
+@jit.inline
+def after_step(t, hs, ynew, aux, aux_end, P, I, T, M, S):
+    """An accepted step (t, t + hs]: the impulse the motors delivered over it, the plausibility
+    checks at its end, the air-breathing motors' smallest net acceleration there."""
+    burn_impulse(t, hs, aux, aux_end, P, I, T, M, S)
+    plausibility(ynew, aux_end, P, I, T, M, S)
+    if I[I_N_ABQ] > 0:
+        ab_track(aux_end, P, I, M)
 
 
 @jit.inline
