@@ -13,6 +13,10 @@ every limit another (COND_AB_INSIDE, restart allowed or not); the engine's state
 is the stage's propellant state; its exhaustion is the located COND_EXHAUSTED event, as for a
 rocket motor with an Isp. Three quadratures per motor (AB_QUADRATURE: the started time, the
 delta-v of its thrust, the integral of the net acceleration along v_A) give its summary.
+
+The entry points the right-hand side reaches (``engine``, ``rates``, ``limit_g``) are compiled
+functions of their own, not inlined: a mission without an air-breathing motor never calls
+them, and its right-hand side stays as lean as before they existed.
 """
 
 from __future__ import annotations
@@ -66,7 +70,7 @@ def captured_air(k, rho, mach, v_a, P, I, T):
     return flow if flow > 0.0 else 0.0
 
 
-@jit.inline
+@jit.kernel
 def engine(k, t, rho, mach, v_a, alpha, P, I, T, M):
     """(thrust N, fuel flow kg/s, captured air kg/s, phi) of stage k's air-breathing motor in
     the air state (density, Mach, air speed, angle of attack in rad, NaN where not formed):
@@ -136,7 +140,7 @@ def inside_margin(k, q, mach, alpha, P):
     return g
 
 
-@jit.inline
+@jit.kernel
 def limit_g(kind, value, aux, P):
     """Event function of an operability event: one limit's margin (COND_AB_LIMIT, a downward
     crossing: the engine unstarts) or the smallest of them (COND_AB_INSIDE, upward: back
@@ -258,7 +262,7 @@ def settle(t, aux, P, I, M):
     return changed
 
 
-@jit.inline
+@jit.kernel
 def rates(t, rho, mach, v_a, alpha, mass, f_x, f_y, f_z, va_x, va_y, va_z, P, I, T, M, dy,
           aux):
     """The air-breathing motors' quadratures into dy (AB_QUADRATURE per motor: started time,
