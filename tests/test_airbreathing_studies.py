@@ -36,3 +36,26 @@ def test_sweep_columns_equal_single_flights():
             m.stages[0].airbreathing, equivalence_ratio=phi)),))).summary()["airbreathing"]["vehicle"]
         for key in ("burn_time_s", "fuel_used_kg", "delta_v_mps", "burn_end_time_s"):
             assert row[f"airbreathing.vehicle.{key}"] == one[key], key
+
+
+def test_montecarlo_gives_the_engine_quantities():
+    """Oracle: the Monte Carlo's statistics of airbreathing.<stage>.* are those of its own
+    per-flight column (mean of the column), and each flight's value equals the single flight
+    with that flight's sampled performance_scale."""
+    from dataclasses import replace
+    import numpy as np
+    from lhvts.flight import simulate
+    from lhvts.spec import Distribution
+    from lhvts.studies.montecarlo import run_montecarlo
+    m = _cruise(_engine(), cd=0.5 * A_C / 0.125, tmax=6.0)
+    m = replace(m, dispersion=(("stage.vehicle.airbreathing.capture_efficiency_scale",
+                                Distribution("normal", sigma=0.05)),))
+    r = run_montecarlo(m, 4, seed=2)
+    key = "airbreathing.vehicle.fuel_used_kg"
+    col = r.column(key)
+    assert np.isfinite(col).all()
+    assert r.statistics()["quantities"][key]["mean"] == pytest.approx(col.mean(), rel=1e-14)
+    s = float(r.X[0, 0])
+    ab = replace(m.stages[0].airbreathing, capture_efficiency_scale=s)
+    one = simulate(replace(m, stages=(replace(m.stages[0], airbreathing=ab),), dispersion=()))
+    assert col[0] == one.summary()["airbreathing"]["vehicle"]["fuel_used_kg"]

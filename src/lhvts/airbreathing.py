@@ -45,6 +45,13 @@ FLAT = {"ignition_time_s": "B_IGN_T", "burn_end_time_s": "B_BURN_END_T", "burn_t
         "unstarts": "B_AB_UNSTARTS"}
 
 
+def is_flat_key(key: str) -> bool:
+    """``key`` has the form of an air-breathing motor's flat quantity (its stage is checked
+    against the mission when the study reads it)."""
+    parts = key.split(".")
+    return len(parts) == 3 and parts[0] == "airbreathing" and parts[2] in FLAT
+
+
 def flat_keys(c) -> dict[str, int]:
     """``airbreathing.<stage>.<key>`` -> index in the summary vector, per air-breathing motor."""
     out = {}

@@ -27,6 +27,7 @@ import numpy as np
 from lhvts.errors import InputError
 from lhvts.flight import resolve_compiled
 from lhvts.input import check_path_used, path_bounds
+from lhvts.airbreathing import is_flat_key as engine_key
 from lhvts.studies.batch import FLAT, compile_mission, ensure_batch_compiled, nominal_value, run_batch
 
 REL_STEP = 1e-4
@@ -67,7 +68,7 @@ def parse_targets(items) -> list[Target]:
             raise InputError(f"expected KEY=VALUE, got {item!r}", key="--target")
         key, _, text = item.partition("=")
         key = key.strip()
-        if key not in FLAT:
+        if key not in FLAT and not engine_key(key):
             near = difflib.get_close_matches(key, list(FLAT), n=1, cutoff=0.5)
             hint = f"; did you mean '{near[0]}'?" if near else ""
             raise InputError(f"unknown summary quantity '{key}'{hint} (the flat summary keys: "

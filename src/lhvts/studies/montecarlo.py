@@ -233,6 +233,7 @@ class MonteCarloResult:
     execution: dict = field(default_factory=dict, compare=False)  # workers, scheduler, timing
     invalid: dict = field(default_factory=dict)  # flight -> why its sample breaks the mission's rules
     user_keys: tuple = ()        # after-routines' quantities (user.<name>), after the engine's in S
+    engine_keys: tuple = ()      # (airbreathing.<stage>.<key>, index in S) of the air-breathing motors
     range_safety: object = None  # the mission's spec.RangeSafety, or None
     launch_site: dict | None = None   # ``launch_site(mission)``
     wind_normals: np.ndarray | None = None   # (n, 2k) the wind error's normals (studies.winddisp)
@@ -241,8 +242,8 @@ class MonteCarloResult:
     def _keys(self) -> dict:
         from lhvts.studies.batch import FLAT
         from lhvts.studies.mcwindow import flat_keys
-        flat = flat_keys(FLAT, self.window_spec)           # the phase window named by its phase
-        if not self.user_keys:
+        flat = {**flat_keys(FLAT, self.window_spec), **dict(self.engine_keys)}   # the phase window
+        if not self.user_keys:                                                # named by its phase
             return flat
         base = self.S.shape[1] - len(self.user_keys)      # after the engine's (and devices') slots
         return {**flat, **{k: base + j for j, k in enumerate(self.user_keys)}}
@@ -539,6 +540,7 @@ def run_montecarlo(mission, n: int, seed: int, workers: int | None = None,
 
 def _result(c, seed: int, flights: tuple, nominal_S: np.ndarray, execution: dict) -> MonteCarloResult:
     """The study's result from its flights (status, S, X in flight order)."""
+    from lhvts.airbreathing import flat_keys as engine_keys
     from lhvts.routines import user_keys
     from lhvts.studies.dispersion import nominal_values
     m = c.mission
@@ -553,7 +555,8 @@ def _result(c, seed: int, flights: tuple, nominal_S: np.ndarray, execution: dict
         has_window=m.window is not None,
         window=(m.window.mach_min, m.window.altitude_min_m, m.window.altitude_max_m) if m.window else None,
         window_spec=m.window,
-        execution=execution, user_keys=tuple(user_keys(m)), **_wind_fields(m, seed, len(status)))
+        execution=execution, user_keys=tuple(user_keys(m)),
+        engine_keys=tuple(engine_keys(c).items()), **_wind_fields(m, seed, len(status)))
 
 
 def _tiled(results: dict[int, tuple], n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

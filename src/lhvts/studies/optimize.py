@@ -58,10 +58,9 @@ class Constraint:
 
 
 def _check_key(key: str, what: str) -> str:
-    from lhvts.airbreathing import FLAT as ENGINE
+    from lhvts.airbreathing import is_flat_key
     from lhvts.studies.batch import FLAT
-    parts = key.split(".")
-    if len(parts) == 3 and parts[0] == "airbreathing" and parts[2] in ENGINE:
+    if is_flat_key(key):
         return key          # an air-breathing motor's quantity (its stage: checked when flown)
     if key != DURATION and key not in FLAT:
         import difflib
